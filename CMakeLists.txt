@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(spinhold VERSION 0.1.0 LANGUAGES CXX)
+
+# spinhold: keeps an asteroid's spin as if a core had never been drilled out of it.
+#   fsw/  flight code (pure, fixed-size, no heap after init, no exceptions/RTTI)
+#   bsp/  the only door to the operating system (SocketCAN, clocks, real-time setup)
+#   sim/  ground tools: the `spinhold` command line, truth plant, scenarios, designs
+#   test/ unit, integration, hil, bench (mirrors the tree)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake")
+include(SpinholdTargets)
+
+# Ground tools need SLICOT, LAPACK, toml++, CLI11 and nlohmann-json, which exist only on the
+# host. A cross build (CMAKE_CROSSCOMPILING) builds flight code, board support, the flight task
+# and their unit tests, and says so.
+if(CMAKE_CROSSCOMPILING)
+  set(_ground_default OFF)
+else()
+  set(_ground_default ON)
+endif()
+option(SPINHOLD_GROUND "Build the ground tools (sim/, synthesis, simulator)" ${_ground_default})
+option(SPINHOLD_TESTS "Build the tests" ON)
+option(SPINHOLD_BENCH "Build the benchmarks (Google Benchmark)" ${_ground_default})
+if(NOT SPINHOLD_GROUND)
+  message(STATUS "spinhold: ground tools (sim/) not built for this target: flight code only")
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+if(SPINHOLD_TESTS)
+  enable_testing()
+  include(SpinholdGTest)
+endif()
+
+add_subdirectory(fsw)
+add_subdirectory(bsp)
+if(SPINHOLD_GROUND)
+  add_subdirectory(sim)
+endif()
+if(SPINHOLD_TESTS)
+  add_subdirectory(test)
+endif()

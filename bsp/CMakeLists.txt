@@ -1,0 +1,1 @@
+# Board support: the only door to the operating system.

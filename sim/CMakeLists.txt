@@ -1,0 +1,9 @@
+# Ground tools (host only): the `spinhold` command line and what it runs.
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+
+add_executable(spinhold cli/main.cpp)
+target_include_directories(spinhold PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(spinhold PRIVATE CLI11::CLI11)
+spinhold_warnings(spinhold)

@@ -1,0 +1,2 @@
+# Tests mirror the tree. Labels: unit, integration, hil (real SocketCAN, in the VM), cross.
+add_subdirectory(unit)

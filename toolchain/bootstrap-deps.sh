@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs the Debian packages spinhold needs. Idempotent: installs only what is missing.
+# Usage: toolchain/bootstrap-deps.sh [core] [hil] [cross]   (no argument: all groups)
+set -euo pipefail
+
+core=(build-essential cmake ninja-build pkg-config git
+      libeigen3-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
+      libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+      libslicot-dev libslicot-doc liblapack-dev libblas-dev gfortran
+      gnuplot-nox valgrind)
+hil=(qemu-system-x86 busybox-static cpio kmod xz-utils iproute2 can-utils rt-tests)
+cross=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static binutils-aarch64-linux-gnu
+       binutils-arm-linux-gnueabihf)
+
+groups=("$@")
+[ ${#groups[@]} -gt 0 ] || groups=(core hil cross)
+want=()
+for g in "${groups[@]}"; do
+  case "$g" in
+    core) want+=("${core[@]}") ;;
+    hil) want+=("${hil[@]}") ;;
+    cross) want+=("${cross[@]}") ;;
+    *) echo "bootstrap-deps: unknown group '$g' (expected core, hil or cross)" >&2; exit 2 ;;
+  esac
+done
+
+missing=()
+for p in "${want[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "bootstrap-deps: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q >/dev/null
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null

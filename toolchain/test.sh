@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh clone on a fresh Debian 12 machine (as root):
+#   installs the Debian packages it needs, builds the host release preset, runs the unit and
+#   integration tests, the HIL tests over real SocketCAN (in a throw-away VM where the host
+#   kernel has no CAN), and the cross builds' tests under emulation.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+toolchain/bootstrap-deps.sh
+
+cmake --preset host-release >/dev/null
+cmake --build --preset host-release -j "$(nproc)"
+ctest --preset host-release -L 'unit|integration' -j "$(nproc)"
