@@ -1,0 +1,74 @@
+#!/bin/busybox sh
+# /init of the spinhold HIL VM (PID 1 in the initramfs; see docs/hil.md and run-in-vm.sh).
+# Loads CAN and 9p support, creates vcan0, mounts the host root read-only under a tmpfs
+# overlay plus the read-write shares, chroots, runs the job and reports its exit status on the
+# second serial port (ttyS1) as "spinhold-exit=N". Then powers off.
+/bin/busybox mkdir -p /bin /dev /proc /sys /lower /upper /newroot
+/bin/busybox --install -s /bin
+mount -t devtmpfs dev /dev
+exec </dev/console >/dev/console 2>&1
+mount -t proc proc /proc
+mount -t sysfs sys /sys
+
+# 125: the VM itself failed (as env(1) and friends use it), not the command.
+finish() {
+  echo "spinhold-exit=$1" >/dev/ttyS1
+  sync
+  poweroff -f
+}
+fail() {
+  echo "spinhold-vm: FAILED: $*"
+  finish 125
+}
+
+for m in $(cat /modules.list); do
+  insmod "/lib/modules/$m.ko" || fail "insmod $m"
+done
+
+ip link add dev vcan0 type vcan || fail "cannot create vcan0"
+ip link set dev vcan0 mtu 72 || fail "cannot set vcan0 MTU 72 (CAN FD)"
+ip link set dev vcan0 up || fail "cannot bring vcan0 up"
+
+job=
+for arg in $(cat /proc/cmdline); do
+  case "$arg" in spinhold.job=*) job="${arg#spinhold.job=}" ;; esac
+done
+[ -n "$job" ] || fail "no spinhold.job= on the kernel command line"
+
+mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000,ro hostroot /lower \
+  || fail "cannot mount the host root over 9p"
+mount -t tmpfs -o mode=0755 upper /upper || fail "cannot mount the tmpfs overlay"
+mkdir -p /upper/data /upper/work
+mount -t overlay -o lowerdir=/lower,upperdir=/upper/data,workdir=/upper/work overlay /newroot \
+  || fail "cannot mount the overlay"
+mount -t proc proc /newroot/proc
+mount -t sysfs sys /newroot/sys
+mount -t devtmpfs dev /newroot/dev
+mkdir -p /newroot/dev/pts /newroot/dev/shm
+mount -t devpts devpts /newroot/dev/pts
+mount -t tmpfs -o mode=1777 shm /newroot/dev/shm
+mount -t tmpfs -o mode=0755 run /newroot/run
+
+[ -f "/newroot$job/run.sh" ] || fail "job $job/run.sh not visible through the host root"
+i=0
+while read -r dir; do
+  [ -n "$dir" ] || continue
+  mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000 "share$i" "/newroot$dir" \
+    || fail "cannot mount share $i at $dir"
+  i=$((i + 1))
+done <"/newroot$job/shares"
+
+out=/dev/null
+err=/dev/null
+for p in /sys/class/virtio-ports/*; do
+  case "$(cat "$p/name")" in
+    spinhold.out) out="/dev/${p##*/}" ;;
+    spinhold.err) err="/dev/${p##*/}" ;;
+  esac
+done
+[ "$out" != /dev/null ] && [ "$err" != /dev/null ] || fail "virtio-serial ports not found"
+
+chroot /newroot /bin/sh "$job/run.sh" </dev/null >"$out" 2>"$err"
+rc=$?
+sync
+finish "$rc"

@@ -1,0 +1,291 @@
+#!/usr/bin/env bash
+# Runs a command where real SocketCAN (vcan0, CAN FD MTU 72) exists: directly when the host
+# has vcan0 (or can create it), else inside a throw-away QEMU VM (TCG) booted from Debian's
+# stock kernel, with the host's root read-only (tmpfs overlay on top) and the --share
+# directories read-write at the same paths. The command's stdout/stderr come out on
+# stdout/stderr, its exit status is this script's exit status. See docs/hil.md (HIL-01..).
+#
+# Usage: run-in-vm.sh [options] -- COMMAND [ARGS...]
+#   --share DIR        share DIR read-write at the same path (repeatable); results written
+#                      anywhere else are lost with the VM
+#   --env NAME=VALUE   set NAME in the command's environment (repeatable); --env NAME passes
+#                      the caller's value. The guest starts from an explicit environment:
+#                      PATH, HOME, LANG, TERM=dumb, NO_COLOR=1, CI (if set), SPINHOLD_HIL_VM=1
+#   --vm               always use the VM, even when the host has vcan0
+#   --timeout SECONDS  kill the VM after this long (default 600); exit status 124
+#   --smp N            virtual CPUs (default 1: lowest latency); --mem MIB (default 512)
+#   --verbose          show the guest's console (kernel messages) and timings
+#   --prepare          only fetch the kernel and build the initramfs (cached), then exit
+# Exit status: the command's; 124 timeout; 125 the harness or VM failed; 2 bad usage.
+# Environment: SPINHOLD_VM_CACHE (default /var/cache/spinhold-vm, or ~/.cache/spinhold-vm
+# when that is not writable) holds the unpacked kernel and the initramfs between runs.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+me="run-in-vm"
+
+# Modules the guest loads (their dependencies are added in order from modinfo).
+modules=(virtio_pci virtio_console 9pnet_virtio 9p overlay can can-raw vcan)
+
+die() { echo "$me: FAILED: $*" >&2; exit 125; }
+usage() { sed -n '2,/^set -euo/{/^#/s/^# \{0,1\}//p}' "${BASH_SOURCE[0]}"; }
+bad_usage() { echo "$me: $*" >&2; echo "usage: $me [options] -- COMMAND [ARGS...] (--help)" >&2; exit 2; }
+say() { [ "$verbose" = 0 ] || echo "$me: $*" >&2; }
+now() { date +%s.%N; }
+elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
+
+shares=(); envs=(); force_vm=0; timeout_s=600; smp=1; mem=512; verbose=0; prepare_only=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --share) [ $# -ge 2 ] || bad_usage "--share needs a directory"
+             [ -d "$2" ] || bad_usage "--share $2: not a directory"
+             shares+=("$(cd "$2" && pwd -P)"); shift 2 ;;
+    --env) [ $# -ge 2 ] || bad_usage "--env needs NAME=VALUE or NAME"
+           name="${2%%=*}"
+           [[ "$name" =~ ^[A-Za-z_][A-Za-z0-9_]*$ ]] || bad_usage "--env $2: bad variable name"
+           if [[ "$2" == *=* ]]; then envs+=("$2")
+           elif [ -n "${!name+x}" ]; then envs+=("$name=${!name}"); fi
+           shift 2 ;;
+    --vm) force_vm=1; shift ;;
+    --timeout) [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || bad_usage "--timeout needs whole seconds > 0"
+               timeout_s="$2"; shift 2 ;;
+    --smp) [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || bad_usage "--smp needs a CPU count > 0"
+           smp="$2"; shift 2 ;;
+    --mem) [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || bad_usage "--mem needs MiB > 0"
+           mem="$2"; shift 2 ;;
+    --verbose) verbose=1; shift ;;
+    --prepare) prepare_only=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    --) shift; break ;;
+    *) bad_usage "unknown option '$1' (the command goes after --)" ;;
+  esac
+done
+[ "$prepare_only" = 1 ] || [ $# -gt 0 ] || bad_usage "no command given after --"
+[ -n "${CI+x}" ] && envs=("CI=$CI" "${envs[@]}")
+
+# ---- Direct run where the host kernel has CAN -------------------------------------------
+host_vcan0() {
+  if [ ! -d /sys/class/net/vcan0 ]; then
+    command -v ip >/dev/null || return 1
+    modprobe vcan >/dev/null 2>&1 || true
+    ip link add dev vcan0 type vcan >/dev/null 2>&1 || return 1
+    ip link set dev vcan0 mtu 72 >/dev/null 2>&1 || true
+  fi
+  ip link set dev vcan0 up >/dev/null 2>&1 || grep -q up /sys/class/net/vcan0/operstate
+}
+if [ "$force_vm" = 0 ] && [ "$prepare_only" = 0 ] && host_vcan0; then
+  echo "$me: the host has vcan0: running directly, no VM" >&2
+  for e in "${envs[@]}"; do export "${e?}"; done
+  exec "$@"
+fi
+
+# ---- Prerequisites: all missing ones are reported at once, as a failure -----------------
+missing=()
+for tool in qemu-system-x86_64:qemu-system-x86 busybox:busybox-static cpio:cpio \
+            modinfo:kmod xz:xz-utils apt-get:apt dpkg:dpkg dpkg-deb:dpkg timeout:coreutils \
+            flock:util-linux readelf:binutils; do
+  command -v "${tool%%:*}" >/dev/null || missing+=("${tool%%:*} (Debian package ${tool#*:})")
+done
+busybox_bin="$(command -v busybox || true)"
+if [ -n "$busybox_bin" ] && LC_ALL=C readelf -l "$busybox_bin" 2>/dev/null | grep -q INTERP; then
+  missing+=("a static busybox ($busybox_bin is dynamic: install busybox-static)")
+fi
+[ ${#missing[@]} -eq 0 ] || die "the HIL VM needs: ${missing[*]}. Run: toolchain/bootstrap-deps.sh hil"
+
+# ---- Cache: kernel (per version) and initramfs (per input hash), under a lock ------------
+cache="${SPINHOLD_VM_CACHE:-/var/cache/spinhold-vm}"
+if ! mkdir -p "$cache" 2>/dev/null || [ ! -w "$cache" ]; then
+  [ -z "${SPINHOLD_VM_CACHE:-}" ] || die "cache directory $cache is not writable"
+  cache="${XDG_CACHE_HOME:-$HOME/.cache}/spinhold-vm"
+  mkdir -p "$cache" || die "cannot create cache directory $cache"
+fi
+exec 9>"$cache/.lock"
+flock 9
+
+# Prints "PACKAGE VERSION" of the kernel image linux-image-amd64 currently points to (the
+# package apt-get download would fetch). apt-cache takes a second to read the package lists,
+# so the answer is kept until the lists change (apt-get update).
+resolve_kernel() {
+  local stamp
+  stamp="$(stat -c '%n %Y %s' /var/lib/apt/lists/*Packages* 2>/dev/null | sha256sum | cut -c1-16)"
+  if [ -f "$cache/resolved" ] && [ "$(cut -d' ' -f1 "$cache/resolved")" = "$stamp" ]; then
+    cut -d' ' -f2- "$cache/resolved"; return
+  fi
+  LC_ALL=C apt-cache show --no-all-versions linux-image-amd64 2>/dev/null \
+    | sed -n 's/^Depends: *\(linux-image-[^ ,]*\) *(= *\([^)]*\)).*/\1 \2/p' | head -n 1 \
+    | tee >(sed "s/^/$stamp /" >"$cache/resolved.tmp")
+  wait
+  if [ -s "$cache/resolved.tmp" ]; then mv "$cache/resolved.tmp" "$cache/resolved"; else rm -f "$cache/resolved.tmp"; fi
+}
+apt_update() {
+  [ "$(id -u)" = 0 ] || return 1
+  echo "$me: apt-get update (resolving linux-image-amd64)" >&2
+  apt-get update -q >/dev/null 2>&1
+}
+# Downloads and unpacks the kernel package into $cache/kernel/PKG_VERSION (once).
+fetch_kernel() {
+  local pkg="$1" ver="$2" dir="$cache/kernel/${1}_${2}" tmp deb
+  [ -f "$dir/.complete" ] && return 0
+  echo "$me: fetching $pkg $ver (once per kernel version) into $cache" >&2
+  tmp="$(mktemp -d "$cache/kernel.tmp.XXXXXX")"
+  if ! (cd "$tmp" && apt-get download -q "$pkg=$ver" >/dev/null 2>&1); then
+    rm -rf "$tmp"; return 1
+  fi
+  deb="$(ls "$tmp"/*.deb)"
+  dpkg -x "$deb" "$tmp/root" || { rm -rf "$tmp"; return 1; }
+  rm -rf "$deb" "$tmp/root/usr/share"
+  extract_vmlinux "$tmp/root/boot/vmlinuz-${pkg#linux-image-}" "$tmp/vmlinux" || true
+  chmod 0755 "$tmp"; touch "$tmp/.complete"
+  rm -rf "$dir"; mkdir -p "$cache/kernel"; mv "$tmp" "$dir"
+  # Keep only this kernel: old versions leave the archive anyway.
+  find "$cache/kernel" -mindepth 1 -maxdepth 1 ! -path "$dir" -exec rm -rf {} +
+}
+# The bzImage carries the kernel as a compressed ELF; the uncompressed ELF boots through PVH,
+# skipping SeaBIOS and the in-guest decompression (about half the boot time under TCG).
+extract_vmlinux() {
+  local img="$1" out="$2" off magic unpack
+  for magic in $'\xfd7zXZ:xz -dc' $'\x1f\x8b\x08:gzip -dc' $'\x28\xb5\x2f\xfd:zstd -dc'; do
+    unpack="${magic#*:}"; command -v "${unpack%% *}" >/dev/null || continue
+    for off in $(LC_ALL=C grep -abo "${magic%%:*}" "$img" | cut -d: -f1); do
+      tail -c "+$((off + 1))" "$img" | $unpack >"$out" 2>/dev/null || true
+      if [ "$(head -c 4 "$out" | od -An -c | tr -d ' ')" = '177ELF' ] \
+         && LC_ALL=C readelf -n "$out" 2>/dev/null | grep -q 'Xen.*0x00000012'; then
+        return 0
+      fi
+    done
+  done
+  rm -f "$out"; return 1
+}
+
+prepare_start="$(now)"
+read -r kpkg kver <<<"$(resolve_kernel)" || true
+if [ -z "${kpkg:-}" ]; then apt_update || true; read -r kpkg kver <<<"$(resolve_kernel)" || true; fi
+kdir=""
+if [ -n "${kpkg:-}" ]; then
+  if fetch_kernel "$kpkg" "$kver" || { apt_update && read -r kpkg kver <<<"$(resolve_kernel)" \
+                                       && fetch_kernel "$kpkg" "$kver"; }; then
+    kdir="$cache/kernel/${kpkg}_${kver}"
+  fi
+fi
+if [ -z "$kdir" ]; then
+  kdir="$(ls -d "$cache"/kernel/*/ 2>/dev/null | sort -V | tail -n 1 || true)"
+  kdir="${kdir%/}"
+  [ -n "$kdir" ] && [ -f "$kdir/.complete" ] \
+    || die "cannot resolve or download Debian's linux-image-amd64 (apt sources, network?) and no kernel is cached in $cache"
+  echo "$me: WARNING: linux-image-amd64 could not be resolved or downloaded; using cached $(basename "$kdir")" >&2
+fi
+krel="$(basename "$kdir")"; krel="${krel%%_*}"; krel="${krel#linux-image-}"
+moddir="$kdir/root/lib/modules/$krel"
+[ -d "$moddir" ] || die "kernel modules missing in $kdir (delete it and run again)"
+if [ -f "$kdir/vmlinux" ]; then kernel="$kdir/vmlinux"; else kernel="$kdir/root/boot/vmlinuz-$krel"; fi
+
+# The initramfs depends on the kernel, init.sh, busybox and the module list only.
+key="$( { echo "$krel ${modules[*]}"; sha256sum <"$here/init.sh"; sha256sum <"$busybox_bin"; } \
+        | sha256sum | cut -c1-16)"
+initrd="$cache/initramfs-$key.cpio"
+if [ ! -f "$initrd" ]; then
+  # Modules in load order: each after its dependencies (modinfo -F depends), none twice.
+  declare -A modpath=() seen=()
+  while IFS= read -r f; do
+    n="${f##*/}"; n="${n%%.ko*}"; modpath["${n//-/_}"]="$f"
+  done < <(find "$moddir/kernel" -name '*.ko' -o -name '*.ko.xz' -o -name '*.ko.zst' -o -name '*.ko.gz')
+  order=()
+  add_module() {
+    local key="${1//-/_}" dep
+    [ -z "${seen[$key]:-}" ] || return 0
+    seen[$key]=1
+    [ -n "${modpath[$key]:-}" ] || die "module $1 not found in $moddir"
+    for dep in $(modinfo -F depends "${modpath[$key]}" | tr ',' ' '); do add_module "$dep"; done
+    order+=("$key")
+  }
+  for m in "${modules[@]}"; do add_module "$m"; done
+  say "building initramfs $initrd (${order[*]})"
+  stage="$(mktemp -d "$cache/initramfs.tmp.XXXXXX")"
+  mkdir -p "$stage/bin" "$stage/lib/modules"
+  install -m 0755 "$here/init.sh" "$stage/init"
+  install -m 0755 "$busybox_bin" "$stage/bin/busybox"
+  for m in "${order[@]}"; do
+    f="${modpath[$m]}"
+    case "$f" in
+      *.ko.xz) xz -dc "$f" ;; *.ko.gz) gzip -dc "$f" ;;
+      *.ko.zst) command -v zstd >/dev/null || die "module $f is zstd-compressed: install zstd"
+                zstd -dc "$f" ;;
+      *) cat "$f" ;;
+    esac >"$stage/lib/modules/$m.ko" || die "cannot unpack module $f"
+    echo "$m" >>"$stage/modules.list"
+  done
+  # Uncompressed: decompressing in the emulated CPU costs more than copying the bytes.
+  (cd "$stage" && find . -print0 | LC_ALL=C sort -z | cpio -o -H newc -0 -R 0:0 --quiet) \
+    >"$initrd.tmp" || die "cpio failed"
+  mv "$initrd.tmp" "$initrd"
+  rm -rf "$stage"
+  find "$cache" -maxdepth 1 -name 'initramfs-*.cpio' ! -path "$initrd" -delete
+fi
+flock -u 9
+say "kernel $krel ($(basename "$kernel")), initramfs $(basename "$initrd"), ready in $(elapsed "$prepare_start") s"
+if [ "$prepare_only" = 1 ]; then echo "$kernel $initrd"; exit 0; fi
+
+# ---- The run ---------------------------------------------------------------------------
+run="$(mktemp -d "${TMPDIR:-/tmp}/spinhold-vm.XXXXXX")"
+run="$(cd "$run" && pwd -P)"
+[[ "$run" =~ ^[A-Za-z0-9/._-]+$ ]] || { rm -rf "$run"; die "temporary directory '$run' has characters the kernel command line cannot carry"; }
+qpid=""
+cleanup() {
+  if [ -n "$qpid" ]; then kill "$qpid" 2>/dev/null || true; wait "$qpid" 2>/dev/null || true; fi
+  rm -rf "$run"
+}
+trap cleanup EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+
+quote() { printf "'%s' " "${1//\'/\'\\\'\'}"; }
+{
+  echo "cd $(quote "$(pwd -P)") || exit 125"
+  printf 'exec /usr/bin/env -i '
+  for e in PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin HOME=/root \
+           LANG=C.UTF-8 TERM=dumb NO_COLOR=1 GTEST_COLOR=no SPINHOLD_HIL_VM=1 "${envs[@]}"; do
+    quote "$e"
+  done
+  for a in "$@"; do quote "$a"; done
+  echo
+} >"$run/run.sh"
+printf '%s\n' "${shares[@]}" >"$run/shares"
+: >"$run/out"; : >"$run/err"; : >"$run/result"; : >"$run/console"
+
+args=(-nodefaults -no-user-config -display none -no-reboot -accel tcg -cpu max
+      -m "$mem" -smp "$smp" -kernel "$kernel" -initrd "$initrd"
+      -append "console=ttyS0 $([ "$verbose" = 1 ] || echo quiet) panic=-1 spinhold.job=$run"
+      -serial "file:$run/console" -serial "file:$run/result"
+      -device virtio-serial-pci
+      -chardev "file,id=out,path=$run/out" -device virtserialport,chardev=out,name=spinhold.out
+      -chardev "file,id=err,path=$run/err" -device virtserialport,chardev=err,name=spinhold.err
+      -fsdev local,id=hostroot,path=/,security_model=none,readonly=on,multidevs=remap
+      -device virtio-9p-pci,fsdev=hostroot,mount_tag=hostroot)
+i=0
+for d in "${shares[@]}"; do
+  [[ "$d" != *,* ]] || die "--share $d: QEMU cannot take a path with a comma"
+  args+=(-fsdev "local,id=share$i,path=$d,security_model=none,multidevs=remap"
+         -device "virtio-9p-pci,fsdev=share$i,mount_tag=share$i")
+  i=$((i + 1))
+done
+
+start="$(now)"
+say "booting: qemu-system-x86_64 ${args[*]}"
+timeout -k 5 "$timeout_s" qemu-system-x86_64 "${args[@]}" </dev/null >"$run/qemu.log" 2>&1 &
+qpid=$!
+qrc=0; wait "$qpid" || qrc=$?
+qpid=""
+
+cat "$run/out"
+cat "$run/err" >&2
+[ "$verbose" = 0 ] || { echo "---- VM console ----"; cat "$run/console"; echo "----"; } >&2
+rc="$(tr -d '\r' <"$run/result" | sed -n 's/^spinhold-exit=\([0-9]*\)$/\1/p' | tail -n 1)"
+if [ -z "$rc" ]; then
+  if [ "$qrc" = 124 ]; then echo "$me: FAILED: the VM ran longer than --timeout $timeout_s s and was killed" >&2
+  else echo "$me: FAILED: the VM stopped (qemu status $qrc) without reporting an exit status" >&2; fi
+  tail -n 20 "$run/qemu.log" "$run/console" >&2 || true
+  [ "$qrc" = 124 ] && exit 124
+  exit 125
+fi
+[ "$rc" != 125 ] || { echo "$me: the VM or the job failed; guest console:" >&2; tail -n 30 "$run/console" >&2; }
+say "VM cycle (boot, run, power off) $(elapsed "$start") s, exit status $rc"
+exit "$rc"
