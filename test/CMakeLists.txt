@@ -1,2 +1,3 @@
 # Tests mirror the tree. Labels: unit, integration, hil (real SocketCAN, in the VM), cross.
 add_subdirectory(unit)
+add_subdirectory(hil)

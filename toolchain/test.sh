@@ -11,3 +11,8 @@ toolchain/bootstrap-deps.sh
 cmake --preset host-release >/dev/null
 cmake --build --preset host-release -j "$(nproc)"
 ctest --preset host-release -L 'unit|integration' -j "$(nproc)"
+
+# HIL: real SocketCAN on vcan0 — directly where the host has it, else one throw-away QEMU VM
+# for the whole label (docs/hil.md). A missing VM prerequisite fails here, it is never skipped.
+echo "==== hil: ctest -L hil on real SocketCAN (vcan0; in a QEMU VM when the host kernel has no CAN) ===="
+test/hil/vm/run-in-vm.sh --share "$PWD" --timeout 1200 -- ctest --preset host-release -L hil

@@ -1,0 +1,14 @@
+# HIL tests (label hil): real SocketCAN on vcan0. toolchain/test.sh runs `ctest -L hil` through
+# test/hil/vm/run-in-vm.sh, inside a QEMU VM when the host kernel has no CAN (docs/hil.md).
+add_subdirectory(can_echo_rtt)
+
+# HIL-09: the scheduling-latency baseline (cyclictest) of this machine or VM, for the real-time
+# HIL tests to report beside. Tests needing its figures: FIXTURES_REQUIRED hil_rt_baseline,
+# then read ${SPINHOLD_HIL_CYCLICTEST_JSON}.
+set(SPINHOLD_HIL_CYCLICTEST_JSON ${CMAKE_CURRENT_BINARY_DIR}/cyclictest.json
+    CACHE INTERNAL "cyclictest baseline figures of the hil run")
+add_test(NAME hil_cyclictest_baseline
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/cyclictest-baseline.sh
+                 ${SPINHOLD_HIL_CYCLICTEST_JSON} 10)
+set_tests_properties(hil_cyclictest_baseline PROPERTIES
+  LABELS hil RUN_SERIAL TRUE SKIP_RETURN_CODE 77 FIXTURES_SETUP hil_rt_baseline)
