@@ -10,7 +10,8 @@
 #                      anywhere else are lost with the VM
 #   --env NAME=VALUE   set NAME in the command's environment (repeatable); --env NAME passes
 #                      the caller's value. The guest starts from an explicit environment:
-#                      PATH, HOME, LANG, TERM=dumb, NO_COLOR=1, CI (if set), SPINHOLD_HIL_VM=1
+#                      PATH, HOME, LANG, TERM=dumb, NO_COLOR=1, CI (if set), SPINHOLD_HIL_VM=1,
+#                      SPINHOLD_HIL_REQUIRE_CAN=1 (also set in a direct run: no CAN = failure)
 #   --vm               always use the VM, even when the host has vcan0
 #   --timeout SECONDS  kill the VM after this long (default 600); exit status 124
 #   --smp N            virtual CPUs (default 1: lowest latency); --mem MIB (default 512)
@@ -74,6 +75,7 @@ host_vcan0() {
 }
 if [ "$force_vm" = 0 ] && [ "$prepare_only" = 0 ] && host_vcan0; then
   echo "$me: the host has vcan0: running directly, no VM" >&2
+  export SPINHOLD_HIL_REQUIRE_CAN=1
   for e in "${envs[@]}"; do export "${e?}"; done
   exec "$@"
 fi
@@ -89,7 +91,7 @@ busybox_bin="$(command -v busybox || true)"
 if [ -n "$busybox_bin" ] && LC_ALL=C readelf -l "$busybox_bin" 2>/dev/null | grep -q INTERP; then
   missing+=("a static busybox ($busybox_bin is dynamic: install busybox-static)")
 fi
-[ ${#missing[@]} -eq 0 ] || die "the HIL VM needs: ${missing[*]}. Run: toolchain/bootstrap-deps.sh hil"
+[ ${#missing[@]} -eq 0 ] || die "the HIL VM needs: $(printf "%s; " "${missing[@]}")run: toolchain/bootstrap-deps.sh hil"
 
 # ---- Cache: kernel (per version) and initramfs (per input hash), under a lock ------------
 cache="${SPINHOLD_VM_CACHE:-/var/cache/spinhold-vm}"
@@ -242,7 +244,8 @@ quote() { printf "'%s' " "${1//\'/\'\\\'\'}"; }
   echo "cd $(quote "$(pwd -P)") || exit 125"
   printf 'exec /usr/bin/env -i '
   for e in PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin HOME=/root \
-           LANG=C.UTF-8 TERM=dumb NO_COLOR=1 GTEST_COLOR=no SPINHOLD_HIL_VM=1 "${envs[@]}"; do
+           LANG=C.UTF-8 TERM=dumb NO_COLOR=1 GTEST_COLOR=no SPINHOLD_HIL_VM=1 \
+           SPINHOLD_HIL_REQUIRE_CAN=1 "${envs[@]}"; do
     quote "$e"
   done
   for a in "$@"; do quote "$a"; done
