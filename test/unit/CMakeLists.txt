@@ -1,1 +1,4 @@
 add_subdirectory(fsw)
+if(SPINHOLD_GROUND)
+  add_subdirectory(sim)
+endif()

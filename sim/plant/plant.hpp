@@ -1,0 +1,116 @@
+#pragma once
+// Truth plant: rotational dynamics of the drilled body with angular momentum as the state
+// (docs/model.md section 4, requirements PL-xx in docs/sdd/plant.md). Ground code.
+//
+//   dH/dt = -omega x H + tau,   omega = I(t)^-1 (H - h(t)),   dq/dt = 1/2 q (x) (0, omega)
+//
+// H is the body-frame angular momentum, q = q_NB rotates body components into inertial ones
+// (v_N = q * v_B). Variants:
+//   kFull         about G with I_G(t) and the relative angular momentum h(t) (the physics);
+//   kQuasiStatic  about G with h = 0;
+//   kThesis       the thesis's D-point model: I_D(t), h = 0 (for comparison only).
+// The torque is about G (for a pure couple the reference point does not matter; the thesis
+// variant applies it about D unchanged).
+//
+// Integration: classical RK4 with sub-steps no longer than `max_step_s`, split so that every
+// breakpoint (times where I, h or their rates jump) is stepped onto exactly. Each sub-step
+// evaluates the mass properties at its start (one-sided limit from after), its middle, and its
+// end (limit from before).
+#include <functional>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "fsw/common/linalg.hpp"
+#include "fsw/massprops/model.hpp"
+#include "fsw/massprops/profiles.hpp"
+
+namespace spinhold::plant {
+
+enum class Variant { kFull, kQuasiStatic, kThesis };
+
+/// Human-readable variant name ("FULL", "QS", "THESIS").
+const char* variant_name(Variant v);
+
+/// Mass properties as a function of time (one-sided at discontinuities). Throws on failure.
+using MassPropsSource =
+    std::function<massprops::MassProperties(double t_s, massprops::Side side)>;
+
+/// A source that evaluates `model` along `profiles` (both copied into the closure).
+/// Throws std::runtime_error if an evaluation fails.
+MassPropsSource profile_source(const massprops::Model& model, const massprops::Profiles& profiles);
+
+/// A source with constant mass properties (e.g. the torque-free reference body).
+MassPropsSource constant_source(const massprops::MassProperties& mp);
+
+/// What a torque callback sees at one RK stage: time (and which one-sided limit, at a
+/// breakpoint), the stage state and the mass properties the plant uses there.
+struct Stage {
+  double t_s;
+  massprops::Side side;
+  const Vec3& h_body_Nms;
+  const Eigen::Quaterniond& q_nb;
+  const Vec3& omega_radps;
+  const massprops::MassProperties& mass_properties;
+};
+
+/// Torque about G (N m, body frame) evaluated at every RK stage (for feed-forward tests and
+/// continuous-time controllers).
+using TorqueFn = std::function<Vec3(const Stage& stage)>;
+
+struct PlantOptions {
+  Variant variant{Variant::kFull};
+  double max_step_s{1.0};           // longest RK4 sub-step
+  std::vector<double> breakpoints;  // stepped onto exactly (any order; duplicates allowed)
+};
+
+/// Breakpoints of a profile, for PlantOptions::breakpoints.
+std::vector<double> profile_breakpoints(const massprops::Profiles& profiles);
+
+class Plant {
+ public:
+  /// Starts at t0 with body rate omega0 and attitude q0. The initial state is
+  /// H = I(t0) omega0 + h(t0) with the variant's I and h (I_D for kThesis).
+  /// Throws std::invalid_argument on a non-positive max_step_s or non-finite input.
+  Plant(PlantOptions options, MassPropsSource source, double t0_s, const Vec3& omega0_radps,
+        const Eigen::Quaterniond& q0 = Eigen::Quaterniond::Identity());
+
+  /// Advances by dt_s > 0 with a torque held constant over the interval (zero-order hold).
+  void step(double dt_s, const Vec3& torque_Nm);
+  /// Advances by dt_s > 0 with the torque evaluated at every RK stage.
+  void step_with(double dt_s, const TorqueFn& torque);
+
+  double t_s() const { return t_s_; }
+  Variant variant() const { return opt_.variant; }
+  /// Body-frame angular momentum state (about G; about D for kThesis).
+  const Vec3& h_body_Nms() const { return h_body_; }
+  const Eigen::Quaterniond& attitude() const { return q_; }
+  /// Inertial angular momentum R(q) H: constant when no torque acts.
+  Vec3 h_inertial_Nms() const { return q_ * h_body_; }
+  /// Body rate at the current time (limit from after).
+  Vec3 omega_radps() const;
+  /// Rotational kinetic energy of the rigid part, 1/2 omega^T I omega.
+  double kinetic_energy_J() const;
+  /// Mass properties at the current time (limit from after).
+  massprops::MassProperties mass_properties() const;
+  /// The inertia and relative momentum the variant uses, from a MassProperties.
+  const Mat3& variant_inertia(const massprops::MassProperties& mp) const;
+  Vec3 variant_h(const massprops::MassProperties& mp) const;
+
+ private:
+  struct Derivative {
+    Vec3 dh;
+    Eigen::Vector4d dq;
+  };
+  Derivative rate(double t, massprops::Side side, const Vec3& h, const Eigen::Vector4d& q,
+                  const TorqueFn& torque) const;
+  void substep(double t_end, const TorqueFn& torque);  // one RK4 step from t_s_ to t_end
+
+  PlantOptions opt_;
+  MassPropsSource source_;
+  double t_s_{0.0};
+  Vec3 h_body_{Vec3::Zero()};
+  Eigen::Quaterniond q_{Eigen::Quaterniond::Identity()};
+};
+
+}  // namespace spinhold::plant

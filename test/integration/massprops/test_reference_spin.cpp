@@ -1,0 +1,70 @@
+// Reference scenario, open loop: the spin change the extraction causes in each model (PL-07),
+// and I_G's physical validity along every trajectory of the thesis matrix (MP-13).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "fsw/massprops/reference_case.hpp"
+#include "sim/plant/plant.hpp"
+
+namespace spinhold::plant {
+namespace {
+
+using massprops::MassProperties;
+using massprops::Model;
+using massprops::Profiles;
+using massprops::Side;
+
+struct SpinChange {
+  double mean_rel;  // 6-h mean of |w| after extraction over |w0|, minus 1
+  double h_peak_Nms;
+};
+
+SpinChange spin_change(const Variant v, const double tau) {
+  Model m;
+  EXPECT_TRUE(m.init(massprops::reference_config(1.5, -22.0, tau)).ok());
+  Profiles pr;
+  EXPECT_TRUE(pr.init(m, massprops::reference_profile(1200.0, true)).ok());
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(m.initial().inertia_G_kgm2);
+  Vec3 e = es.eigenvectors().col(2);
+  if (e.dot(massprops::thesis_spin_radps()) < 0.0) e = -e;
+  const Vec3 w0 = massprops::thesis_spin_radps().norm() * e;
+  PlantOptions o;
+  o.variant = v;
+  o.breakpoints = profile_breakpoints(pr);
+  Plant p(o, profile_source(m, pr), 0.0, w0);
+  SpinChange out{0.0, 0.0};
+  const double t_end = 1200.0 + tau;
+  while (p.t_s() < t_end - 1e-9) {
+    p.step(1.0, Vec3::Zero());
+    out.h_peak_Nms = std::fmax(out.h_peak_Nms, p.mass_properties().h_rel_Nms.norm());
+  }
+  // 6-h mean after extraction (trapezoid at 10 s).
+  const int n = 6 * 360;
+  double sum = 0.5 * p.omega_radps().norm();
+  for (int i = 1; i <= n; ++i) {
+    p.step(10.0, Vec3::Zero());
+    sum += (i == n ? 0.5 : 1.0) * p.omega_radps().norm();
+  }
+  out.mean_rel = sum / n / w0.norm() - 1.0;
+  return out;
+}
+
+// PL-07: open-loop spin change of the reference scenario (principal-axis spin), 20-min
+// extraction, against the reference note's figures (FULL -13.4 %, QS -13.7 %, THESIS +6.2 %).
+TEST(ReferenceScenario, OpenLoopSpinChange) {
+  for (const double tau : {30.0, 0.0}) {
+    const SpinChange full = spin_change(Variant::kFull, tau);
+    const SpinChange qs = spin_change(Variant::kQuasiStatic, tau);
+    const SpinChange th = spin_change(Variant::kThesis, tau);
+    std::printf("VALIDATION reference_spin tau=%g FULL=%.3f%% QS=%.3f%% THESIS=%.3f%% h_peak=%.3e\n",
+                tau, 100 * full.mean_rel, 100 * qs.mean_rel, 100 * th.mean_rel, full.h_peak_Nms);
+    EXPECT_NEAR(full.mean_rel, -0.134, 0.001) << tau;
+    EXPECT_NEAR(qs.mean_rel, -0.137, 0.001) << tau;
+    EXPECT_NEAR(th.mean_rel, 0.062, 0.001) << tau;
+  }
+}
+
+}  // namespace
+}  // namespace spinhold::plant

@@ -1,0 +1,170 @@
+// Truth plant: conservation, energy identity, convergence, breakpoints, feed-forward tracking.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "fsw/massprops/reference_case.hpp"
+#include "sim/plant/plant.hpp"
+
+namespace spinhold::plant {
+namespace {
+
+using massprops::MassProperties;
+using massprops::Model;
+using massprops::Profiles;
+using massprops::Side;
+
+struct Case {
+  Model model;
+  Profiles profiles;
+  Case(const double radius, const double bottom, const double tau, const double t_end,
+       const bool from_rest) {
+    EXPECT_TRUE(model.init(massprops::reference_config(radius, bottom, tau)).ok());
+    EXPECT_TRUE(profiles.init(model, massprops::reference_profile(t_end, from_rest)).ok());
+  }
+  Plant plant(const Variant v, const Vec3& w0, const double max_step = 1.0) const {
+    PlantOptions o;
+    o.variant = v;
+    o.max_step_s = max_step;
+    o.breakpoints = profile_breakpoints(profiles);
+    return Plant(o, profile_source(model, profiles), 0.0, w0);
+  }
+};
+
+Vec3 principal_spin(const Model& m) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(m.initial().inertia_G_kgm2);
+  Vec3 e = es.eigenvectors().col(2);
+  if (e.dot(massprops::thesis_spin_radps()) < 0.0) e = -e;
+  return massprops::thesis_spin_radps().norm() * e;
+}
+
+// PL-01: torque-free, the inertial angular momentum R(q) H is conserved to <= 1e-12 relative
+// over 24 h in all three variants (extraction included, nutating thesis spin, both transit
+// models).
+TEST(Plant, TorqueFreeConservesInertialMomentumOver24h) {
+  for (const double tau : {30.0, 0.0}) {
+    const Case c(1.5, -22.0, tau, 1200.0, tau > 0.0);
+    for (const Variant v : {Variant::kFull, Variant::kQuasiStatic, Variant::kThesis}) {
+      Plant p = c.plant(v, massprops::thesis_spin_radps());
+      const Vec3 h0 = p.h_inertial_Nms();
+      double worst = 0.0;
+      for (int k = 0; k < 24 * 60; ++k) {
+        p.step(60.0, Vec3::Zero());
+        worst = std::fmax(worst, (p.h_inertial_Nms() - h0).norm() / h0.norm());
+      }
+      EXPECT_NEAR(p.t_s(), 86400.0, 1e-9);
+      EXPECT_LT(worst, 1e-12) << variant_name(v) << " tau=" << tau;
+      std::printf("VALIDATION plant_conservation variant=%s tau=%g worst_rel=%.2e\n",
+                  variant_name(v), tau, worst);
+    }
+  }
+}
+
+// PL-02: quasi-static energy identity dT/dt = -1/2 w^T dI/dt w: the change of kinetic energy
+// over the extraction equals the integral of the right-hand side (composite Simpson on each
+// smooth piece between breakpoints).
+TEST(Plant, QuasiStaticEnergyIdentity) {
+  for (const double tau : {30.0, 0.0}) {
+    const Case c(1.5, -22.0, tau, 1200.0, true);
+    Plant p = c.plant(Variant::kQuasiStatic, massprops::thesis_spin_radps());
+    const auto src = profile_source(c.model, c.profiles);
+    const auto integrand = [&](const double t, const Side side, const Vec3& h) {
+      const MassProperties mp = src(t, side);
+      const Vec3 w = mp.inertia_G_kgm2.ldlt().solve(h);
+      return -0.5 * w.dot(mp.inertia_G_rate_kgm2ps * w);
+    };
+    const double e0 = p.kinetic_energy_J();
+    double integral = 0.0;
+    std::vector<double> cuts = profile_breakpoints(c.profiles);
+    cuts.push_back(1500.0);
+    double t0 = 0.0;
+    for (const double b : cuts) {
+      if (!(b > t0)) continue;
+      const int n = 2 * static_cast<int>(std::ceil((b - t0) / 0.5 / 2.0));  // even
+      const double h = (b - t0) / n;
+      double sum = integrand(t0, Side::kAfter, p.h_body_Nms());
+      for (int i = 1; i <= n; ++i) {
+        p.step(h, Vec3::Zero());
+        const double f = integrand(p.t_s(), i == n ? Side::kBefore : Side::kAfter, p.h_body_Nms());
+        sum += (i == n ? 1.0 : (i % 2 == 1 ? 4.0 : 2.0)) * f;
+      }
+      integral += sum * h / 3.0;
+      t0 = b;
+    }
+    const double de = p.kinetic_energy_J() - e0;
+    EXPECT_LT(std::fabs(de - integral), 1e-9 * e0) << "tau=" << tau;
+    EXPECT_GT(std::fabs(de), 0.05 * e0);  // the identity is not trivially 0 = 0
+    std::printf("VALIDATION qs_energy tau=%g dT=%.6e J integral=%.6e J rel_to_T0=%.2e\n", tau,
+                de, integral, std::fabs(de - integral) / e0);
+  }
+}
+
+// PL-03: RK4 step halving over the extraction: fourth-order convergence and >= 6 digits of
+// agreement between 4 s, 2 s and 1 s sub-steps (FULL, 2-minute extraction, thesis spin).
+TEST(Plant, Rk4StepHalvingConverges) {
+  const Case c(1.5, -22.0, 30.0, 120.0, false);
+  Vec3 w[3];
+  const double steps[3] = {0.4, 0.2, 0.1};
+  for (int i = 0; i < 3; ++i) {
+    Plant p = c.plant(Variant::kFull, massprops::thesis_spin_radps(), steps[i]);
+    p.step(600.0, Vec3::Zero());
+    w[i] = p.omega_radps();
+  }
+  const double e1 = (w[0] - w[1]).norm();
+  const double e2 = (w[1] - w[2]).norm();
+  const double order = std::log2(e1 / e2);
+  std::printf("VALIDATION rk4_halving diff(0.4,0.2)=%.2e diff(0.2,0.1)=%.2e order=%.2f\n",
+              e1 / w[2].norm(), e2 / w[2].norm(), order);
+  EXPECT_GT(order, 3.5);
+  EXPECT_LT(order, 4.5);
+  EXPECT_LT(e1 / w[2].norm(), 1e-6);
+}
+
+// PL-04: a step across a breakpoint lands on it: one long step equals two steps split there.
+TEST(Plant, StepsExactlyOntoBreakpoints) {
+  const Case c(1.5, -22.0, 0.0, 1200.0, true);
+  const double tb = c.profiles.interface_time_s(0);
+  Plant a = c.plant(Variant::kFull, massprops::thesis_spin_radps(), 1000.0);
+  Plant b = c.plant(Variant::kFull, massprops::thesis_spin_radps(), 1000.0);
+  a.step(1000.0, Vec3::Zero());
+  b.step(tb, Vec3::Zero());
+  b.step(1000.0 - tb, Vec3::Zero());
+  EXPECT_NEAR((a.h_body_Nms() - b.h_body_Nms()).norm(), 0.0, 1e-12 * a.h_body_Nms().norm());
+}
+
+// PL-05: bad arguments are rejected.
+TEST(Plant, RejectsBadArguments) {
+  const Case c(1.5, -22.0, 30.0, 1200.0, true);
+  EXPECT_THROW(c.plant(Variant::kFull, massprops::thesis_spin_radps(), 0.0), std::invalid_argument);
+  Plant p = c.plant(Variant::kFull, massprops::thesis_spin_radps());
+  EXPECT_THROW(p.step(0.0, Vec3::Zero()), std::invalid_argument);
+  EXPECT_THROW(p.step(-1.0, Vec3::Zero()), std::invalid_argument);
+  EXPECT_THROW(p.step(1.0, Vec3(std::nan(""), 0, 0)), std::invalid_argument);
+}
+
+// PL-06: with the exact feed-forward of the note (section 6), FULL follows the reference
+// principal-axis spin (omega_r constant) to ~1e-8 relative through the whole extraction
+// (30 s transit: h continuous, no impulse needed).
+TEST(Plant, ExactFeedForwardTracksReference) {
+  const Case c(1.5, -22.0, 30.0, 1200.0, true);
+  const Vec3 wr = principal_spin(c.model);
+  Plant p = c.plant(Variant::kFull, wr);
+  // The torque is evaluated at each RK stage from the model at that stage (one-sided at the
+  // breakpoints, where dI/dt and dh/dt jump).
+  const TorqueFn ff = [&](const Stage& s) {
+    const MassProperties& mp = s.mass_properties;
+    return Vec3(mp.inertia_G_rate_kgm2ps * wr + mp.h_rel_rate_Nm +
+                wr.cross(mp.inertia_G_kgm2 * wr + mp.h_rel_Nms));
+  };
+  double worst = 0.0;
+  for (int k = 0; k < 1500; ++k) {
+    p.step_with(1.0, ff);
+    worst = std::fmax(worst, (p.omega_radps() - wr).norm() / wr.norm());
+  }
+  std::printf("VALIDATION feedforward_tracking worst_rel=%.2e\n", worst);
+  EXPECT_LT(worst, 1e-8);
+}
+
+}  // namespace
+}  // namespace spinhold::plant
