@@ -7,3 +7,4 @@ target_link_libraries(spinhold_fsw_common INTERFACE Eigen3::Eigen)
 spinhold_fsw_library(spinhold_fsw_massprops
   SOURCES massprops/model.cpp massprops/profiles.cpp
   DEPENDS spinhold_fsw_common)
+add_subdirectory(reference)

@@ -1,0 +1,1 @@
+spinhold_gtest(test_fsw_reference LABELS unit SOURCES test_torque_free.cpp LIBS spinhold_fsw_reference)
