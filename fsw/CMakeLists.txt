@@ -8,3 +8,4 @@ spinhold_fsw_library(spinhold_fsw_massprops
   SOURCES massprops/model.cpp massprops/profiles.cpp
   DEPENDS spinhold_fsw_common)
 add_subdirectory(reference)
+add_subdirectory(feedforward)

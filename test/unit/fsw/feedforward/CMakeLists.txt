@@ -1,0 +1,2 @@
+spinhold_gtest(test_fsw_feedforward LABELS unit SOURCES test_feedforward.cpp
+  LIBS spinhold_fsw_feedforward spinhold_fsw_reference)
