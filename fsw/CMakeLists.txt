@@ -9,3 +9,4 @@ spinhold_fsw_library(spinhold_fsw_massprops
   DEPENDS spinhold_fsw_common)
 add_subdirectory(reference)
 add_subdirectory(feedforward)
+add_subdirectory(modes)

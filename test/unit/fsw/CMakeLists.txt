@@ -2,3 +2,4 @@ spinhold_gtest(test_fsw_common LABELS unit SOURCES test_linalg.cpp LIBS spinhold
 add_subdirectory(massprops)
 add_subdirectory(reference)
 add_subdirectory(feedforward)
+add_subdirectory(modes)

@@ -1,0 +1,71 @@
+#pragma once
+// Fault manager: turns what the task observed this cycle into fault bits. Never asserts on
+// input data; every anomaly becomes a bit, telemetry and (if it makes the command
+// untrustworthy) a demand for safe mode.
+#include <cstdint>
+
+namespace spinhold::modes {
+
+/// Fault bits (FSW status frame). "Active" bits describe this cycle; "latched" bits stay set
+/// until a ground reset-faults command.
+enum FaultBit : std::uint32_t {
+  kFaultRateStale = 1u << 0,             ///< no valid rate sample for rate_stale_cycles
+  kFaultDrillStale = 1u << 1,            ///< no valid drill sample for drill_stale_cycles
+  kFaultRateE2e = 1u << 2,               ///< rate frame failed the E2E check this cycle
+  kFaultDrillE2e = 1u << 3,              ///< drill frame failed the E2E check this cycle
+  kFaultRateRange = 1u << 4,             ///< rate sample non-finite or beyond its range
+  kFaultDrillRange = 1u << 5,            ///< drill sample non-finite or beyond its range
+  kFaultEstimateInconsistent = 1u << 6,  ///< estimated out-flow disagrees with the load cells
+  kFaultBusOff = 1u << 7,                ///< CAN controller bus-off
+  kFaultOverrun = 1u << 8,               ///< the rate group missed a deadline this cycle
+  kFaultOverrunPersistent = 1u << 9,     ///< overruns in overrun_cycles_to_safe cycles in a row
+  kFaultCommandInvalid = 1u << 10,       ///< the computed command was non-finite
+  kFaultGroundE2e = 1u << 11,            ///< a ground command failed its E2E check (ignored)
+};
+
+/// Faults that make the torque command untrustworthy: any of them puts the task in safe mode
+/// in the same cycle.
+inline constexpr std::uint32_t kUntrustworthyMask =
+    kFaultRateStale | kFaultDrillStale | kFaultEstimateInconsistent | kFaultBusOff |
+    kFaultOverrunPersistent | kFaultCommandInvalid;
+
+/// What the task saw this cycle, before fault logic.
+struct Observations {
+  bool rate_valid{false};          ///< a fresh rate sample that passed E2E and range checks
+  bool rate_e2e_error{false};
+  bool rate_range_error{false};
+  bool drill_valid{false};         ///< a fresh drill sample that passed E2E and range checks
+  bool drill_e2e_error{false};
+  bool drill_range_error{false};
+  bool estimate_inconsistent{false};
+  bool bus_off{false};
+  bool overrun{false};             ///< the rate group skipped at least one cycle before this one
+  bool command_invalid{false};
+  bool ground_e2e_error{false};
+};
+
+struct FaultConfig {
+  int rate_stale_cycles{2};       ///< cycles without a valid rate sample before kFaultRateStale
+  int drill_stale_cycles{2};      ///< cycles without a valid drill sample before kFaultDrillStale
+  int overrun_cycles_to_safe{3};  ///< consecutive overrun cycles before kFaultOverrunPersistent
+};
+
+struct FaultState {
+  std::uint16_t rate_missing{0};   ///< consecutive cycles without a valid rate sample
+  std::uint16_t drill_missing{0};
+  std::uint16_t overrun_run{0};
+  std::uint32_t active{0};
+  std::uint32_t latched{0};
+};
+
+/// True if the configuration is usable (all counts in [1, 1000]).
+bool valid(const FaultConfig& cfg);
+
+/// Updates counters and returns this cycle's active fault bits (also stored in state.active,
+/// and or-ed into state.latched). Counters saturate, they never wrap.
+std::uint32_t update(FaultState& state, const FaultConfig& cfg, const Observations& obs);
+
+/// Clears the latched bits (ground reset-faults command); active conditions re-latch next cycle.
+void reset_latched(FaultState& state);
+
+}  // namespace spinhold::modes
