@@ -1,0 +1,25 @@
+#pragma once
+// Tuning of the mass-property estimator and of the spin capture (FSW configuration keys
+// estimator.*, docs/fsw.md).
+#include "fsw/common/linalg.hpp"
+
+namespace spinhold::estimator {
+
+/// Most cycles of history the estimator keeps (transit window, rate baselines).
+inline constexpr int kMaxHistory = 1024;
+
+struct Config {
+  double density_common_sigma{0.3};   ///< prior 1-sigma density error common to all zones [-]
+  double density_zone_sigma{0.1};     ///< prior 1-sigma error of each zone on its own [-]
+  double load_cell_sigma_kg{1.0};     ///< 1-sigma noise of one load-cell reading
+  double model_sigma_fraction{0.01};  ///< 1-sigma out-flow model error, fraction of out-flow
+  double consistency_sigmas{6.0};     ///< innovation beyond this: estimate inconsistent
+  double stored_fraction0{0.1};       ///< diverter split assumed before material arrives
+  int accel_baseline_cycles{5};       ///< core acceleration from the rate over this many cycles
+  int split_baseline_cycles{20};      ///< stored fraction from load-cell increments, cycles
+  double capture_gain{0.05};          ///< spin-capture correction gain per cycle, (0, 1]
+  int capture_cycles{100};            ///< capture cycles before the reference may start
+  Vec3 gyro_bias_radps{Vec3::Zero()}; ///< ground-calibrated gyro bias, subtracted
+};
+
+}  // namespace spinhold::estimator

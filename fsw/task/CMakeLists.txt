@@ -1,0 +1,2 @@
+spinhold_fsw_library(spinhold_fsw_task_config SOURCES config_parser.cpp
+  DEPENDS spinhold_fsw_common spinhold_fsw_modes)

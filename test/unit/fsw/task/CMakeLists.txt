@@ -1,0 +1,2 @@
+spinhold_gtest(test_fsw_task_config LABELS unit SOURCES test_config_parser.cpp LIBS spinhold_fsw_task_config)
+target_compile_definitions(test_fsw_task_config PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
