@@ -10,4 +10,5 @@ spinhold_fsw_library(spinhold_fsw_massprops
 add_subdirectory(reference)
 add_subdirectory(feedforward)
 add_subdirectory(modes)
+add_subdirectory(estimator)
 add_subdirectory(task)

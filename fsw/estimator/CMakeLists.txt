@@ -1,0 +1,2 @@
+spinhold_fsw_library(spinhold_fsw_estimator SOURCES estimator.cpp capture.cpp
+  DEPENDS spinhold_fsw_common spinhold_fsw_massprops spinhold_fsw_feedforward spinhold_fsw_reference)

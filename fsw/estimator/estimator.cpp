@@ -1,0 +1,226 @@
+#include "fsw/estimator/estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace spinhold::estimator {
+namespace {
+
+constexpr int kBoxes = massprops::kMaxBoxes;
+
+bool config_valid(const Config& c) {
+  return c.density_common_sigma >= 0.0 && c.density_zone_sigma > 0.0 &&
+         c.load_cell_sigma_kg > 0.0 && c.model_sigma_fraction >= 0.0 &&
+         c.consistency_sigmas > 0.0 && c.stored_fraction0 >= 0.0 && c.stored_fraction0 <= 1.0 &&
+         c.accel_baseline_cycles >= 1 && c.accel_baseline_cycles < kMaxHistory / 2 &&
+         c.split_baseline_cycles >= 1 && c.split_baseline_cycles < kMaxHistory / 2 &&
+         c.capture_gain > 0.0 && c.capture_gain <= 1.0 && c.capture_cycles >= 1 &&
+         c.gyro_bias_radps.allFinite();
+}
+
+}  // namespace
+
+massprops::InitResult Estimator::init(const massprops::Config& prior, const Config& cfg,
+                                      double dt_s) {
+  massprops::InitResult r = model_.init(prior);
+  if (!r.ok()) return r;
+  const double transit_cycles = prior.transfer.transit_time_s / dt_s;
+  if (!config_valid(cfg) || !(dt_s > 0.0) || !(transit_cycles <= kMaxHistory - 2)) {
+    r.status = massprops::Status::kBadTransitTime;
+    model_ = massprops::Model{};
+    return r;
+  }
+  cfg_ = cfg;
+  dt_s_ = dt_s;
+  transit_cycles_ = static_cast<int>(std::lround(transit_cycles));
+
+  // Zones: boxes of bit-identical prior density share one scale factor.
+  const massprops::Body& body = prior.body;
+  zones_ = 0;
+  for (int b = 0; b < body.box_count; ++b) {
+    const auto ub = static_cast<std::size_t>(b);
+    int zone = -1;
+    for (int o = 0; o < b; ++o)
+      if (body.boxes[static_cast<std::size_t>(o)].density_kgpm3 == body.boxes[ub].density_kgpm3)
+        zone = zone_of_box_[static_cast<std::size_t>(o)];
+    if (zone < 0) zone = zones_++;
+    zone_of_box_[ub] = zone;
+    const massprops::Box& box = body.boxes[ub];
+    box_line_density_kgpm_[ub] =
+        box.density_kgpm3 * massprops::disc_rect_moments(prior.drill.radius_m, box.min_m.x(),
+                                                         box.max_m.x(), box.min_m.y(),
+                                                         box.max_m.y())
+                                .a;
+  }
+  k_ = ZoneVector::Ones();
+  k_applied_ = k_;
+  const double sc = cfg.density_common_sigma, sz = cfg.density_zone_sigma;
+  p_ = ZoneMatrix::Zero();
+  for (int i = 0; i < zones_; ++i)
+    for (int j = 0; j < zones_; ++j) p_(i, j) = sc * sc + (i == j ? sz * sz : 0.0);
+
+  core_z_m_ = model_.core_bottom_min_z_m();
+  rate_mps_ = accel_mps2_ = stored_kg_ = discarded_kg_ = 0.0;
+  alpha_ = cfg.stored_fraction0;
+  innovation_kg_ = innovation_sigma_kg_ = 0.0;
+  inconsistent_ = false;
+  revision_ = 0;
+  const Entry start{core_z_m_, 0.0, 0.0, 0.0, 0.0};
+  history_.fill(start);
+  head_ = 0;
+  count_ = 1;
+  props_ = model_.initial();
+  prior_core_mass_kg_ = model_.initial_core_mass_kg();
+  return r;
+}
+
+const Estimator::Entry& Estimator::back(int age) const {
+  const int a = std::min(std::max(age, 0), count_ - 1);
+  return history_[static_cast<std::size_t>((head_ - a + kMaxHistory) % kMaxHistory)];
+}
+
+ZoneVector Estimator::extracted_prior_mass_kg(double core_z_m) const {
+  ZoneVector a = ZoneVector::Zero();
+  const double low = model_.core_bottom_min_z_m();
+  const double zeta_top = low - core_z_m;  // original depth now at the mouth
+  const massprops::Body& body = model_.config().body;
+  for (int b = 0; b < body.box_count && b < kBoxes; ++b) {
+    const auto ub = static_cast<std::size_t>(b);
+    const massprops::Box& box = body.boxes[ub];
+    const double top = std::min(box.max_m.z(), 0.0);
+    const double bottom = std::max(std::max(box.min_m.z(), zeta_top), low);
+    if (top > bottom) a(zone_of_box_[ub]) += box_line_density_kgpm_[ub] * (top - bottom);
+  }
+  return a;
+}
+
+double Estimator::crossed_density_scale() const {
+  const ZoneVector a = extracted_prior_mass_kg(core_z_m_);
+  const double total = a.sum();
+  return total > 0.0 ? k_.dot(a) / total : 1.0;
+}
+
+feedforward::MassState Estimator::mass_state() const {
+  feedforward::MassState m;
+  m.inertia_kgm2 = props_.inertia_G_kgm2;
+  m.inertia_rate_kgm2ps = props_.inertia_G_rate_kgm2ps;
+  m.h_Nms = props_.h_rel_Nms;
+  m.h_rate_Nm = props_.h_rel_rate_Nm;
+  return m;
+}
+
+void Estimator::measurement_update(const DrillSample& s) {
+  // Mass on the load cells now left the mouth one transit time ago.
+  const ZoneVector a = extracted_prior_mass_kg(back(transit_cycles_).core_z_m);
+  const double measured = s.stored_kg + s.discarded_kg;
+  const double predicted = k_.dot(a);
+  const double lc = cfg_.load_cell_sigma_kg, mf = cfg_.model_sigma_fraction * predicted;
+  const ZoneVector pa = p_ * a;
+  const double spread2 = a.dot(pa) + 2.0 * lc * lc + mf * mf;
+  innovation_kg_ = measured - predicted;
+  innovation_sigma_kg_ = std::sqrt(spread2);
+  const double limit = cfg_.consistency_sigmas * innovation_sigma_kg_;
+  inconsistent_ = !(std::abs(innovation_kg_) <= limit);
+  if (inconsistent_) return;  // never let an outlier move the densities
+  const ZoneVector gain = pa / spread2;
+  k_ += gain * innovation_kg_;
+  p_ -= gain * pa.transpose();
+  p_ = 0.5 * (p_ + p_.transpose());
+}
+
+void Estimator::split_update() {
+  // Stored fraction from the load-cell increments over the baseline (it is the split of
+  // one transit time ago; assumed to hold across the transit window).
+  const Entry& now = back(0);
+  const Entry& then = back(cfg_.split_baseline_cycles);
+  const double ds = now.stored_kg - then.stored_kg;
+  const double dd = now.discarded_kg - then.discarded_kg;
+  const double noise = 20.0 * cfg_.load_cell_sigma_kg;  // increments well above the noise only
+  if (ds + dd > noise) alpha_ = std::min(std::max(ds / (ds + dd), 0.0), 1.0);
+}
+
+void Estimator::apply_correction() {
+  double change = 0.0;
+  for (int z = 0; z < zones_; ++z)
+    change = std::max(change, std::abs(k_(z) - k_applied_(z)) / k_applied_(z));
+  if (change <= 1e-6) return;
+  massprops::DensityScale scale = massprops::unit_density_scale();
+  for (int b = 0; b < model_.config().body.box_count && b < kBoxes; ++b) {
+    const auto ub = static_cast<std::size_t>(b);
+    // A correction that would make a density non-positive is not physical: keep 5 % at least.
+    scale[ub] = std::max(k_(zone_of_box_[ub]), 0.05);
+  }
+  if (model_.set_density_scale(scale) != massprops::Status::kOk) return;
+  k_applied_ = k_;
+  ++revision_;
+}
+
+Status Estimator::update(const DrillSample* sample) {
+  if (!model_.initialised()) return Status::kNotInitialised;
+  const double low = model_.core_bottom_min_z_m();
+  double z = core_z_m_, rate = rate_mps_;
+  if (sample != nullptr) {
+    // Map the drill bottom onto the core (the drill lifts nothing until it reaches material),
+    // and keep the core inside its domain: the task's range check has already rejected
+    // anything beyond the configured margin, what is left is sensor noise at the ends.
+    massprops::ExtractionState cs;
+    model_.core_from_drill(sample->core_bottom_z_m, sample->core_bottom_rate_mps, 0.0, cs);
+    z = cs.core_bottom_z_m;
+    rate = cs.core_bottom_rate_mps;
+    stored_kg_ = sample->stored_kg;
+    discarded_kg_ = sample->discarded_kg;
+  } else {
+    z = core_z_m_ + rate_mps_ * dt_s_;  // dead reckoning
+  }
+  z = std::min(std::max(z, low), 0.0);
+
+  const double out_kg = model_.core_mass_at_kg(core_z_m_) - model_.core_mass_at_kg(z);
+  const int nb = std::min(cfg_.accel_baseline_cycles, count_ - 1);
+  accel_mps2_ = nb > 0 ? (rate - back(nb - 1).rate_mps) / (nb * dt_s_) : 0.0;
+  head_ = (head_ + 1) % kMaxHistory;
+  count_ = std::min(count_ + 1, kMaxHistory);
+  history_[static_cast<std::size_t>(head_)] = Entry{z, rate, out_kg, stored_kg_, discarded_kg_};
+  core_z_m_ = z;
+  rate_mps_ = rate;
+
+  if (sample != nullptr) {
+    measurement_update(*sample);
+    split_update();
+    apply_correction();
+  }
+
+  // Material on the conveyors: entries younger than the transit time, at the path fraction
+  // u of their mid-cycle age.
+  double m0 = 0.0, m1 = 0.0, m2 = 0.0;
+  const int window = std::min(transit_cycles_, count_ - 1);
+  for (int j = 0; j < window; ++j) {  // bounded by kMaxHistory
+    const double u = (j + 0.5) / transit_cycles_;
+    const double m = back(j).out_kg;
+    m0 += m;
+    m1 += m * u;
+    m2 += m * u * u;
+  }
+  const double arriving_kgps = transit_cycles_ > 0 ? back(transit_cycles_).out_kg / dt_s_ : 0.0;
+  massprops::ExtractionState st;
+  model_.core_from_drill(z, rate, accel_mps2_, st);
+  st.core_bottom_z_m = z;
+  st.stored_fraction = alpha_;
+  st.stored_fraction_rate_ps = 0.0;
+  auto path = [&](double share, double arrived, massprops::PathState& p) {
+    p.arrived_kg = std::max(arrived, 0.0);
+    p.transit_kg = share * m0;
+    p.transit_u1_kg = share * m1;
+    p.transit_u2_kg = share * m2;
+    p.arrival_kgps = share * arriving_kgps;
+    p.arrival_rate_kgps2 = 0.0;
+  };
+  path(alpha_, stored_kg_, st.store);
+  path(1.0 - alpha_, discarded_kg_, st.discard);
+  massprops::MassProperties next;
+  if (model_.evaluate(st, next) != massprops::Status::kOk || !next.inertia_G_kgm2.allFinite())
+    return Status::kModelError;
+  props_ = next;
+  return Status::kOk;
+}
+
+}  // namespace spinhold::estimator

@@ -1,0 +1,121 @@
+#pragma once
+// Mass-property estimator: the on-board mass model (fsw/massprops) driven by drill telemetry,
+// with the densities of the zones the core crosses corrected from the mass the load cells
+// weigh. Requirements EST-xx in docs/sdd/estimator.md.
+//
+// Zones: boxes of equal prior density form one zone with one scale factor k_z (estimated
+// density = k_z * prior). The scale vector has a Gaussian prior, 1 + common + own, and is
+// corrected by a linear Kalman update each cycle: the load cells' stored + discarded mass is
+// the mass that left the mouth one transit time ago, sum_z k_z a_z(core position then), with
+// a_z the prior-density mass of zone z extracted by then (closed form per box). The
+// correction scales the whole zone, so it carries to the core still in the hole and to the
+// rock around it. A measurement beyond consistency_sigmas of its predicted spread is not
+// used and flags the estimate inconsistent.
+#include <array>
+#include <cstdint>
+
+#include "fsw/common/linalg.hpp"
+#include "fsw/estimator/config.hpp"
+#include "fsw/feedforward/feedforward.hpp"
+#include "fsw/massprops/model.hpp"
+
+namespace spinhold::estimator {
+
+/// One decoded, range-checked drill telemetry sample.
+struct DrillSample {
+  double core_bottom_z_m{0.0};
+  double core_bottom_rate_mps{0.0};
+  double stored_kg{0.0};
+  double discarded_kg{0.0};
+};
+
+enum class Status : std::uint8_t {
+  kOk = 0,
+  kNotInitialised,
+  kModelError,  ///< the mass model refused the state (see massprops::Status); estimate held
+};
+
+using ZoneVector = Eigen::Matrix<double, massprops::kMaxBoxes, 1>;
+using ZoneMatrix = Eigen::Matrix<double, massprops::kMaxBoxes, massprops::kMaxBoxes>;
+
+class Estimator {
+ public:
+  /// Validates the prior (massprops::Model::init) and the tuning against the period dt_s,
+  /// builds the zone tables and evaluates the initial mass properties.
+  massprops::InitResult init(const massprops::Config& prior, const Config& cfg, double dt_s);
+
+  /// One cycle. sample == nullptr: no valid drill sample this cycle; the core position is
+  /// dead-reckoned from the last rate and the load cells are not used.
+  Status update(const DrillSample* sample);
+
+  bool initialised() const { return model_.initialised(); }
+  const massprops::MassProperties& properties() const { return props_; }
+  /// What the feed-forward needs: I_G, its rate, h and its rate.
+  feedforward::MassState mass_state() const;
+  /// Inertia about G of the body before extraction with the current density correction.
+  const Mat3& initial_inertia_kgm2() const { return model_.initial().inertia_G_kgm2; }
+  /// Incremented whenever the density correction is applied to the model.
+  std::uint32_t correction_revision() const { return revision_; }
+
+  /// Last measurement update: innovation (measured - predicted arrived mass), its predicted
+  /// 1-sigma spread, and whether it failed the consistency test.
+  double innovation_kg() const { return innovation_kg_; }
+  double innovation_sigma_kg() const { return innovation_sigma_kg_; }
+  bool inconsistent() const { return inconsistent_; }
+
+  int zone_count() const { return zones_; }
+  double zone_scale(int zone) const { return k_(zone); }
+  /// Mass-weighted mean density scale of the material extracted so far (1 before any).
+  double crossed_density_scale() const;
+  /// Core lift since the start [m] (0 before extraction).
+  double lift_m() const { return core_z_m_ - model_.core_bottom_min_z_m(); }
+  /// Core mass before extraction according to the prior densities.
+  double prior_core_mass_kg() const { return prior_core_mass_kg_; }
+  /// Current estimate of the stored fraction alpha.
+  double stored_fraction() const { return alpha_; }
+
+  /// Unit-scale (prior-density) mass of each zone that has left the hole when the core
+  /// bottom is at core_z_m.
+  ZoneVector extracted_prior_mass_kg(double core_z_m) const;
+
+ private:
+  struct Entry {
+    double core_z_m;     // core bottom at the end of the cycle
+    double rate_mps;     // core-bottom rate
+    double out_kg;       // mass that left the mouth during the cycle
+    double stored_kg;    // load cells (last valid)
+    double discarded_kg;
+  };
+  const Entry& back(int age) const;  // age 0: newest; clamped to the oldest kept
+  void measurement_update(const DrillSample& s);
+  void split_update();
+  void apply_correction();
+
+  massprops::Model model_{};
+  Config cfg_{};
+  double dt_s_{0.1};
+  int transit_cycles_{0};
+  int zones_{0};
+  std::array<int, massprops::kMaxBoxes> zone_of_box_{};
+  std::array<double, massprops::kMaxBoxes> box_line_density_kgpm_{};  // prior, per box
+  ZoneVector k_{ZoneVector::Ones()};
+  ZoneVector k_applied_{ZoneVector::Ones()};
+  ZoneMatrix p_{ZoneMatrix::Zero()};
+  std::array<Entry, kMaxHistory> history_{};
+  int head_{0};        // index of the newest entry
+  int count_{0};       // entries filled (<= kMaxHistory)
+  double core_z_m_{0.0};
+  double rate_mps_{0.0};
+  double accel_mps2_{0.0};
+  double stored_kg_{0.0};
+  double discarded_kg_{0.0};
+  double alpha_{0.0};
+  double prior_core_mass_kg_{0.0};
+  double innovation_kg_{0.0};
+  double innovation_sigma_kg_{0.0};
+  bool inconsistent_{false};
+  std::uint32_t revision_{0};
+  massprops::MassProperties props_{};
+};
+
+}  // namespace spinhold::estimator

@@ -1,0 +1,152 @@
+// Tests for fsw/estimator (requirements EST-xx in docs/sdd/estimator.md).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "test/unit/fsw/estimator/truth.hpp"
+
+namespace spinhold::estimator {
+namespace {
+
+using testing::Noise;
+using testing::rel_error;
+using testing::scaled_prior;
+using testing::Truth;
+
+constexpr double kDt = 0.1;
+constexpr double kDuration = 1200.0;
+
+struct RunResult {
+  double before_peak{0.0};  // peak relative I_G error of the uncorrected prior
+  double after_peak{0.0};   // peak relative I_G error of the estimate, t >= 120 s
+  double after_final{0.0};  // at the end of the extraction
+  double h_peak{0.0};       // peak |h_est - h_true| / peak |h_true|, t >= 120 s
+  double scale{0.0};        // crossed-zone density scale at the end
+  bool inconsistent{false};
+};
+
+RunResult run(double prior_factor, double load_cell_sigma, double cell_bias_kg = 0.0,
+              int only_box = -1) {
+  Truth truth;
+  EXPECT_TRUE(truth.init(massprops::reference_config(), kDuration));
+  Truth prior_only;  // the prior model driven by the true state: the error without correction
+  const massprops::Config prior = scaled_prior(prior_factor, only_box);
+  EXPECT_TRUE(prior_only.init(prior, kDuration));
+  Estimator est;
+  Config cfg;
+  cfg.load_cell_sigma_kg = std::max(load_cell_sigma, 1e-3);
+  EXPECT_TRUE(est.init(prior, cfg, kDt).ok());
+  Noise noise;
+  RunResult r;
+  double h_max = 0.0, h_err = 0.0;
+  const int n = static_cast<int>(kDuration / kDt);
+  for (int k = 1; k <= n; ++k) {
+    const double t = k * kDt;
+    DrillSample s = truth.sample(t);
+    s.stored_kg += load_cell_sigma * noise.normal() + cell_bias_kg;
+    s.discarded_kg += load_cell_sigma * noise.normal();
+    EXPECT_EQ(est.update(&s), Status::kOk);
+    r.inconsistent = r.inconsistent || est.inconsistent();
+    const massprops::MassProperties p = truth.props(t);
+    r.before_peak = std::max(r.before_peak, rel_error(prior_only.props(t).inertia_G_kgm2,
+                                                      p.inertia_G_kgm2));
+    h_max = std::max(h_max, p.h_rel_Nms.norm());
+    if (t >= 120.0) {
+      r.after_peak = std::max(r.after_peak, rel_error(est.properties().inertia_G_kgm2,
+                                                      p.inertia_G_kgm2));
+      h_err = std::max(h_err, (est.properties().h_rel_Nms - p.h_rel_Nms).norm());
+    }
+    if (k == n) r.after_final = rel_error(est.properties().inertia_G_kgm2, p.inertia_G_kgm2);
+  }
+  r.h_peak = h_err / h_max;
+  r.scale = est.crossed_density_scale();
+  for (int z = 0; z < est.zone_count(); ++z) std::printf("  zone %d scale %.6f\n", z, est.zone_scale(z));
+  std::printf("prior x%.2f, load-cell sigma %.1f kg: I_G error before %.3e, after (t>=120 s) "
+              "peak %.3e final %.3e; h error %.3e of peak; crossed scale %.5f\n",
+              prior_factor, load_cell_sigma, r.before_peak, r.after_peak, r.after_final,
+              r.h_peak, r.scale);
+  return r;
+}
+
+// EST-01: with the correct prior the estimate follows the truth model closely.
+TEST(Estimator, CorrectPriorTracksTruth) {
+  const RunResult r = run(1.0, 1.0);
+  EXPECT_FALSE(r.inconsistent);
+  EXPECT_LT(r.after_peak, 1e-3);
+  EXPECT_LT(r.h_peak, 0.05);
+  EXPECT_NEAR(r.scale, 1.0, 1e-3);
+}
+
+// EST-02: a prior 30 % too dense is corrected from the load cells: the inertia error drops
+// from tens of per cent to well below one per cent.
+TEST(Estimator, CorrectsPriorThirtyPercentHigh) {
+  const RunResult r = run(1.3, 1.0);
+  EXPECT_FALSE(r.inconsistent);
+  EXPECT_GT(r.before_peak, 0.2);
+  EXPECT_LT(r.after_peak, 3e-3);
+  EXPECT_LT(r.after_final, 2e-3);
+  EXPECT_NEAR(r.scale, 1.0 / 1.3, 2e-3);
+}
+
+// EST-03: the same for a prior 30 % too light.
+TEST(Estimator, CorrectsPriorThirtyPercentLow) {
+  const RunResult r = run(0.7, 1.0);
+  EXPECT_FALSE(r.inconsistent);
+  EXPECT_GT(r.before_peak, 0.2);
+  EXPECT_LT(r.after_peak, 3e-3);
+  EXPECT_LT(r.after_final, 2e-3);
+  EXPECT_NEAR(r.scale, 1.0 / 0.7, 3e-3);
+}
+
+// EST-02/03, one zone: only R1 (Fe-Ni rich) 30 % too dense. The out-flow from the upper
+// layer measures only the sum over the three zones meeting on the drill axis, so the
+// correction is shared among them by the prior covariance: the error shrinks, but less.
+TEST(Estimator, PartlyCorrectsOneZoneWrong) {
+  const RunResult r = run(1.3, 1.0, 0.0, 0);
+  EXPECT_FALSE(r.inconsistent);
+  EXPECT_GT(r.before_peak, 0.1);
+  EXPECT_LT(r.after_final, 0.5 * r.before_peak);
+}
+
+// EST-04: load cells that disagree grossly with the out-flow flag the estimate inconsistent.
+TEST(Estimator, FlagsLoadCellsInconsistentWithOutflow) {
+  const RunResult r = run(1.0, 1.0, 2.0e5);  // a 200 t offset on the store cell
+  EXPECT_TRUE(r.inconsistent);
+}
+
+// EST-05: the per-zone prior mass extracted matches the model's core mass bookkeeping.
+TEST(Estimator, ExtractedPriorMassMatchesModel) {
+  Estimator est;
+  ASSERT_TRUE(est.init(massprops::reference_config(), Config{}, kDt).ok());
+  massprops::Model m;
+  ASSERT_TRUE(m.init(massprops::reference_config()).ok());
+  for (double z : {-22.0, -21.0, -19.5, -10.0, -2.0, 0.0}) {
+    const double out = m.initial_core_mass_kg() - m.core_mass_at_kg(z);
+    EXPECT_NEAR(est.extracted_prior_mass_kg(z).sum(), out, 1e-9 * m.initial_core_mass_kg()) << z;
+  }
+  EXPECT_EQ(est.zone_count(), 3);  // R3's two boxes share a density: one zone
+}
+
+// EST-06: without samples the core position is dead-reckoned and the model stays valid.
+TEST(Estimator, DeadReckonsWithoutSamples) {
+  Estimator est;
+  ASSERT_TRUE(est.init(massprops::reference_config(), Config{}, kDt).ok());
+  DrillSample s{-21.0, 0.01, 0.0, 0.0};
+  ASSERT_EQ(est.update(&s), Status::kOk);
+  const double lift = est.lift_m();
+  ASSERT_EQ(est.update(nullptr), Status::kOk);
+  EXPECT_NEAR(est.lift_m() - lift, 0.01 * kDt, 1e-12);
+}
+
+// EST-07: bad tuning is refused at init.
+TEST(Estimator, RejectsBadTuning) {
+  Estimator est;
+  Config cfg;
+  cfg.capture_gain = 0.0;
+  EXPECT_FALSE(est.init(massprops::reference_config(), cfg, kDt).ok());
+  EXPECT_EQ(est.update(nullptr), Status::kNotInitialised);
+}
+
+}  // namespace
+}  // namespace spinhold::estimator
