@@ -7,6 +7,8 @@ target_link_libraries(spinhold_fsw_common INTERFACE Eigen3::Eigen)
 spinhold_fsw_library(spinhold_fsw_massprops
   SOURCES massprops/model.cpp massprops/profiles.cpp
   DEPENDS spinhold_fsw_common)
+add_subdirectory(can)
+add_subdirectory(rategroup)
 add_subdirectory(reference)
 add_subdirectory(feedforward)
 add_subdirectory(modes)

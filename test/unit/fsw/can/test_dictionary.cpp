@@ -1,0 +1,250 @@
+// Message encode/decode with E2E, at the limits, and the errors. Requirements: docs/sdd/can.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "fsw/can/dictionary.hpp"
+
+namespace {
+
+using namespace spinhold;
+using namespace spinhold::can;
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+template <class M>
+M round_trip(const M& in) {
+  CanFrame f;
+  const CodecResult e = encode(in, f);
+  EXPECT_TRUE(e.ok()) << to_string(e.error) << " signal " << int(e.signal);
+  EXPECT_EQ(f.id, MessageTraits<M>::id);
+  EXPECT_EQ(f.len, def_of<M>().len);
+  EXPECT_TRUE(f.is_fd());
+  M out{};
+  const CodecResult d = decode(f, out);
+  EXPECT_TRUE(d.ok()) << to_string(d.error) << " signal " << int(d.signal);
+  return out;
+}
+
+TEST(Dictionary, RateTelemetryAtLimitsAndResolution) {  // CAN-04
+  RateTelemetry m;
+  m.sample = 0xFFFFFFFFu;
+  m.sensor_ok = false;
+  m.rate_radps = Vec3(-2.0, 2.0, 1e-9);
+  const RateTelemetry r = round_trip(m);
+  EXPECT_EQ(r.sample, m.sample);
+  EXPECT_EQ(r.sensor_ok, false);
+  EXPECT_NEAR(r.rate_radps.x(), -2.0, 1e-15);
+  EXPECT_NEAR(r.rate_radps.y(), 2.0, 1e-15);
+  EXPECT_NEAR(r.rate_radps.z(), 1e-9, 1e-18);
+  // Typical asteroid rate: quantisation error at most half a step.
+  m.rate_radps = Vec3(8.63e-4 + 3.3e-10, -1.234567891e-4, 0.0);
+  const RateTelemetry q = round_trip(m);
+  EXPECT_LE((q.rate_radps - m.rate_radps).cwiseAbs().maxCoeff(), 0.5e-9 + 1e-18);
+}
+
+TEST(Dictionary, DrillTelemetryAtLimits) {  // CAN-04
+  DrillTelemetry m;
+  m.sample = 7;
+  m.state = DrillState::kFault;
+  m.core_bottom_pos_m = -20000.0;
+  m.core_bottom_rate_mps = 20.0;
+  m.stored_mass_kg = 4e7;
+  m.discarded_mass_kg = 0.01;
+  const DrillTelemetry r = round_trip(m);
+  EXPECT_EQ(r.state, DrillState::kFault);
+  EXPECT_EQ(r.sample, 7u);
+  EXPECT_NEAR(r.core_bottom_pos_m, -20000.0, 1e-9);
+  EXPECT_NEAR(r.core_bottom_rate_mps, 20.0, 1e-12);
+  EXPECT_NEAR(r.stored_mass_kg, 4e7, 1e-6);
+  EXPECT_NEAR(r.discarded_mass_kg, 0.01, 1e-12);
+  m.core_bottom_pos_m = -23.45678;  // 0.1 mm resolution required, 10 um provided
+  EXPECT_NEAR(round_trip(m).core_bottom_pos_m, -23.45678, 0.5e-5 + 1e-12);
+}
+
+TEST(Dictionary, TorqueCommandAtLimits) {  // CAN-04
+  TorqueCommand m;
+  m.cycle = 12000;
+  m.mode = FswMode::kSafe;
+  m.torque_Nm = Vec3(-2e6, 2e6, -0.001);
+  m.saturated_axes = 7;
+  const TorqueCommand r = round_trip(m);
+  EXPECT_EQ(r.cycle, 12000u);
+  EXPECT_EQ(r.mode, FswMode::kSafe);
+  EXPECT_EQ(r.saturated_axes, 7);
+  EXPECT_NEAR(r.torque_Nm.x(), -2e6, 1e-9);
+  EXPECT_NEAR(r.torque_Nm.y(), 2e6, 1e-9);
+  EXPECT_NEAR(r.torque_Nm.z(), -0.001, 1e-12);
+}
+
+TEST(Dictionary, StatusTickCommandAtLimits) {  // CAN-04
+  FswStatus s{0xFFFFFFFFu, FswMode::kActive, 0xFFFFFFFFu, 0x80000001u};
+  const FswStatus rs = round_trip(s);
+  EXPECT_EQ(rs.cycle, s.cycle);
+  EXPECT_EQ(rs.mode, FswMode::kActive);
+  EXPECT_EQ(rs.overruns, s.overruns);
+  EXPECT_EQ(rs.faults, s.faults);
+  EXPECT_EQ(round_trip(LockstepTick{0xFFFFFFFFu}).step, 0xFFFFFFFFu);
+  EXPECT_EQ(round_trip(LockstepTick{0}).step, 0u);
+  const GroundCommand g = round_trip(GroundCommand{GroundCommandCode::kResetFaults, 42});
+  EXPECT_EQ(g.command, GroundCommandCode::kResetFaults);
+  EXPECT_EQ(g.sequence, 42u);
+}
+
+TEST(Dictionary, MassPropsSplitAndFuse) {  // CAN-08
+  MassPropsEstimate e;
+  e.cycle = 99;
+  e.mass_kg = 1.176e7 + 5000.0;
+  e.cg_m = Vec3(-3.41, -0.95, -10.98);
+  e.density_scale = 0.7;
+  e.inertia_kgm2 << 1.82e8, -1.5e6, 2.0e5, -1.5e6, 2.08e9, 3.0e4, 2.0e5, 3.0e4, 2.14e9;
+  MassPropsA a;
+  MassPropsB b;
+  split(e, a, b);
+  const MassPropsA ra = round_trip(a);
+  const MassPropsB rb = round_trip(b);
+  MassPropsEstimate f;
+  ASSERT_TRUE(fuse(ra, rb, f));
+  EXPECT_EQ(f.cycle, 99u);
+  EXPECT_NEAR(f.mass_kg, e.mass_kg, 0.05);
+  EXPECT_LE((f.cg_m - e.cg_m).cwiseAbs().maxCoeff(), 0.5e-6);
+  EXPECT_NEAR(f.density_scale, 0.7, 0.5e-4);
+  EXPECT_LE((f.inertia_kgm2 - e.inertia_kgm2).cwiseAbs().maxCoeff(), 5.0);
+  EXPECT_EQ(f.inertia_kgm2, f.inertia_kgm2.transpose());
+  MassPropsB late = rb;
+  late.cycle = 100;
+  MassPropsEstimate g;
+  EXPECT_FALSE(fuse(ra, late, g));  // parts of different cycles never fused
+}
+
+TEST(Dictionary, EncodeReportsTheOffendingSignal) {  // CAN-05
+  CanFrame f;
+  RateTelemetry r;
+  r.rate_radps = Vec3(0.0, 2.0 + 1e-9, 0.0);
+  CodecResult e = encode(r, f);
+  EXPECT_EQ(e.error, CodecError::kOutOfRange);
+  EXPECT_STREQ(def_of<RateTelemetry>().signals[e.signal].name, "RATE_Y");
+  r.rate_radps = Vec3(0.0, 0.0, kNaN);
+  e = encode(r, f);
+  EXPECT_EQ(e.error, CodecError::kNotFinite);
+  EXPECT_STREQ(def_of<RateTelemetry>().signals[e.signal].name, "RATE_Z");
+  TorqueCommand t;
+  t.torque_Nm = Vec3(-2.1e6, 0, 0);
+  e = encode(t, f);
+  EXPECT_EQ(e.error, CodecError::kOutOfRange);
+  EXPECT_STREQ(def_of<TorqueCommand>().signals[e.signal].name, "TRQ_X");
+  t = TorqueCommand{};
+  t.saturated_axes = 8;
+  EXPECT_EQ(encode(t, f).error, CodecError::kOutOfRange);
+  t = TorqueCommand{};
+  t.mode = static_cast<FswMode>(3);
+  EXPECT_EQ(encode(t, f).error, CodecError::kOutOfRange);
+  DrillTelemetry d;
+  d.stored_mass_kg = -0.01;
+  EXPECT_EQ(encode(d, f).error, CodecError::kOutOfRange);
+}
+
+TEST(Dictionary, DecodeReportsFrameAndSignalErrors) {  // CAN-06
+  CanFrame f;
+  ASSERT_TRUE(encode(TorqueCommand{}, f).ok());
+  RateTelemetry r;
+  EXPECT_EQ(decode(f, r).error, CodecError::kWrongId);
+  TorqueCommand t;
+  CanFrame g = f;
+  g.len = 24;
+  EXPECT_EQ(decode(g, t).error, CodecError::kWrongLength);
+  g = f;
+  g.flags = 0;
+  EXPECT_EQ(decode(g, t).error, CodecError::kWrongFormat);
+  g = f;
+  g.flags |= kFlagExtended;
+  EXPECT_EQ(decode(g, t).error, CodecError::kWrongId);
+  g = f;
+  g.data[1] = 0x30;  // mode 3: not a defined mode
+  CodecResult e = decode(g, t);
+  EXPECT_EQ(e.error, CodecError::kOutOfRange);
+  EXPECT_STREQ(def_of<TorqueCommand>().signals[e.signal].name, "TRQ_Mode");
+  g = f;
+  put_raw(g.data.data(), 80, 32, 0x7FFFFFFFu);  // TRQ_Y raw 2^31-1 > 2e9
+  t.cycle = 555;
+  e = decode(g, t);
+  EXPECT_EQ(e.error, CodecError::kOutOfRange);
+  EXPECT_STREQ(def_of<TorqueCommand>().signals[e.signal].name, "TRQ_Y");
+  EXPECT_EQ(t.cycle, 555u) << "struct must be untouched on error";
+}
+
+TEST(Dictionary, ProtectedFramesPassTheReceiverCheck) {  // CAN-09
+  E2eP01ProtectState tx;
+  E2eP01CheckState rx;
+  RateTelemetry in;
+  RateTelemetry out;
+  for (std::uint32_t k = 0; k < 20; ++k) {
+    in.sample = k;
+    in.rate_radps = Vec3(1e-4 * k, -2e-4, 3e-4);
+    CanFrame f;
+    ASSERT_TRUE(encode_protected(in, tx, f).ok());
+    const RxResult r = receive(&f, rx, out);
+    EXPECT_EQ(r.e2e, k == 0 ? E2eStatus::kInitial : E2eStatus::kOk);
+    EXPECT_TRUE(r.codec.ok());
+    EXPECT_EQ(r.usable(), k != 0);
+    EXPECT_EQ(out.sample, k);
+  }
+  // No frame this cycle; then a corrupted one; then a frame of another message.
+  EXPECT_EQ(receive<RateTelemetry>(nullptr, rx, out).e2e, E2eStatus::kNoNewData);
+  CanFrame f;
+  ASSERT_TRUE(encode_protected(in, tx, f).ok());
+  f.data[7] ^= 0x01;
+  const RxResult bad = receive(&f, rx, out);
+  EXPECT_EQ(bad.e2e, E2eStatus::kWrongCrc);
+  EXPECT_FALSE(bad.usable());
+  E2eP01ProtectState tx2;
+  CanFrame other;
+  ASSERT_TRUE(encode_protected(DrillTelemetry{}, tx2, other).ok());
+  const RxResult wrong = receive(&other, rx, out);
+  EXPECT_EQ(wrong.codec.error, CodecError::kWrongId);
+  EXPECT_EQ(wrong.e2e, E2eStatus::kNoNewData);
+}
+
+TEST(Dictionary, E2eDataIdsAreUniqueAndEachFrameIsBoundToItsId) {  // CAN-09
+  for (const MessageDef& a : messages()) {
+    for (const MessageDef& b : messages()) {
+      if (&a != &b) {
+        EXPECT_NE(a.e2e.data_id, b.e2e.data_id);
+      }
+    }
+  }
+  // A rate frame relabelled as a drill frame (same length would be needed): fails the CRC
+  // because the data ID differs. Build a 24-byte rate-like payload under the drill ID.
+  E2eP01ProtectState tx;
+  CanFrame f;
+  ASSERT_TRUE(encode_protected(DrillTelemetry{}, tx, f).ok());
+  f.id = kIdMassPropsA;  // same length (24), different data ID
+  E2eP01CheckState rx;
+  EXPECT_EQ(check(def_of<MassPropsA>(), rx, &f), E2eStatus::kWrongCrc);
+}
+
+TEST(Dictionary, MassPropsBPaddingOutsideProtection) {  // CAN-08
+  const MessageDef& d = def_of<MassPropsB>();
+  EXPECT_EQ(d.len, 32);
+  EXPECT_EQ(d.e2e.data_length_bits, 240);
+  E2eP01ProtectState tx;
+  CanFrame f;
+  ASSERT_TRUE(encode_protected(MassPropsB{}, tx, f).ok());
+  EXPECT_EQ(f.data[30], 0);
+  EXPECT_EQ(f.data[31], 0);
+}
+
+TEST(Dictionary, FilterIdsListEveryMessage) {  // CAN-10
+  const auto ids = message_ids();
+  for (std::size_t i = 0; i < kMessageCount; ++i) {
+    EXPECT_EQ(ids[i], messages()[i].id);
+    EXPECT_NE(find_message(ids[i]), nullptr);
+    if (i > 0) {
+      EXPECT_LT(ids[i - 1], ids[i]);
+    }
+  }
+  EXPECT_EQ(find_message(0x7FF), nullptr);
+}
+
+}  // namespace

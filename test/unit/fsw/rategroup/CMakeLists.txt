@@ -1,0 +1,1 @@
+spinhold_gtest(test_fsw_rategroup LABELS unit SOURCES test_rategroup.cpp LIBS spinhold_fsw_rategroup)
