@@ -12,3 +12,4 @@ add_test(NAME hil_cyclictest_baseline
                  ${SPINHOLD_HIL_CYCLICTEST_JSON} 10)
 set_tests_properties(hil_cyclictest_baseline PROPERTIES
   LABELS hil RUN_SERIAL TRUE SKIP_RETURN_CODE 77 FIXTURES_SETUP hil_rt_baseline)
+add_subdirectory(bsp)
