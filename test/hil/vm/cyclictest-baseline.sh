@@ -16,7 +16,7 @@ command -v cyclictest >/dev/null || { echo "$me: FAILED: cyclictest missing (Deb
 
 interval_us=1000
 loops=$((seconds * 1000000 / interval_us))
-hist_us=20000
+hist_us=100000
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 cmd=(cyclictest -m -p 80 -i "$interval_us" -l "$loops" -q -h "$hist_us")
@@ -39,8 +39,10 @@ read -r total p50 p99 max overflows < <(awk -v loops="$loops" '
   /^# Max Latencies:/ { max = $4 + 0 }
   /^# Histogram Overflows:/ { over = $4 + 0 }
   END {
-    r50 = int(0.50 * total); if (r50 < 0.50 * total) r50++
-    r99 = int(0.99 * total); if (r99 < 0.99 * total) r99++
+    # Wake-ups later than the histogram (overflows) rank above every bucket.
+    n = total + over
+    r50 = int(0.50 * n); if (r50 < 0.50 * n) r50++
+    r99 = int(0.99 * n); if (r99 < 0.99 * n) r99++
     p50 = "null"; p99 = "null"; cum = 0
     for (i = 1; i <= k; i++) {
       cum += c[order[i]]
@@ -49,8 +51,8 @@ read -r total p50 p99 max overflows < <(awk -v loops="$loops" '
     }
     print total, p50, p99, max, over
   }' "$tmp/hist")
-if [ "$total" != "$loops" ]; then
-  echo "$me: FAILED: cyclictest reported $total wake-ups, expected $loops" >&2
+if [ $((total + overflows)) != "$loops" ]; then
+  echo "$me: FAILED: cyclictest reported $total wake-ups + $overflows overflows, expected $loops" >&2
   exit 1
 fi
 
@@ -64,11 +66,11 @@ cat >"$out" <<EOF
   "kernel": "$(uname -r)",
   "in_vm": $in_vm,
   "cpus": $(nproc),
-  "wakeups": $total,
+  "wakeups": $((total + overflows)),
   "p50_us": $p50,
   "p99_us": $p99,
   "max_us": $max,
-  "histogram_overflows": $overflows
+  "over_${hist_us}_us": $overflows
 }
 EOF
-echo "cyclictest baseline ($seconds s, 1 ms period, SCHED_FIFO 80): $total wake-ups, latency p50 $p50 us, p99 $p99 us, max $max us -> $out"
+echo "cyclictest baseline ($seconds s, 1 ms period, SCHED_FIFO 80): $((total + overflows)) wake-ups, latency p50 ${p50/null/>$hist_us} us, p99 ${p99/null/>$hist_us} us, max $max us -> $out"
