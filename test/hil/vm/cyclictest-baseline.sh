@@ -14,14 +14,15 @@ seconds="${2:-10}"
 [[ "$seconds" =~ ^[1-9][0-9]*$ ]] || { echo "$me: SECONDS '$seconds' is not a whole number > 0" >&2; exit 2; }
 command -v cyclictest >/dev/null || { echo "$me: FAILED: cyclictest missing (Debian package rt-tests: toolchain/bootstrap-deps.sh hil)" >&2; exit 1; }
 
+# A fixed duration, not a loop count: a starved (TCG) guest wakes late and would stretch a
+# loop count far past its nominal time.
 interval_us=1000
-loops=$((seconds * 1000000 / interval_us))
 hist_us=100000
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-cmd=(cyclictest -m -p 80 -i "$interval_us" -l "$loops" -q -h "$hist_us")
+cmd=(cyclictest -m -p 80 -i "$interval_us" -D "$seconds" -q -h "$hist_us")
 rc=0
-"${cmd[@]}" --histfile="$tmp/hist" >"$tmp/log" 2>&1 || rc=$?
+"${cmd[@]}" --histfile="$tmp/hist" --json="$tmp/json" >"$tmp/log" 2>&1 || rc=$?
 if [ "$rc" != 0 ]; then
   cat "$tmp/log" >&2
   if grep -qiE 'permission denied|not permitted|mlockall' "$tmp/log"; then
@@ -33,7 +34,7 @@ if [ "$rc" != 0 ]; then
 fi
 
 # Histogram lines "USEC COUNT" (leading zeros), then "# Total:", "# Max Latencies:" etc.
-read -r total p50 p99 max overflows < <(awk -v loops="$loops" '
+read -r total p50 p99 max overflows < <(awk '
   /^[0-9]+ +[0-9]+$/ { us = $1 + 0; n = $2 + 0; if (n > 0) { c[us] = n; order[++k] = us } }
   /^# Total:/ { total = $3 + 0 }
   /^# Max Latencies:/ { max = $4 + 0 }
@@ -51,8 +52,11 @@ read -r total p50 p99 max overflows < <(awk -v loops="$loops" '
     }
     print total, p50, p99, max, over
   }' "$tmp/hist")
-if [ $((total + overflows)) != "$loops" ]; then
-  echo "$me: FAILED: cyclictest reported $total wake-ups + $overflows overflows, expected $loops" >&2
+# cyclictest's own count of wake-ups (its JSON summary) must agree with the histogram.
+loops="$(grep -o '"cycles": *[0-9]*' "$tmp/json" | grep -o '[0-9]*$' | head -n 1)"
+if [ -z "$loops" ] || [ "$loops" = 0 ] || [ $((total + overflows)) != "$loops" ]; then
+  cat "$tmp/log" >&2
+  echo "$me: FAILED: histogram holds $total wake-ups + $overflows overflows, cyclictest counted '${loops}'" >&2
   exit 1
 fi
 
