@@ -112,11 +112,11 @@ resolve_kernel() {
   if [ -f "$cache/resolved" ] && [ "$(cut -d' ' -f1 "$cache/resolved")" = "$stamp" ]; then
     cut -d' ' -f2- "$cache/resolved"; return
   fi
-  LC_ALL=C apt-cache show --no-all-versions linux-image-amd64 2>/dev/null \
-    | sed -n 's/^Depends: *\(linux-image-[^ ,]*\) *(= *\([^)]*\)).*/\1 \2/p' | head -n 1 \
-    | tee >(sed "s/^/$stamp /" >"$cache/resolved.tmp")
-  wait
-  if [ -s "$cache/resolved.tmp" ]; then mv "$cache/resolved.tmp" "$cache/resolved"; else rm -f "$cache/resolved.tmp"; fi
+  local answer
+  answer="$(LC_ALL=C apt-cache show --no-all-versions linux-image-amd64 2>/dev/null \
+    | sed -n 's/^Depends: *\(linux-image-[^ ,]*\) *(= *\([^)]*\)).*/\1 \2/p' | head -n 1)"
+  [ -z "$answer" ] || echo "$stamp $answer" >"$cache/resolved"
+  echo "$answer"
 }
 apt_update() {
   [ "$(id -u)" = 0 ] || return 1
@@ -138,8 +138,6 @@ fetch_kernel() {
   extract_vmlinux "$tmp/root/boot/vmlinuz-${pkg#linux-image-}" "$tmp/vmlinux" || true
   chmod 0755 "$tmp"; touch "$tmp/.complete"
   rm -rf "$dir"; mkdir -p "$cache/kernel"; mv "$tmp" "$dir"
-  # Keep only this kernel: old versions leave the archive anyway.
-  find "$cache/kernel" -mindepth 1 -maxdepth 1 ! -path "$dir" -exec rm -rf {} +
 }
 # The bzImage carries the kernel as a compressed ELF; the uncompressed ELF boots through PVH,
 # skipping SeaBIOS and the in-guest decompression (about half the boot time under TCG).
@@ -181,7 +179,7 @@ moddir="$kdir/root/lib/modules/$krel"
 if [ -f "$kdir/vmlinux" ]; then kernel="$kdir/vmlinux"; else kernel="$kdir/root/boot/vmlinuz-$krel"; fi
 
 # The initramfs depends on the kernel, init.sh, busybox and the module list only.
-key="$( { echo "$krel ${modules[*]}"; sha256sum <"$here/init.sh"; sha256sum <"$busybox_bin"; } \
+key="$( { echo "$(basename "$kdir") ${modules[*]}"; sha256sum <"$here/init.sh"; sha256sum <"$busybox_bin"; } \
         | sha256sum | cut -c1-16)"
 initrd="$cache/initramfs-$key.cpio"
 if [ ! -f "$initrd" ]; then
@@ -192,12 +190,12 @@ if [ ! -f "$initrd" ]; then
   done < <(find "$moddir/kernel" -name '*.ko' -o -name '*.ko.xz' -o -name '*.ko.zst' -o -name '*.ko.gz')
   order=()
   add_module() {
-    local key="${1//-/_}" dep
-    [ -z "${seen[$key]:-}" ] || return 0
-    seen[$key]=1
-    [ -n "${modpath[$key]:-}" ] || die "module $1 not found in $moddir"
-    for dep in $(modinfo -F depends "${modpath[$key]}" | tr ',' ' '); do add_module "$dep"; done
-    order+=("$key")
+    local name="${1//-/_}" dep
+    [ -z "${seen[$name]:-}" ] || return 0
+    seen[$name]=1
+    [ -n "${modpath[$name]:-}" ] || die "module $1 not found in $moddir"
+    for dep in $(modinfo -F depends "${modpath[$name]}" | tr ',' ' '); do add_module "$dep"; done
+    order+=("$name")
   }
   for m in "${modules[@]}"; do add_module "$m"; done
   say "building initramfs $initrd (${order[*]})"
@@ -220,8 +218,13 @@ if [ ! -f "$initrd" ]; then
     >"$initrd.tmp" || die "cpio failed"
   mv "$initrd.tmp" "$initrd"
   rm -rf "$stage"
-  find "$cache" -maxdepth 1 -name 'initramfs-*.cpio' ! -path "$initrd" -delete
 fi
+# Other checkouts (other init.sh versions) may use other images at the same time: prune only
+# what no run has used for a day.
+touch "$initrd" "$kdir/.complete"
+find "$cache" -maxdepth 1 -name 'initramfs-*.cpio' -mtime +0 -delete
+find "$cache/kernel" -mindepth 2 -maxdepth 2 -name .complete -mtime +0 -printf '%h\0' \
+  | xargs -0 -r rm -rf
 flock -u 9
 say "kernel $krel ($(basename "$kernel")), initramfs $(basename "$initrd"), ready in $(elapsed "$prepare_start") s"
 if [ "$prepare_only" = 1 ]; then echo "$kernel $initrd"; exit 0; fi
