@@ -9,5 +9,7 @@ set(SPINHOLD_CROSS_QEMU qemu-arm-static)
 # VFPv3-D16 double-precision FPU, hard-float calling convention, Thumb-2. NEON is left out on
 # purpose: ARMv7 NEON has no double-precision lanes, so it would not speed up this double-only
 # code, and it would narrow the boards the binary runs on.
-set(SPINHOLD_CROSS_ARCH_FLAGS -march=armv7-a+fp -mfpu=vfpv3-d16 -mfloat-abi=hard -mthumb)
+# -Wno-psabi silences GCC's note that the passing of some std:: types changed in GCC 7.1: it
+# matters only when linking with objects from a compiler older than 7.1, which never happens here.
+set(SPINHOLD_CROSS_ARCH_FLAGS -march=armv7-a+fp -mfpu=vfpv3-d16 -mfloat-abi=hard -mthumb -Wno-psabi)
 include(${CMAKE_CURRENT_LIST_DIR}/cmake/CrossLinuxGnu.cmake)

@@ -16,3 +16,14 @@ ctest --preset host-release -L 'unit|integration' -j "$(nproc)"
 # for the whole label (docs/hil.md). A missing VM prerequisite fails here, it is never skipped.
 echo "==== hil: ctest -L hil on real SocketCAN (vcan0; in a QEMU VM when the host kernel has no CAN) ===="
 test/hil/vm/run-in-vm.sh --share "$PWD" --timeout 1200 -- ctest --preset host-release -L hil
+
+# Cross stage (docs/flight-build.md): the flight code, board support, flight task and their
+# tests built for both lander targets and run under qemu-user.
+echo "==== cross: flight code for aarch64 and armhf, tests under qemu-user ===="
+for preset in cross-aarch64 cross-armhf; do
+  stage_start=$SECONDS
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j "$(nproc)"
+  ctest --preset "$preset" -j "$(nproc)"
+  echo "test.sh: $preset built and tested in $((SECONDS - stage_start)) s" >&2
+done

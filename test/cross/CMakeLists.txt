@@ -1,0 +1,28 @@
+# Host-versus-target agreement of flight computations (docs/sdd/cross.md XC-10).
+# The same trace tool is built in every build; a cross build compares its own trace, run under
+# qemu-user, with the one printed by the host build's tool.
+add_executable(spinhold_fsw_trace fsw_trace.cpp)
+target_include_directories(spinhold_fsw_trace PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(spinhold_fsw_trace PRIVATE spinhold_fsw_common)
+spinhold_warnings(spinhold_fsw_trace)
+
+if(CMAKE_CROSSCOMPILING)
+  set(SPINHOLD_HOST_TRACE_TOOL
+      ${PROJECT_SOURCE_DIR}/build/host-release/test/cross/spinhold_fsw_trace
+      CACHE FILEPATH "the host build's spinhold_fsw_trace, whose trace the target must match")
+  add_test(NAME cross.trace_matches_host
+    COMMAND ${CMAKE_COMMAND}
+      -DHOST_TOOL=${SPINHOLD_HOST_TRACE_TOOL}
+      "-DTARGET_CMD=${CMAKE_CROSSCOMPILING_EMULATOR};$<TARGET_FILE:spinhold_fsw_trace>"
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/host_trace.txt
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trace.cmake)
+  set_tests_properties(cross.trace_matches_host PROPERTIES
+    LABELS "unit;cross" SKIP_REGULAR_EXPRESSION "SKIPPED: host trace tool")
+else()
+  # On the host: two runs of the trace print the same bits (deterministic flight computations).
+  add_test(NAME trace.deterministic
+    COMMAND sh -c
+      "\"$1\" > \"$2\" && \"$1\" --compare \"$2\" --rel-tol 0" sh
+      $<TARGET_FILE:spinhold_fsw_trace> ${CMAKE_CURRENT_BINARY_DIR}/trace_a.txt)
+  set_tests_properties(trace.deterministic PROPERTIES LABELS unit)
+endif()
