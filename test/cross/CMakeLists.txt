@@ -18,6 +18,12 @@ if(CMAKE_CROSSCOMPILING)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trace.cmake)
   set_tests_properties(cross.trace_matches_host PROPERTIES
     LABELS "unit;cross" SKIP_REGULAR_EXPRESSION "SKIPPED: host trace tool")
+
+  add_test(NAME cross.no_host_paths
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+      -DHOST_TRIPLE=${CMAKE_HOST_SYSTEM_PROCESSOR}-linux-gnu
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_host_paths.cmake)
+  set_tests_properties(cross.no_host_paths PROPERTIES LABELS "unit;cross")
 else()
   # On the host: two runs of the trace print the same bits (deterministic flight computations).
   add_test(NAME trace.deterministic
