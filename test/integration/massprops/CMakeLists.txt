@@ -1,3 +1,3 @@
 spinhold_gtest(test_integration_massprops LABELS integration
-  SOURCES test_voxel_validation.cpp test_reference_spin.cpp
+  SOURCES test_voxel_validation.cpp test_transit.cpp test_reference_spin.cpp
   LIBS spinhold_plant)
