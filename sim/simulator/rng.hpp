@@ -1,0 +1,34 @@
+#pragma once
+// Deterministic random numbers for the simulator's sensor models.
+//
+// The engine is std::mt19937_64, whose output sequence the C++ standard fixes exactly. The
+// distributions are implemented here rather than taken from <random>, because the standard
+// leaves std::normal_distribution's algorithm to the library: results would change with the
+// libstdc++ version. With these, a seed gives the same numbers everywhere (SIM-05).
+#include <cstdint>
+#include <random>
+
+namespace spinhold::simulator {
+
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+
+  /// Uniform on [0, 1): the top 53 bits of one engine output, exactly representable.
+  double uniform01();
+  /// Standard normal (mean 0, variance 1), Marsaglia's polar method.
+  double normal();
+  /// Raw engine output.
+  std::uint64_t next_u64() { return engine_(); }
+
+ private:
+  std::mt19937_64 engine_;
+  bool have_spare_{false};
+  double spare_{0.0};
+};
+
+/// Seed of an independent stream `stream` derived from a scenario seed (SplitMix64 finaliser),
+/// so adding a sensor never shifts the noise of another.
+std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream);
+
+}  // namespace spinhold::simulator

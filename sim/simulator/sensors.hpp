@@ -1,0 +1,69 @@
+#pragma once
+// Sensor models of the simulator: what the flight software would measure on the lander.
+// Each model owns its random stream, so a run is reproducible from the scenario seed.
+#include <cstdint>
+
+#include "fsw/common/linalg.hpp"
+#include "sim/simulator/rng.hpp"
+
+namespace spinhold::simulator {
+
+/// Rounds x to the nearest multiple of quantum (ties to even); quantum 0 leaves x as it is.
+double quantise(double x, double quantum);
+
+/// Rate gyro (SIM-06): measured = quantise(omega + bias + white noise). The bias is constant
+/// plus an optional random walk; noise is independent per sample and per axis.
+struct GyroParams {
+  double rate_hz{10.0};                    ///< sample rate, its own (not the FSW's)
+  double noise_sigma_radps{0.0};           ///< white noise, standard deviation per sample
+  Vec3 bias_radps{Vec3::Zero()};           ///< initial bias
+  double bias_walk_radps_per_sqrts{0.0};   ///< bias random walk density
+  double quantum_radps{0.0};               ///< output resolution (0: none)
+  double range_radps{0.0};                 ///< |output| limit per axis, saturating (0: none)
+};
+
+class Gyro {
+ public:
+  Gyro(const GyroParams& p, std::uint64_t seed) : p_(p), bias_(p.bias_radps), rng_(seed) {}
+  /// One sample of the true body rate; dt_s is the time since the previous sample (bias walk).
+  Vec3 sample(const Vec3& omega_true_radps, double dt_s);
+  const Vec3& bias() const { return bias_; }
+  const GyroParams& params() const { return p_; }
+
+ private:
+  GyroParams p_;
+  Vec3 bias_;
+  Rng rng_;
+};
+
+/// Drill sensors (SIM-07): encoder on the core-bottom position and its rate, and the load
+/// cells under the store and the discard bin. White noise and quantisation on each.
+struct DrillSensorParams {
+  double rate_hz{10.0};
+  double position_sigma_m{0.0};
+  double position_quantum_m{0.0};
+  double velocity_sigma_mps{0.0};
+  double velocity_quantum_mps{0.0};
+  double mass_sigma_kg{0.0};
+  double mass_quantum_kg{0.0};
+};
+
+struct DrillTruth {
+  double bottom_z_m{0.0};
+  double bottom_rate_mps{0.0};
+  double stored_kg{0.0};
+  double discarded_kg{0.0};
+};
+
+class DrillSensors {
+ public:
+  DrillSensors(const DrillSensorParams& p, std::uint64_t seed) : p_(p), rng_(seed) {}
+  DrillTruth sample(const DrillTruth& truth);
+  const DrillSensorParams& params() const { return p_; }
+
+ private:
+  DrillSensorParams p_;
+  Rng rng_;
+};
+
+}  // namespace spinhold::simulator

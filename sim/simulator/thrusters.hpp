@@ -1,0 +1,35 @@
+#pragma once
+// Thruster model (SIM-08): the torque the thrusters actually put on the body for a commanded
+// torque. Per-axis saturation at the actuator limit, a latency of whole FSW cycles, and
+// optional misalignment (a small fixed rotation) and per-axis scale error:
+//   applied(k) = R(misalignment) * diag(1 + scale_error) * sat(command(k - latency)).
+#include <deque>
+
+#include "fsw/common/linalg.hpp"
+
+namespace spinhold::simulator {
+
+struct ThrusterParams {
+  Vec3 limit_Nm{Vec3::Constant(1000.0)};  ///< per-axis |torque| limit, > 0
+  int latency_cycles{1};                  ///< >= 0; commands before the first are zero
+  Vec3 misalignment_rad{Vec3::Zero()};    ///< rotation vector of the thrust frame error
+  Vec3 scale_error{Vec3::Zero()};         ///< fractional gain error per axis
+};
+
+class Thrusters {
+ public:
+  explicit Thrusters(const ThrusterParams& p);
+
+  /// Takes the command of this cycle, returns the torque applied during this cycle.
+  Vec3 step(const Vec3& command_Nm);
+  /// True when the command applied this cycle was limited on some axis.
+  bool saturated() const { return saturated_; }
+
+ private:
+  ThrusterParams p_;
+  Mat3 gain_;
+  std::deque<Vec3> pipeline_;
+  bool saturated_{false};
+};
+
+}  // namespace spinhold::simulator

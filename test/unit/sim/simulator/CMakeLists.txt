@@ -1,0 +1,5 @@
+
+  spinhold_gtest(test_sim_simulator LABELS unit
+    SOURCES test_rng.cpp test_sensors.cpp test_thrusters.cpp test_candump.cpp test_record.cpp
+    LIBS spinhold_simulator)
+

@@ -1,0 +1,53 @@
+// SIM-10 (CSV) and SIM-11 (summary).
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "sim/simulator/record.hpp"
+
+namespace sim = spinhold::simulator;
+using spinhold::Vec3;
+
+TEST(Csv, RowHasOneFieldPerHeaderColumnAndExactNumbers) {
+  std::ostringstream h, r;
+  sim::write_csv_header(h);
+  sim::CycleRecord rec;
+  rec.t_s = 0.1;
+  rec.omega_radps = Vec3(1.0 / 3.0, 0, 0);
+  sim::write_csv_row(r, rec);
+  auto count = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
+  EXPECT_EQ(count(h.str()), count(r.str()));
+  // 17 significant digits read back exactly.
+  const std::string row = r.str();
+  const std::string second = row.substr(row.find(',') + 1, row.find(',', row.find(',') + 1) - row.find(',') - 1);
+  EXPECT_EQ(std::stod(second), 1.0 / 3.0);
+}
+
+TEST(Summary, PeakRmsImpulseSaturationAndTransitions) {
+  sim::SummaryBuilder s(0.5, 2.0);
+  const double errs[] = {0.0, 0.3, 0.4, 0.0};
+  const int modes[] = {0, 1, 1, 2};
+  for (int k = 0; k < 4; ++k) {
+    sim::CycleRecord r;
+    r.t_s = 0.5 * k;
+    r.omega_ref_radps = Vec3(1, 0, 0);
+    r.omega_radps = Vec3(1, errs[k], 0);
+    r.applied_Nm = Vec3(3, 4, 0);          // |.| = 5
+    r.feedforward_ideal_Nm = Vec3(0, 0, 2);
+    r.saturated = k == 2;
+    r.mode = modes[k];
+    s.add(r);
+  }
+  const auto j = s.to_json({{"overruns", 3}});
+  EXPECT_DOUBLE_EQ(j["rate_error"]["peak_radps"].get<double>(), 0.4);
+  EXPECT_DOUBLE_EQ(j["rate_error"]["peak_rel"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(j["rate_error"]["peak_t_s"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["rate_error"]["rms_radps"].get<double>(), std::sqrt(0.25 / 4));
+  EXPECT_DOUBLE_EQ(j["angular_impulse_Nms"]["applied"].get<double>(), 10.0);
+  EXPECT_DOUBLE_EQ(j["angular_impulse_Nms"]["ideal_feedforward"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(j["time_saturated_s"].get<double>(), 0.5);
+  ASSERT_EQ(j["mode_transitions"].size(), 2u);
+  EXPECT_EQ(j["mode_transitions"][1]["to"].get<int>(), 2);
+  EXPECT_EQ(j["overruns"].get<int>(), 3);
+  EXPECT_NE(sim::format_summary_table(j).find("overruns"), std::string::npos);
+}
