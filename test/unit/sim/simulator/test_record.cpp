@@ -51,3 +51,18 @@ TEST(Summary, PeakRmsImpulseSaturationAndTransitions) {
   EXPECT_EQ(j["overruns"].get<int>(), 3);
   EXPECT_NE(sim::format_summary_table(j).find("overruns"), std::string::npos);
 }
+
+#include "sim/simulator/stats.hpp"
+
+TEST(Percentiles, NearestRank) {
+  std::vector<double> v;
+  for (int i = 100; i >= 1; --i) v.push_back(i);  // 1..100, unsorted
+  const auto p = sim::percentiles(v);
+  EXPECT_EQ(p.count, 100u);
+  EXPECT_EQ(p.p50, 50.0);
+  EXPECT_EQ(p.p99, 99.0);
+  EXPECT_EQ(p.max, 100.0);
+  EXPECT_DOUBLE_EQ(p.mean, 50.5);
+  EXPECT_EQ(sim::percentiles({7.0}).p99, 7.0);
+  EXPECT_EQ(sim::percentiles({}).count, 0u);
+}
