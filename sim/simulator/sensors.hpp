@@ -4,23 +4,13 @@
 #include <cstdint>
 
 #include "fsw/common/linalg.hpp"
+#include "sim/simulator/params.hpp"
 #include "sim/simulator/rng.hpp"
 
 namespace spinhold::simulator {
 
 /// Rounds x to the nearest multiple of quantum (ties to even); quantum 0 leaves x as it is.
 double quantise(double x, double quantum);
-
-/// Rate gyro (SIM-06): measured = quantise(omega + bias + white noise). The bias is constant
-/// plus an optional random walk; noise is independent per sample and per axis.
-struct GyroParams {
-  double rate_hz{10.0};                    ///< sample rate, its own (not the FSW's)
-  double noise_sigma_radps{0.0};           ///< white noise, standard deviation per sample
-  Vec3 bias_radps{Vec3::Zero()};           ///< initial bias
-  double bias_walk_radps_per_sqrts{0.0};   ///< bias random walk density
-  double quantum_radps{0.0};               ///< output resolution (0: none)
-  double range_radps{0.0};                 ///< |output| limit per axis, saturating (0: none)
-};
 
 class Gyro {
  public:
@@ -34,18 +24,6 @@ class Gyro {
   GyroParams p_;
   Vec3 bias_;
   Rng rng_;
-};
-
-/// Drill sensors (SIM-07): encoder on the core-bottom position and its rate, and the load
-/// cells under the store and the discard bin. White noise and quantisation on each.
-struct DrillSensorParams {
-  double rate_hz{10.0};
-  double position_sigma_m{0.0};
-  double position_quantum_m{0.0};
-  double velocity_sigma_mps{0.0};
-  double velocity_quantum_mps{0.0};
-  double mass_sigma_kg{0.0};
-  double mass_quantum_kg{0.0};
 };
 
 struct DrillTruth {

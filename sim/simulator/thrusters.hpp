@@ -6,15 +6,9 @@
 #include <deque>
 
 #include "fsw/common/linalg.hpp"
+#include "sim/simulator/params.hpp"
 
 namespace spinhold::simulator {
-
-struct ThrusterParams {
-  Vec3 limit_Nm{Vec3::Constant(1000.0)};  ///< per-axis |torque| limit, > 0
-  int latency_cycles{1};                  ///< >= 0; commands before the first are zero
-  Vec3 misalignment_rad{Vec3::Zero()};    ///< rotation vector of the thrust frame error
-  Vec3 scale_error{Vec3::Zero()};         ///< fractional gain error per axis
-};
 
 class Thrusters {
  public:
