@@ -3,10 +3,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 
-add_executable(spinhold cli/main.cpp)
-target_include_directories(spinhold PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(spinhold PRIVATE CLI11::CLI11)
-spinhold_warnings(spinhold)
+# Scenario files and the `spinhold` command line (sim/cli/CMakeLists.txt builds the binary).
+add_subdirectory(scenario)
+add_subdirectory(cli)
 
 # Truth plant: rotational dynamics about G with angular momentum as the state (docs/sdd/plant.md).
 add_library(spinhold_plant STATIC plant/plant.cpp)

@@ -1,2 +1,3 @@
 add_subdirectory(plant)
 add_subdirectory(simulator)
+add_subdirectory(scenario)

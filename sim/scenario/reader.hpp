@@ -1,0 +1,85 @@
+#pragma once
+// Checked reading of one TOML table of a scenario file. Every read marks its key as known;
+// finish() reports the keys nobody read as unknown. Problems are collected, not thrown, so a
+// file with several mistakes gets all of them reported at once; a read that fails returns
+// std::nullopt (or the fallback) and the caller carries on.
+//
+// To add a section (e.g. [sensors.gyro]) write a function taking a TableReader for it, read
+// its keys with the methods below, call finish(), and call that function from
+// parse_scenario() in scenario.cpp.
+#include <cstddef>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "fsw/common/linalg.hpp"
+#include "sim/scenario/error.hpp"
+
+namespace spinhold::scenario {
+
+/// The problems found so far in one file.
+class Diagnostics {
+ public:
+  void add(std::string key, const toml::source_region& where, std::string reason);
+  void add(std::string key, std::string reason);  // position unknown
+  bool empty() const { return list_.empty(); }
+  const std::vector<Diagnostic>& list() const { return list_; }
+
+ private:
+  std::vector<Diagnostic> list_;
+};
+
+/// Reads keys of one TOML table whose dotted path is `path` ("" for the document root).
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string path, Diagnostics& diagnostics);
+
+  /// Dotted path of a key of this table, e.g. "lander.mass_kg".
+  std::string key_path(std::string_view key) const;
+  /// Where the table starts (for problems about the table as a whole).
+  const toml::source_region& where() const { return table_->source(); }
+  bool has(std::string_view key) const;
+
+  /// A finite number (TOML integer or float). Missing: reports "missing required key".
+  std::optional<double> number(std::string_view key);
+  /// As number(), but a missing key gives `fallback` without complaint.
+  std::optional<double> number_or(std::string_view key, double fallback);
+  /// An array of exactly 3 finite numbers.
+  std::optional<Vec3> vec3(std::string_view key);
+  /// An array of 3 arrays of 3 finite numbers, row by row.
+  std::optional<Mat3> mat3(std::string_view key);
+  /// A string; a missing key gives `fallback` when given, else is reported.
+  std::optional<std::string> string(std::string_view key,
+                                    std::optional<std::string> fallback = std::nullopt);
+  /// A sub-table. Missing: reported when `required`, std::nullopt either way.
+  std::optional<TableReader> table(std::string_view key, bool required = true);
+  /// An array of tables ([[key]]); missing gives an empty list (reported when `required`).
+  std::vector<TableReader> tables(std::string_view key, bool required = true);
+
+  /// Reports a problem with the value of `key` (at the value's position).
+  void fail(std::string_view key, std::string reason);
+  /// Reports `reason` for `key` unless `ok`; returns ok.
+  bool check(bool ok, std::string_view key, std::string reason);
+
+  /// Reports every key of the table that no read asked for. Call once, after all reads.
+  void finish();
+
+ private:
+  const toml::node* get(std::string_view key);  // marks the key as known
+  const toml::source_region& where_of(std::string_view key) const;
+  std::optional<double> to_number(const toml::node& n, const std::string& path);
+
+  const toml::table* table_;
+  std::string path_;
+  Diagnostics* diagnostics_;
+  std::set<std::string, std::less<>> known_;
+};
+
+/// Shortest decimal text that reads back as exactly `value` (for messages and output).
+std::string format_number(double value);
+
+}  // namespace spinhold::scenario

@@ -1,0 +1,251 @@
+#include "sim/scenario/scenario.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/scenario/reader.hpp"
+#include "sim/scenario/validate.hpp"
+
+namespace spinhold::scenario {
+
+namespace {
+
+std::string positive_reason(double v) { return "must be positive (got " + format_number(v) + ")"; }
+
+void read_meta(TableReader& root, Scenario& s) {
+  if (auto t = root.table("scenario", false)) {
+    if (auto v = t->string("name", s.name)) s.name = *v;
+    if (auto v = t->string("description", std::string())) s.description = *v;
+    t->finish();
+  }
+}
+
+void read_body(TableReader& root, massprops::Body& body) {
+  auto t = root.table("body");
+  if (!t) return;
+  auto boxes = t->tables("box");
+  if (boxes.size() > static_cast<std::size_t>(massprops::kMaxBoxes)) {
+    t->fail("box", "at most " + std::to_string(massprops::kMaxBoxes) + " boxes, got " +
+                       std::to_string(boxes.size()));
+  }
+  int n = 0;
+  for (auto& b : boxes) {
+    const auto lo = b.vec3("min_m");
+    const auto hi = b.vec3("max_m");
+    const auto rho = b.number("density_kgpm3");
+    if (rho) b.check(*rho > 0.0, "density_kgpm3", positive_reason(*rho));
+    if (lo && hi) {
+      b.check((lo->array() < hi->array()).all(), "max_m",
+              "every component must exceed the one of min_m");
+    }
+    b.finish();
+    if (n < massprops::kMaxBoxes) {
+      auto& box = body.boxes[static_cast<std::size_t>(n)];
+      box.min_m = lo.value_or(Vec3::Zero());
+      box.max_m = hi.value_or(Vec3::Zero());
+      box.density_kgpm3 = rho.value_or(0.0);
+      ++n;
+    }
+  }
+  body.box_count = n;
+  t->finish();
+}
+
+void read_lander(TableReader& root, massprops::Lander& lander) {
+  auto t = root.table("lander");
+  if (!t) return;
+  if (auto m = t->number("mass_kg")) {
+    t->check(*m > 0.0, "mass_kg", positive_reason(*m));
+    lander.mass_kg = *m;
+  }
+  if (auto c = t->vec3("center_m")) lander.center_m = *c;
+  if (auto j = t->mat3("inertia_kgm2")) lander.inertia_about_center_kgm2 = *j;
+  t->finish();
+}
+
+void read_drill(TableReader& root, massprops::Drill& drill) {
+  auto t = root.table("drill");
+  if (!t) return;
+  if (auto r = t->number("radius_m")) {
+    t->check(*r > 0.0, "radius_m", positive_reason(*r));
+    drill.radius_m = *r;
+  }
+  if (auto z = t->number("bottom_z_m")) {
+    t->check(*z < 0.0, "bottom_z_m",
+             "must be below the surface z = 0 (got " + format_number(*z) + ")");
+    drill.bottom_z_m = *z;
+  }
+  t->finish();
+}
+
+void read_transfer(TableReader& root, massprops::Transfer& tr) {
+  auto t = root.table("transfer");
+  if (!t) return;
+  if (auto p = t->vec3("store_m")) tr.store_m = *p;
+  if (auto p = t->vec3("discard_m")) tr.discard_m = *p;
+  if (auto tau = t->number_or("transit_time_s", kDefaultTransitTime_s)) {
+    t->check(*tau >= 0.0, "transit_time_s",
+             "must be zero (instantaneous) or positive (got " + format_number(*tau) + ")");
+    tr.transit_time_s = *tau;
+  }
+  t->finish();
+}
+
+void read_profiles(TableReader& root, CoreProfileSpec& core, AlphaProfileSpec& alpha) {
+  auto t = root.table("profile");
+  if (!t) return;
+  if (auto c = t->table("core")) {
+    if (auto v = c->number_or("t_start_s", 0.0)) {
+      c->check(*v >= 0.0, "t_start_s", "must not be negative (got " + format_number(*v) + ")");
+      core.t_start_s = *v;
+    }
+    if (auto v = c->number("duration_s")) {
+      c->check(*v > 0.0, "duration_s", positive_reason(*v));
+      core.duration_s = *v;
+    }
+    if (auto v = c->number_or("v0_mps", 0.0)) core.v0_mps = *v;
+    if (auto v = c->number_or("a0_mps2", 0.0)) core.a0_mps2 = *v;
+    c->finish();
+  }
+  if (auto a = t->table("alpha")) {
+    if (auto v = a->number_or("t_start_s", core.t_start_s)) {
+      a->check(*v >= 0.0, "t_start_s", "must not be negative (got " + format_number(*v) + ")");
+      alpha.t_start_s = *v;
+    }
+    if (auto v = a->number_or("duration_s", core.duration_s)) {
+      a->check(*v > 0.0, "duration_s", positive_reason(*v));
+      alpha.duration_s = *v;
+    }
+    if (auto v = a->number("alpha0")) {
+      a->check(*v >= 0.0 && *v <= 1.0, "alpha0",
+               "must lie in [0, 1] (got " + format_number(*v) + ")");
+      alpha.alpha0 = *v;
+    }
+    a->finish();
+  }
+  t->finish();
+}
+
+void read_spin(TableReader& root, Spin& spin, SpinRequest& request) {
+  auto t = root.table("spin");
+  if (!t) return;
+  const bool explicit_form = t->has("omega0_radps");
+  const bool principal_form = t->has("principal_axis") || t->has("rate_radps");
+  if (explicit_form && principal_form) {
+    t->fail("omega0_radps",
+            "give either omega0_radps or principal_axis with rate_radps, not both");
+  } else if (!explicit_form && !principal_form) {
+    root.fail("spin",
+              "needs omega0_radps = [x, y, z], or principal_axis = \"max\"|\"intermediate\"|"
+              "\"min\" with rate_radps");
+  }
+  if (explicit_form) {
+    if (auto w = t->vec3("omega0_radps")) spin.omega0_radps = *w;
+  } else if (principal_form) {
+    if (auto name = t->string("principal_axis")) {
+      if (*name == "max") {
+        spin.principal_axis = PrincipalAxis::kMax;
+      } else if (*name == "intermediate") {
+        spin.principal_axis = PrincipalAxis::kIntermediate;
+      } else if (*name == "min") {
+        spin.principal_axis = PrincipalAxis::kMin;
+      } else {
+        t->fail("principal_axis",
+                "must be \"max\", \"intermediate\" or \"min\" (got \"" + *name + "\")");
+      }
+    }
+    if (auto w = t->number("rate_radps")) {
+      t->check(*w > 0.0, "rate_radps", positive_reason(*w));
+      request.rate_radps = *w;
+    }
+    if (t->has("toward")) {
+      if (auto d = t->vec3("toward")) {
+        if (t->check(d->norm() > 0.0, "toward", "must not be the zero vector")) {
+          request.toward = *d;
+        }
+      }
+    }
+    request.where = t->where();
+  }
+  t->finish();
+}
+
+void read_run(TableReader& root, Run& run) {
+  auto t = root.table("run");
+  if (!t) return;
+  if (auto v = t->number("duration_s")) {
+    t->check(*v > 0.0, "duration_s", positive_reason(*v));
+    run.duration_s = *v;
+  }
+  t->finish();
+}
+
+std::string base_name(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  const auto dot = name.rfind(".toml");
+  if (dot != std::string::npos && dot + 5 == name.size()) name.resize(dot);
+  return name;
+}
+
+}  // namespace
+
+Scenario parse_scenario(std::string_view toml_text, const std::string& source_name) {
+  toml::table doc;
+  try {
+    doc = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto& pos = e.source().begin;
+    throw ScenarioError(source_name,
+                        {Diagnostic{"", static_cast<int>(pos.line), static_cast<int>(pos.column),
+                                    "malformed TOML: " + std::string(e.description())}});
+  }
+
+  Scenario s;
+  s.file = source_name;
+  s.name = base_name(source_name);
+  SpinRequest spin_request;
+  Diagnostics diag;
+  TableReader root(doc, "", diag);
+  read_meta(root, s);
+  read_body(root, s.config.body);
+  read_lander(root, s.config.lander);
+  read_drill(root, s.config.drill);
+  read_transfer(root, s.config.transfer);
+  read_profiles(root, s.core, s.alpha);
+  read_spin(root, s.spin, spin_request);
+  read_run(root, s.run);
+  root.finish();
+  if (!diag.empty()) throw ScenarioError(source_name, diag.list());
+
+  // The file is well formed; now the physics: does this describe a drill, body and profiles
+  // the mass-property model accepts?
+  validate(s, diag);
+  if (diag.empty() && spin_request.rate_radps > 0.0) resolve_principal_spin(s, spin_request, diag);
+  if (!diag.empty()) throw ScenarioError(source_name, diag.list());
+  return s;
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError(path, {Diagnostic{"", 0, 0, "is a directory, not a scenario file"}});
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ScenarioError(path, {Diagnostic{"", 0, 0,
+                                          std::string("cannot read scenario file (") +
+                                              std::strerror(errno) + ")"}});
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    throw ScenarioError(path, {Diagnostic{"", 0, 0, "cannot read scenario file (read error)"}});
+  }
+  return parse_scenario(text.str(), path);
+}
+
+}  // namespace spinhold::scenario

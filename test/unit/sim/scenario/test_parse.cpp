@@ -1,0 +1,234 @@
+// Scenario parser: every class of bad input gets a message naming file, key, position and
+// reason (SC-05..SC-12); valid files give exactly the values written (SC-01..SC-04).
+#include <algorithm>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sim/scenario/error.hpp"
+#include "sim/scenario/scenario.hpp"
+
+namespace spinhold::scenario {
+namespace {
+
+std::string reference_text() {
+  std::ifstream in(SPINHOLD_SOURCE_DIR "/sim/scenarios/reference.toml");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The reference file with the first occurrence of `from` replaced by `to` (which must exist).
+std::string edited(const std::string& from, const std::string& to) {
+  std::string t = reference_text();
+  const auto at = t.find(from);
+  EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in reference.toml";
+  if (at != std::string::npos) t.replace(at, from.size(), to);
+  return t;
+}
+
+// Parsing must fail and the message must contain every one of `parts`.
+void expect_error(const std::string& text, std::initializer_list<std::string> parts) {
+  try {
+    (void)parse_scenario(text, "bad.toml");
+    ADD_FAILURE() << "accepted a bad scenario; expected: " << *parts.begin();
+  } catch (const ScenarioError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(e.file(), "bad.toml");
+    EXPECT_FALSE(e.diagnostics().empty());
+    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg << "\n  lacks: " << p;
+  }
+}
+
+// SC-01: the reference file parses into the values written in it.
+TEST(ScenarioParse, ReferenceValues) {
+  const Scenario s = parse_scenario(reference_text(), "reference.toml");
+  EXPECT_EQ(s.name, "reference");
+  ASSERT_EQ(s.config.body.box_count, 4);
+  EXPECT_EQ(s.config.body.boxes[0].min_m, Vec3(-8, -5, -20));
+  EXPECT_EQ(s.config.body.boxes[0].max_m, Vec3(0, 3, 0));
+  EXPECT_EQ(s.config.body.boxes[0].density_kgpm3, 7500.0);
+  EXPECT_EQ(s.config.body.boxes[3].min_m, Vec3(-8, -5, -24));
+  EXPECT_EQ(s.config.body.boxes[3].density_kgpm3, 3000.0);
+  EXPECT_EQ(s.config.lander.mass_kg, 5000.0);
+  EXPECT_EQ(s.config.lander.center_m, Vec3(0.5, 0.25, 0.75));
+  EXPECT_EQ(s.config.lander.inertia_about_center_kgm2, 3333.0 * Mat3::Identity());
+  EXPECT_EQ(s.config.drill.radius_m, 1.5);
+  EXPECT_EQ(s.config.drill.bottom_z_m, -22.0);
+  EXPECT_EQ(s.config.transfer.store_m, Vec3(-2, -2, 1));
+  EXPECT_EQ(s.config.transfer.discard_m, Vec3(1, 1, 2));
+  EXPECT_EQ(s.config.transfer.transit_time_s, 30.0);
+  EXPECT_EQ(s.core.t_start_s, 0.0);
+  EXPECT_EQ(s.core.duration_s, 1200.0);
+  EXPECT_EQ(s.core.v0_mps, 0.0);
+  EXPECT_EQ(s.core.a0_mps2, 0.0);
+  EXPECT_EQ(s.alpha.alpha0, 0.1);
+  EXPECT_EQ(s.alpha.t_start_s, 0.0);     // defaults to the core window
+  EXPECT_EQ(s.alpha.duration_s, 1200.0);
+  EXPECT_EQ(s.run.duration_s, 1200.0);
+  ASSERT_TRUE(s.spin.principal_axis.has_value());
+  EXPECT_EQ(*s.spin.principal_axis, PrincipalAxis::kMax);
+}
+
+// SC-03: defaults are the documented ones (transit 30 s, v0 = a0 = 0, t_start 0, name = file).
+TEST(ScenarioParse, Defaults) {
+  std::string t = edited("transit_time_s = 30.0\n", "");
+  t = t.replace(t.find("name = \"reference\"\n"), 19, "");
+  t = t.replace(t.find("t_start_s = 0.0\n"), 16, "");
+  t = t.replace(t.find("v0_mps = 0.0\n"), 13, "");
+  const Scenario s = parse_scenario(t, "some/dir/other.toml");
+  EXPECT_EQ(s.name, "other");
+  EXPECT_EQ(s.config.transfer.transit_time_s, kDefaultTransitTime_s);
+  EXPECT_GT(kDefaultTransitTime_s, 0.0);
+  EXPECT_EQ(s.core.t_start_s, 0.0);
+  EXPECT_EQ(s.core.v0_mps, 0.0);
+}
+
+// SC-04: an explicit omega0 is taken as written; integers are accepted as numbers.
+TEST(ScenarioParse, ExplicitSpinAndIntegers) {
+  std::string t = edited("principal_axis = \"max\"\n", "omega0_radps = [1, -2, 3e-4]\n");
+  t = t.replace(t.find("rate_radps"), 10, "# rate_radps");
+  t = t.replace(t.find("mass_kg = 5000.0"), 16, "mass_kg = 5000");
+  const Scenario s = parse_scenario(t, "x.toml");
+  EXPECT_FALSE(s.spin.principal_axis.has_value());
+  EXPECT_EQ(s.spin.omega0_radps, Vec3(1, -2, 3e-4));
+  EXPECT_EQ(s.config.lander.mass_kg, 5000.0);
+}
+
+// SC-05: malformed TOML names the position.
+TEST(ScenarioErrors, MalformedToml) {
+  expect_error(edited("[lander]", "[lander"), {"bad.toml:", "malformed TOML"});
+  expect_error(edited("mass_kg = 5000.0", "mass_kg = 5000.0.0"), {"bad.toml:", "malformed TOML"});
+}
+
+// SC-06: unknown keys and unknown sections are errors, with a hint when a key is close.
+TEST(ScenarioErrors, UnknownKeys) {
+  expect_error(edited("mass_kg = 5000.0", "mas_kg = 5000.0"),
+               {"lander.mas_kg: unknown key (did you mean 'mass_kg'?)",
+                "lander.mass_kg: missing required key"});
+  expect_error(edited("[run]", "[thrusters]\ncount = 8\n\n[run]"), {"thrusters: unknown key"});
+  expect_error(edited("density_kgpm3 = 5000.0", "density_kgpm3 = 5000.0\ncolour = \"red\""),
+               {"body.box[1].colour: unknown key"});
+  expect_error(edited("alpha0 = 0.1", "alpha0 = 0.1\nalpha1 = 1.0"),
+               {"profile.alpha.alpha1: unknown key"});
+}
+
+// SC-07: missing required keys and tables are named.
+TEST(ScenarioErrors, MissingFields) {
+  expect_error(edited("radius_m = 1.5\n", ""), {"bad.toml:", "drill.radius_m: missing required key"});
+  expect_error(edited("[drill]", "[drillx]"),
+               {"drill: missing required table [drill]", "drillx: unknown key"});
+  expect_error(edited("duration_s = 1200.0\nv0_mps", "v0_mps"),
+               {"profile.core.duration_s: missing required key"});
+  expect_error(edited("[spin]\nprincipal_axis = \"max\"\nrate_radps", "[spin]\nx"),
+               {"spin: needs omega0_radps"});
+}
+
+// SC-08: wrong types are named with what was expected and what was found, at the value.
+TEST(ScenarioErrors, WrongTypes) {
+  expect_error(edited("mass_kg = 5000.0", "mass_kg = \"heavy\""),
+               {"lander.mass_kg: expected a number, got a string"});
+  expect_error(edited("mass_kg = 5000.0", "mass_kg = true"),
+               {"lander.mass_kg: expected a number, got a boolean"});
+  expect_error(edited("center_m = [0.5, 0.25, 0.75]", "center_m = [0.5, 0.25]"),
+               {"lander.center_m: expected an array of 3 numbers, got an array of 2 elements"});
+  expect_error(edited("center_m = [0.5, 0.25, 0.75]", "center_m = [0.5, \"a\", 0.75]"),
+               {"lander.center_m[1]: expected a number, got a string"});
+  expect_error(edited("[0.0, 3333.0, 0.0],", "[0.0, 3333.0],"),
+               {"lander.inertia_kgm2: expected 3 rows of 3 numbers"});
+  expect_error(edited("mass_kg = 5000.0", "mass_kg = nan"),
+               {"lander.mass_kg: must be a finite number (got nan)"});
+  expect_error(edited("radius_m = 1.5", "radius_m = inf"), {"drill.radius_m: must be a finite"});
+  expect_error(edited("principal_axis = \"max\"", "principal_axis = \"largest\""),
+               {"spin.principal_axis: must be \"max\", \"intermediate\" or \"min\""});
+  expect_error(edited("mass_kg = 5000.0", "mass_kg = 5000.0\nmass_kg = 1.0"),
+               {"bad.toml:", "malformed TOML"});  // a key defined twice
+}
+
+// SC-09: position. A value's problem is reported at line:column of that value.
+TEST(ScenarioErrors, LineAndColumn) {
+  const std::string t = edited("density_kgpm3 = 5000.0", "density_kgpm3 = -5000.0");
+  // Line of the edited value in the reference file.
+  const auto at = t.find("density_kgpm3 = -5000.0");
+  const int line = 1 + static_cast<int>(std::count(t.begin(), t.begin() + static_cast<long>(at), '\n'));
+  expect_error(t, {"bad.toml:" + std::to_string(line) + ":17: body.box[1].density_kgpm3: "
+                   "must be positive (got -5000)"});
+}
+
+// SC-10: non-positive density, radius, mass, durations; z_b0 above the surface.
+TEST(ScenarioErrors, NonPositiveValues) {
+  expect_error(edited("density_kgpm3 = 7500.0", "density_kgpm3 = 0"),
+               {"body.box[0].density_kgpm3: must be positive (got 0)"});
+  expect_error(edited("radius_m = 1.5", "radius_m = 0.0"), {"drill.radius_m: must be positive (got 0)"});
+  expect_error(edited("radius_m = 1.5", "radius_m = -1.5"), {"drill.radius_m: must be positive (got -1.5)"});
+  expect_error(edited("mass_kg = 5000.0", "mass_kg = -1"), {"lander.mass_kg: must be positive"});
+  expect_error(edited("bottom_z_m = -22.0", "bottom_z_m = 1.0"),
+               {"drill.bottom_z_m: must be below the surface z = 0 (got 1)"});
+  expect_error(edited("bottom_z_m = -22.0", "bottom_z_m = 0"), {"drill.bottom_z_m: must be below"});
+  expect_error(edited("duration_s = 1200.0\nv0", "duration_s = 0\nv0"),
+               {"profile.core.duration_s: must be positive (got 0)"});
+  expect_error(edited("transit_time_s = 30.0", "transit_time_s = -1"),
+               {"transfer.transit_time_s: must be zero (instantaneous) or positive (got -1)"});
+  expect_error(edited("alpha0 = 0.1", "alpha0 = 1.5"), {"profile.alpha.alpha0: must lie in [0, 1]"});
+  expect_error(edited("rate_radps = 8.7", "rate_radps = -8.7"), {"spin.rate_radps: must be positive"});
+  expect_error(edited("[run]\nduration_s = 1200.0", "[run]\nduration_s = -5"),
+               {"run.duration_s: must be positive (got -5)"});
+  expect_error(edited("max_m = [0.0, 3.0, 0.0]", "max_m = [-9.0, 3.0, 0.0]"),
+               {"body.box[0].max_m: every component must exceed the one of min_m"});
+}
+
+// SC-11: several problems in one file are all reported, one per line.
+TEST(ScenarioErrors, AllProblemsReported) {
+  std::string t = edited("radius_m = 1.5", "radius_m = -1");
+  t = t.replace(t.find("mass_kg = 5000.0"), 16, "mass_kg = 0");
+  try {
+    (void)parse_scenario(t, "bad.toml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 2U) << e.what();
+    EXPECT_EQ(e.diagnostics()[0].key, "lander.mass_kg");
+    EXPECT_EQ(e.diagnostics()[1].key, "drill.radius_m");
+    EXPECT_NE(std::string(e.what()).find('\n'), std::string::npos);
+  }
+}
+
+// SC-12: the spin is given in exactly one form.
+TEST(ScenarioErrors, SpinForms) {
+  expect_error(edited("[spin]", "[spin]\nomega0_radps = [1.0, 0.0, 0.0]"),
+               {"spin.omega0_radps: give either omega0_radps or principal_axis"});
+  expect_error(edited("rate_radps = 8.726289532212416e-4", "toward = [0, 0, 0]\nrate_radps = 1e-3"),
+               {"spin.toward: must not be the zero vector"});
+}
+
+// SC-13: a missing file, or a directory, is an error naming the path.
+TEST(ScenarioErrors, UnreadableFile) {
+  try {
+    (void)load_scenario("/nonexistent/dir/x.toml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "/nonexistent/dir/x.toml: cannot read scenario file (No such file or directory)");
+  }
+  try {
+    (void)load_scenario(SPINHOLD_SOURCE_DIR "/sim/scenarios");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos);
+  }
+}
+
+// SC-14: too many boxes for the flight-side body description.
+TEST(ScenarioErrors, TooManyBoxes) {
+  std::string extra;
+  for (int i = 0; i < 14; ++i) {
+    extra += "[[body.box]]\nmin_m = [-8.0, -5.0, " + std::to_string(-30 - i - 1) +
+             ".0]\nmax_m = [2.0, 3.0, " + std::to_string(-30 - i) + ".0]\ndensity_kgpm3 = 1.0\n\n";
+  }
+  expect_error(edited("[lander]", extra + "[lander]"), {"body.box: at most 16 boxes, got 18"});
+}
+
+}  // namespace
+}  // namespace spinhold::scenario
