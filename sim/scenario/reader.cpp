@@ -89,8 +89,28 @@ void Diagnostics::add(std::string key, std::string reason) {
   list_.push_back(Diagnostic{std::move(key), 0, 0, std::move(reason)});
 }
 
+void Diagnostics::note(const std::string& key, const toml::source_region& where) {
+  seen_.emplace(key, where);
+}
+
+void Diagnostics::add_at_key(std::string key, std::string reason) {
+  // Walk up the dotted path ("a.b[2].c" -> "a.b[2]" -> "a.b" -> "a") to a position we know.
+  std::string k = key;
+  while (!k.empty()) {
+    if (const auto it = seen_.find(k); it != seen_.end()) {
+      add(std::move(key), it->second, std::move(reason));
+      return;
+    }
+    const auto cut = k.find_last_of(".[");
+    k.resize(cut == std::string::npos ? 0 : cut);
+  }
+  add(std::move(key), std::move(reason));
+}
+
 TableReader::TableReader(const toml::table& table, std::string path, Diagnostics& diagnostics)
-    : table_(&table), path_(std::move(path)), diagnostics_(&diagnostics) {}
+    : table_(&table), path_(std::move(path)), diagnostics_(&diagnostics) {
+  if (!path_.empty()) diagnostics_->note(path_, table.source());
+}
 
 std::string TableReader::key_path(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
@@ -100,12 +120,23 @@ bool TableReader::has(std::string_view key) const { return table_->get(key) != n
 
 const toml::node* TableReader::get(std::string_view key) {
   known_.emplace(key);
-  return table_->get(key);
+  const toml::node* n = table_->get(key);
+  if (n != nullptr) diagnostics_->note(key_path(key), n->source());
+  return n;
 }
 
 const toml::source_region& TableReader::where_of(std::string_view key) const {
   const toml::node* n = table_->get(key);
   return n != nullptr ? n->source() : table_->source();
+}
+
+void TableReader::missing(std::string_view key, std::string reason) {
+  // The document root has no useful position: name the key alone.
+  if (path_.empty()) {
+    diagnostics_->add(key_path(key), std::move(reason));
+  } else {
+    diagnostics_->add(key_path(key), table_->source(), std::move(reason));
+  }
 }
 
 void TableReader::fail(std::string_view key, std::string reason) {
@@ -137,7 +168,7 @@ std::optional<double> TableReader::to_number(const toml::node& n, const std::str
 std::optional<double> TableReader::number(std::string_view key) {
   const toml::node* n = get(key);
   if (n == nullptr) {
-    diagnostics_->add(key_path(key), table_->source(), "missing required key (a number)");
+    missing(key, "missing required key (a number)");
     return std::nullopt;
   }
   return to_number(*n, key_path(key));
@@ -151,7 +182,7 @@ std::optional<double> TableReader::number_or(std::string_view key, double fallba
 std::optional<Vec3> TableReader::vec3(std::string_view key) {
   const toml::node* n = get(key);
   if (n == nullptr) {
-    diagnostics_->add(key_path(key), table_->source(),
+    missing(key,
                       "missing required key (an array of 3 numbers)");
     return std::nullopt;
   }
@@ -175,7 +206,7 @@ std::optional<Vec3> TableReader::vec3(std::string_view key) {
 std::optional<Mat3> TableReader::mat3(std::string_view key) {
   const toml::node* n = get(key);
   if (n == nullptr) {
-    diagnostics_->add(key_path(key), table_->source(),
+    missing(key,
                       "missing required key (3 rows of 3 numbers)");
     return std::nullopt;
   }
@@ -208,7 +239,7 @@ std::optional<std::string> TableReader::string(std::string_view key,
   const toml::node* n = get(key);
   if (n == nullptr) {
     if (!fallback) {
-      diagnostics_->add(key_path(key), table_->source(), "missing required key (a string)");
+      missing(key, "missing required key (a string)");
     }
     return fallback;
   }
@@ -221,7 +252,7 @@ std::optional<TableReader> TableReader::table(std::string_view key, bool require
   const toml::node* n = get(key);
   if (n == nullptr) {
     if (required) {
-      diagnostics_->add(key_path(key), table_->source(), "missing required table [" +
+      missing(key, "missing required table [" +
                                                              key_path(key) + "]");
     }
     return std::nullopt;
@@ -236,7 +267,7 @@ std::vector<TableReader> TableReader::tables(std::string_view key, bool required
   const toml::node* n = get(key);
   if (n == nullptr) {
     if (required) {
-      diagnostics_->add(key_path(key), table_->source(),
+      missing(key,
                         "missing required array of tables [[" + key_path(key) + "]]");
     }
     return out;
@@ -256,7 +287,7 @@ std::vector<TableReader> TableReader::tables(std::string_view key, bool required
 void TableReader::finish() {
   for (auto&& [k, v] : *table_) {
     if (known_.count(k.str()) != 0) continue;
-    std::string reason = "unknown key";
+    std::string reason = v.is_table() ? "unknown table" : "unknown key";
     std::string best;
     std::size_t best_d = 3;  // suggest only close matches
     for (const auto& name : known_) {

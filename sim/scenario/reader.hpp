@@ -8,6 +8,7 @@
 // its keys with the methods below, call finish(), and call that function from
 // parse_scenario() in scenario.cpp.
 #include <cstddef>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -26,11 +27,17 @@ class Diagnostics {
  public:
   void add(std::string key, const toml::source_region& where, std::string reason);
   void add(std::string key, std::string reason);  // position unknown
+  /// Reports a problem at the position where `key` was read, or else where its nearest
+  /// enclosing table was (for problems found after parsing, e.g. by the physics checks).
+  void add_at_key(std::string key, std::string reason);
+  /// Remembers where a key or table was read (TableReader does this for every read).
+  void note(const std::string& key, const toml::source_region& where);
   bool empty() const { return list_.empty(); }
   const std::vector<Diagnostic>& list() const { return list_; }
 
  private:
   std::vector<Diagnostic> list_;
+  std::map<std::string, toml::source_region, std::less<>> seen_;
 };
 
 /// Reads keys of one TOML table whose dotted path is `path` ("" for the document root).
@@ -70,6 +77,7 @@ class TableReader {
 
  private:
   const toml::node* get(std::string_view key);  // marks the key as known
+  void missing(std::string_view key, std::string reason);  // reported at this table
   const toml::source_region& where_of(std::string_view key) const;
   std::optional<double> to_number(const toml::node& n, const std::string& path);
 

@@ -1,5 +1,6 @@
 #include "sim/scenario/scenario.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -36,11 +37,6 @@ void read_body(TableReader& root, massprops::Body& body) {
     const auto lo = b.vec3("min_m");
     const auto hi = b.vec3("max_m");
     const auto rho = b.number("density_kgpm3");
-    if (rho) b.check(*rho > 0.0, "density_kgpm3", positive_reason(*rho));
-    if (lo && hi) {
-      b.check((lo->array() < hi->array()).all(), "max_m",
-              "every component must exceed the one of min_m");
-    }
     b.finish();
     if (n < massprops::kMaxBoxes) {
       auto& box = body.boxes[static_cast<std::size_t>(n)];
@@ -57,10 +53,7 @@ void read_body(TableReader& root, massprops::Body& body) {
 void read_lander(TableReader& root, massprops::Lander& lander) {
   auto t = root.table("lander");
   if (!t) return;
-  if (auto m = t->number("mass_kg")) {
-    t->check(*m > 0.0, "mass_kg", positive_reason(*m));
-    lander.mass_kg = *m;
-  }
+  if (auto m = t->number("mass_kg")) lander.mass_kg = *m;
   if (auto c = t->vec3("center_m")) lander.center_m = *c;
   if (auto j = t->mat3("inertia_kgm2")) lander.inertia_about_center_kgm2 = *j;
   t->finish();
@@ -69,15 +62,8 @@ void read_lander(TableReader& root, massprops::Lander& lander) {
 void read_drill(TableReader& root, massprops::Drill& drill) {
   auto t = root.table("drill");
   if (!t) return;
-  if (auto r = t->number("radius_m")) {
-    t->check(*r > 0.0, "radius_m", positive_reason(*r));
-    drill.radius_m = *r;
-  }
-  if (auto z = t->number("bottom_z_m")) {
-    t->check(*z < 0.0, "bottom_z_m",
-             "must be below the surface z = 0 (got " + format_number(*z) + ")");
-    drill.bottom_z_m = *z;
-  }
+  if (auto r = t->number("radius_m")) drill.radius_m = *r;
+  if (auto z = t->number("bottom_z_m")) drill.bottom_z_m = *z;
   t->finish();
 }
 
@@ -86,44 +72,26 @@ void read_transfer(TableReader& root, massprops::Transfer& tr) {
   if (!t) return;
   if (auto p = t->vec3("store_m")) tr.store_m = *p;
   if (auto p = t->vec3("discard_m")) tr.discard_m = *p;
-  if (auto tau = t->number_or("transit_time_s", kDefaultTransitTime_s)) {
-    t->check(*tau >= 0.0, "transit_time_s",
-             "must be zero (instantaneous) or positive (got " + format_number(*tau) + ")");
-    tr.transit_time_s = *tau;
-  }
+  if (auto tau = t->number_or("transit_time_s", kDefaultTransitTime_s)) tr.transit_time_s = *tau;
   t->finish();
 }
 
-void read_profiles(TableReader& root, CoreProfileSpec& core, AlphaProfileSpec& alpha) {
+void read_profiles(TableReader& root, massprops::ProfileParams& p, double& start_s) {
   auto t = root.table("profile");
   if (!t) return;
   if (auto c = t->table("core")) {
     if (auto v = c->number_or("t_start_s", 0.0)) {
       c->check(*v >= 0.0, "t_start_s", "must not be negative (got " + format_number(*v) + ")");
-      core.t_start_s = *v;
+      start_s = *v;
     }
-    if (auto v = c->number("duration_s")) {
-      c->check(*v > 0.0, "duration_s", positive_reason(*v));
-      core.duration_s = *v;
-    }
-    if (auto v = c->number_or("v0_mps", 0.0)) core.v0_mps = *v;
-    if (auto v = c->number_or("a0_mps2", 0.0)) core.a0_mps2 = *v;
+    if (auto v = c->number("duration_s")) p.duration_s = *v;
+    if (auto v = c->number_or("v0_mps", 0.0)) p.start_rate_mps = *v;
+    if (auto v = c->number_or("a0_mps2", 0.0)) p.start_accel_mps2 = *v;
     c->finish();
   }
   if (auto a = t->table("alpha")) {
-    if (auto v = a->number_or("t_start_s", core.t_start_s)) {
-      a->check(*v >= 0.0, "t_start_s", "must not be negative (got " + format_number(*v) + ")");
-      alpha.t_start_s = *v;
-    }
-    if (auto v = a->number_or("duration_s", core.duration_s)) {
-      a->check(*v > 0.0, "duration_s", positive_reason(*v));
-      alpha.duration_s = *v;
-    }
-    if (auto v = a->number("alpha0")) {
-      a->check(*v >= 0.0 && *v <= 1.0, "alpha0",
-               "must lie in [0, 1] (got " + format_number(*v) + ")");
-      alpha.alpha0 = *v;
-    }
+    if (auto v = a->number("alpha0")) p.alpha_start = *v;
+    if (auto v = a->number_or("alpha1", 1.0)) p.alpha_end = *v;
     a->finish();
   }
   t->finish();
@@ -168,7 +136,6 @@ void read_spin(TableReader& root, Spin& spin, SpinRequest& request) {
         }
       }
     }
-    request.where = t->where();
   }
   t->finish();
 }
@@ -189,6 +156,15 @@ std::string base_name(const std::string& path) {
   const auto dot = name.rfind(".toml");
   if (dot != std::string::npos && dot + 5 == name.size()) name.resize(dot);
   return name;
+}
+
+// Problems in file order (a missing key is reported at its table, an unknown one at itself).
+[[noreturn]] void fail(const std::string& file, const Diagnostics& diag) {
+  std::vector<Diagnostic> list = diag.list();
+  std::stable_sort(list.begin(), list.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    return a.line != b.line ? a.line < b.line : a.column < b.column;
+  });
+  throw ScenarioError(file, std::move(list));
 }
 
 }  // namespace
@@ -215,17 +191,16 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source_na
   read_lander(root, s.config.lander);
   read_drill(root, s.config.drill);
   read_transfer(root, s.config.transfer);
-  read_profiles(root, s.core, s.alpha);
+  read_profiles(root, s.profile, s.profile_start_s);
   read_spin(root, s.spin, spin_request);
   read_run(root, s.run);
   root.finish();
-  if (!diag.empty()) throw ScenarioError(source_name, diag.list());
+  if (!diag.empty()) fail(source_name, diag);
 
   // The file is well formed; now the physics: does this describe a drill, body and profiles
   // the mass-property model accepts?
-  validate(s, diag);
-  if (diag.empty() && spin_request.rate_radps > 0.0) resolve_principal_spin(s, spin_request, diag);
-  if (!diag.empty()) throw ScenarioError(source_name, diag.list());
+  check_physics(s, spin_request, diag);
+  if (!diag.empty()) fail(source_name, diag);
   return s;
 }
 

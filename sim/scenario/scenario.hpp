@@ -8,28 +8,13 @@
 
 #include "fsw/common/linalg.hpp"
 #include "fsw/massprops/config.hpp"
+#include "fsw/massprops/profiles.hpp"
 
 namespace spinhold::scenario {
 
 /// Transit time from hole mouth to store/discard point when [transfer] does not give one: the
 /// physical case (a finite conveyor), not the thesis's instantaneous transfer.
 inline constexpr double kDefaultTransitTime_s = 30.0;
-
-/// Quintic core-bottom profile: z(t_start) = bottom_z, ż = v0, z̈ = a0, and
-/// z = ż = z̈ = 0 at t_start + duration ([profile.core]).
-struct CoreProfileSpec {
-  double t_start_s{0.0};
-  double duration_s{0.0};
-  double v0_mps{0.0};
-  double a0_mps2{0.0};
-};
-
-/// Cubic stored-fraction profile from alpha0 to 1 with zero end rates ([profile.alpha]).
-struct AlphaProfileSpec {
-  double t_start_s{0.0};
-  double duration_s{0.0};
-  double alpha0{0.0};
-};
 
 /// Which principal axis of the initial inertia about G the spin is about.
 enum class PrincipalAxis { kMin, kIntermediate, kMax };
@@ -51,8 +36,10 @@ struct Scenario {
   std::string name;         ///< [scenario].name, default: the file name without directory
   std::string description;  ///< [scenario].description, default empty
   massprops::Config config{};
-  CoreProfileSpec core{};
-  AlphaProfileSpec alpha{};
+  /// Drill-bottom quintic and stored-fraction cubic ([profile.core], [profile.alpha]), in
+  /// profile time tau = t - profile_start_s: they run over tau in [0, duration_s].
+  massprops::ProfileParams profile{};
+  double profile_start_s{0.0};
   Spin spin{};
   Run run{};
 };

@@ -1,5 +1,6 @@
 #pragma once
-// Internal to the scenario loader: the physical checks run once a file is well formed, and
+// Internal to the scenario loader: the physical checks run once a file is well formed (by
+// the mass-property model's own validation, its status codes mapped to scenario keys), and
 // the resolution of a principal-axis spin into an angular velocity.
 #include <optional>
 
@@ -14,17 +15,14 @@ namespace spinhold::scenario {
 struct SpinRequest {
   double rate_radps{0.0};      ///< > 0 when the principal-axis form was given
   std::optional<Vec3> toward;  ///< sign hint: omega0 . toward > 0
-  toml::source_region where{};
 };
 
-/// Reports what the mass-property model rejects (body, lander, drill, transfer, profiles),
-/// as diagnostics naming the scenario keys.
-void validate(const Scenario& s, Diagnostics& diag);
-
-/// Sets s.spin.omega0_radps = rate * (unit principal axis of I_G at t = 0). The sign makes
-/// omega0 . toward > 0, or without `toward` makes the largest-magnitude component positive.
-/// Reports an axis that is not unique (repeated principal moment) or a `toward` hint
-/// perpendicular to it.
-void resolve_principal_spin(Scenario& s, const SpinRequest& request, Diagnostics& diag);
+/// Runs massprops::Model::init and massprops::Profiles::init on the scenario and reports
+/// what they reject under the scenario key responsible. If both accept and `spin` asks for
+/// a principal axis, sets s.spin.omega0_radps = rate * (unit principal axis of I_G at t = 0):
+/// the sign makes omega0 . toward > 0, or without `toward` makes the largest-magnitude
+/// component positive. A repeated principal moment (axis not unique) or a `toward`
+/// perpendicular to the axis is reported.
+void check_physics(Scenario& s, const SpinRequest& spin, Diagnostics& diag);
 
 }  // namespace spinhold::scenario

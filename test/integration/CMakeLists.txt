@@ -1,1 +1,2 @@
 add_subdirectory(massprops)
+add_subdirectory(cli)

@@ -34,12 +34,13 @@ TEST(ShippedScenarios, ThesisMatrixComplete) {
   for (const auto& e : fs::directory_iterator(SPINHOLD_SOURCE_DIR "/sim/scenarios/thesis")) {
     if (e.path().extension() != ".toml") continue;
     const Scenario s = load_scenario(e.path().string());
-    const double T = s.core.duration_s;
+    const double T = s.profile.duration_s;
     cases.emplace(s.config.drill.radius_m, s.config.drill.bottom_z_m, T);
-    EXPECT_DOUBLE_EQ(s.core.v0_mps, 1e-2 * (120.0 / T)) << s.file;
-    EXPECT_DOUBLE_EQ(s.core.a0_mps2, 1.5e-4 * (120.0 / T) * (120.0 / T)) << s.file;
-    EXPECT_EQ(s.core.t_start_s, 0.0) << s.file;
-    EXPECT_EQ(s.alpha.alpha0, 0.1) << s.file;
+    EXPECT_DOUBLE_EQ(s.profile.start_rate_mps, 1e-2 * (120.0 / T)) << s.file;
+    EXPECT_DOUBLE_EQ(s.profile.start_accel_mps2, 1.5e-4 * (120.0 / T) * (120.0 / T)) << s.file;
+    EXPECT_EQ(s.profile_start_s, 0.0) << s.file;
+    EXPECT_EQ(s.profile.alpha_start, 0.1) << s.file;
+    EXPECT_EQ(s.profile.alpha_end, 1.0) << s.file;
     EXPECT_EQ(s.config.transfer.transit_time_s, 0.0) << s.file;
     EXPECT_EQ(s.spin.omega0_radps, Vec3(6.114e-4, 4.442e-4, 4.363e-4)) << s.file;
     EXPECT_GE(s.run.duration_s, T) << s.file;
