@@ -1,0 +1,17 @@
+# Benchmarks (Google Benchmark), built with SPINHOLD_BENCH. Run from the host-release build:
+#   build/host-release/test/bench/<name> --benchmark_repetitions=5
+# Figures go into docs/ with the command that produced them; they are never asserted by tests.
+find_package(benchmark REQUIRED)
+
+function(spinhold_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark benchmark::benchmark_main)
+  spinhold_warnings(${name})
+endfunction()
+
+spinhold_benchmark(bench_massprops SOURCES bench_massprops.cpp LIBS spinhold_fsw_massprops)
+if(SPINHOLD_GROUND)
+  spinhold_benchmark(bench_plant SOURCES bench_plant.cpp LIBS spinhold_plant)
+endif()
