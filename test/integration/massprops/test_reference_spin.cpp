@@ -17,15 +17,17 @@ using massprops::Profiles;
 using massprops::Side;
 
 struct SpinChange {
-  double mean_rel;  // 6-h mean of |w| after extraction over |w0|, minus 1
-  double h_peak_Nms;
+  double mean_rel;    // 6-h mean of |w| after extraction over |w0|, minus 1
+  double h_peak_Nms;  // peak |h| during the extraction
+  double e_peak_rel;  // peak |w - w0| / |w0| over the extraction
+  double e_peak_after_rel;  // ... over the 6 h after it
 };
 
-SpinChange spin_change(const Variant v, const double tau) {
+SpinChange spin_change(const Variant v, const double tau, const double t_end_profile = 1200.0) {
   Model m;
   EXPECT_TRUE(m.init(massprops::reference_config(1.5, -22.0, tau)).ok());
   Profiles pr;
-  EXPECT_TRUE(pr.init(m, massprops::reference_profile(1200.0, true)).ok());
+  EXPECT_TRUE(pr.init(m, massprops::reference_profile(t_end_profile, true)).ok());
   const Eigen::SelfAdjointEigenSolver<Mat3> es(m.initial().inertia_G_kgm2);
   Vec3 e = es.eigenvectors().col(2);
   if (e.dot(massprops::thesis_spin_radps()) < 0.0) e = -e;
@@ -34,11 +36,13 @@ SpinChange spin_change(const Variant v, const double tau) {
   o.variant = v;
   o.breakpoints = profile_breakpoints(pr);
   Plant p(o, profile_source(m, pr), 0.0, w0);
-  SpinChange out{0.0, 0.0};
-  const double t_end = 1200.0 + tau;
+  SpinChange out{0.0, 0.0, 0.0, 0.0};
+  const double t_end = t_end_profile + tau;
+  const double dt = t_end_profile / 1200.0;
   while (p.t_s() < t_end - 1e-9) {
-    p.step(1.0, Vec3::Zero());
+    p.step(dt, Vec3::Zero());
     out.h_peak_Nms = std::fmax(out.h_peak_Nms, p.mass_properties().h_rel_Nms.norm());
+    out.e_peak_rel = std::fmax(out.e_peak_rel, (p.omega_radps() - w0).norm() / w0.norm());
   }
   // 6-h mean after extraction (trapezoid at 10 s).
   const int n = 6 * 360;
@@ -46,23 +50,36 @@ SpinChange spin_change(const Variant v, const double tau) {
   for (int i = 1; i <= n; ++i) {
     p.step(10.0, Vec3::Zero());
     sum += (i == n ? 0.5 : 1.0) * p.omega_radps().norm();
+    out.e_peak_after_rel = std::fmax(out.e_peak_after_rel, (p.omega_radps() - w0).norm() / w0.norm());
   }
   out.mean_rel = sum / n / w0.norm() - 1.0;
   return out;
 }
 
-// PL-07: open-loop spin change of the reference scenario (principal-axis spin), 20-min
-// extraction, against the reference note's figures (FULL -13.4 %, QS -13.7 %, THESIS +6.2 %).
+// PL-07: open-loop spin change of the reference scenario (principal-axis spin), 20-min and
+// 2-min extractions from rest, against the reference note's figures (FULL -13.4 %, QS -13.7 %,
+// THESIS +6.2 %, all durations) and the peak spin error during the extraction.
 TEST(ReferenceScenario, OpenLoopSpinChange) {
-  for (const double tau : {30.0, 0.0}) {
-    const SpinChange full = spin_change(Variant::kFull, tau);
-    const SpinChange qs = spin_change(Variant::kQuasiStatic, tau);
-    const SpinChange th = spin_change(Variant::kThesis, tau);
-    std::printf("VALIDATION reference_spin tau=%g FULL=%.3f%% QS=%.3f%% THESIS=%.3f%% h_peak=%.3e\n",
-                tau, 100 * full.mean_rel, 100 * qs.mean_rel, 100 * th.mean_rel, full.h_peak_Nms);
-    EXPECT_NEAR(full.mean_rel, -0.134, 0.001) << tau;
-    EXPECT_NEAR(qs.mean_rel, -0.137, 0.001) << tau;
-    EXPECT_NEAR(th.mean_rel, 0.062, 0.001) << tau;
+  for (const double t_end : {1200.0, 120.0}) {
+    for (const double tau : {30.0 * t_end / 1200.0, 0.0}) {
+      const SpinChange full = spin_change(Variant::kFull, tau, t_end);
+      const SpinChange qs = spin_change(Variant::kQuasiStatic, tau, t_end);
+      const SpinChange th = spin_change(Variant::kThesis, tau, t_end);
+      std::printf("VALIDATION reference_spin T=%g tau=%g final_mean: FULL=%.3f%% QS=%.3f%% THESIS=%.3f%% | "
+                  "peak_e_rel during (after): FULL=%.3f (%.3f) QS=%.3f (%.3f) THESIS=%.3f (%.3f) | "
+                  "h_peak=%.3e N m s\n",
+                  t_end, tau, 100 * full.mean_rel, 100 * qs.mean_rel, 100 * th.mean_rel,
+                  full.e_peak_rel, full.e_peak_after_rel, qs.e_peak_rel, qs.e_peak_after_rel,
+                  th.e_peak_rel, th.e_peak_after_rel, full.h_peak_Nms);
+      EXPECT_NEAR(full.mean_rel, -0.134, 0.001) << tau;
+      EXPECT_NEAR(qs.mean_rel, -0.137, 0.001) << tau;
+      EXPECT_NEAR(th.mean_rel, 0.062, 0.001) << tau;
+      // Peak |w - w0| / |w0| during the extraction (note section 10: FULL 0.163 / 1.29,
+      // QS 0.137, THESIS 0.074 / 0.071).
+      EXPECT_NEAR(full.e_peak_rel, t_end > 600.0 ? 0.163 : 1.29, t_end > 600.0 ? 0.003 : 0.05);
+      EXPECT_NEAR(qs.e_peak_rel, 0.137, 0.002);
+      EXPECT_NEAR(th.e_peak_rel, t_end > 600.0 ? 0.074 : 0.071, 0.01);
+    }
   }
 }
 

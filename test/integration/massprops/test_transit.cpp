@@ -116,7 +116,7 @@ TEST(Transit, JumpsOfTheTeleportAndContinuityWithTransit) {
   }
 }
 
-// The note's figures over the 20-min, r = 1.5 m extraction (thesis's scaled profile):
+// MP-15: the note's figures over the 20-min, r = 1.5 m extraction (thesis's scaled profile):
 // I_G,xx and I_G,yy rise by 16.7 % and 15.8 %, I_D,xx and I_D,yy fall by 6.2 % and 5.8 %,
 // G moves 0.88 m. (|h| peaks at 7.1e4 N m s here, where the note says 6.5e4: reported in
 // docs/model.md, not asserted.)
