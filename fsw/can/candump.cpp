@@ -6,6 +6,7 @@ namespace {
 constexpr char kHex[] = "0123456789ABCDEF";
 constexpr std::uint8_t kLogBrs = 0x1;  // flags nibble as can-utils writes it (CANFD_BRS)
 constexpr std::uint8_t kLogEsi = 0x2;  // CANFD_ESI
+constexpr std::uint8_t kLogFdf = 0x4;  // CANFD_FDF: set by the kernel on every FD frame
 constexpr std::uint32_t kErrFlag = 0x20000000u;  // CAN_ERR_FLAG in a logged identifier
 
 int hex_value(char c) {
@@ -85,7 +86,7 @@ std::size_t format_candump_line(const CanFrame& frame, std::int64_t time_ns, con
   o.put_hex(frame.id, frame.is_extended() ? 8 : 3);
   o.put('#');
   if (fd) {
-    std::uint32_t nib = 0;
+    std::uint32_t nib = kLogFdf;  // what candump itself writes for an FD frame
     if ((frame.flags & kFlagBrs) != 0) nib |= kLogBrs;
     if ((frame.flags & kFlagEsi) != 0) nib |= kLogEsi;
     o.put('#');

@@ -1,7 +1,9 @@
 #pragma once
 // candump log lines (can-utils `candump -l` / canplayer format), without heap or OS:
 //   (1700000000.123456) vcan0 110#00112233          classic CAN
-//   (1700000000.123456) vcan0 110##1001122...       CAN FD: '##', one flags nibble, data
+//   (1700000000.123456) vcan0 110##5001122...       CAN FD: '##', one flags nibble, data
+// The flags nibble is CANFD_BRS 0x1 | CANFD_ESI 0x2 | CANFD_FDF 0x4, as candump writes it
+// (FDF always set on FD frames); the parser ignores FDF and unknown bits.
 // Identifiers: 3 hex digits (11-bit) or 8 (29-bit). Timestamps: seconds.microseconds.
 // Requirements: docs/sdd/can.md (CAN-2x).
 #include <cstddef>

@@ -29,7 +29,7 @@ TEST(Candump, FormatsClassicFdAndExtendedLikeCanUtils) {  // CAN-20
   EXPECT_EQ(fmt(c, 1'700'000'000'123'456'789), "(1700000000.123456) vcan0 123#DEAD0F");
   c.flags = kFlagFd | kFlagBrs;
   c.len = 12;
-  EXPECT_EQ(fmt(c, 5'000), "(0000000000.000005) vcan0 123##1DEAD0F000000000000000000");
+  EXPECT_EQ(fmt(c, 5'000), "(0000000000.000005) vcan0 123##5DEAD0F000000000000000000");
   CanFrame e;
   e.id = 0x1ABCDEF0;
   e.flags = kFlagExtended;
