@@ -15,3 +15,11 @@ spinhold_benchmark(bench_massprops SOURCES bench_massprops.cpp LIBS spinhold_fsw
 if(SPINHOLD_GROUND)
   spinhold_benchmark(bench_plant SOURCES bench_plant.cpp LIBS spinhold_plant)
 endif()
+
+# The history behind `spinhold massprops` (CLI-20 in docs/sdd/cli.md).
+if(SPINHOLD_GROUND)
+  spinhold_benchmark(bench_massprops_history SOURCES bench_massprops_history.cpp
+                     LIBS spinhold_scenario)
+  target_compile_definitions(bench_massprops_history PRIVATE
+    SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
