@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fsw/massprops/reference_case.hpp"
 #include "sim/scenario/error.hpp"
 #include "sim/scenario/scenario.hpp"
 
@@ -29,6 +30,40 @@ TEST(ShippedScenarios, AllLoad) {
   EXPECT_EQ(count, 17);  // reference + 16 thesis cases
 }
 
+void expect_same_config(const massprops::Config& a, const massprops::Config& b, const std::string& f) {
+  ASSERT_EQ(a.body.box_count, b.body.box_count) << f;
+  for (int i = 0; i < a.body.box_count; ++i) {
+    const auto& x = a.body.boxes[static_cast<std::size_t>(i)];
+    const auto& y = b.body.boxes[static_cast<std::size_t>(i)];
+    EXPECT_EQ(x.min_m, y.min_m) << f << " box " << i;
+    EXPECT_EQ(x.max_m, y.max_m) << f << " box " << i;
+    EXPECT_EQ(x.density_kgpm3, y.density_kgpm3) << f << " box " << i;
+  }
+  EXPECT_EQ(a.lander.mass_kg, b.lander.mass_kg) << f;
+  EXPECT_EQ(a.lander.center_m, b.lander.center_m) << f;
+  EXPECT_EQ(a.lander.inertia_about_center_kgm2, b.lander.inertia_about_center_kgm2) << f;
+  EXPECT_EQ(a.drill.radius_m, b.drill.radius_m) << f;
+  EXPECT_EQ(a.drill.bottom_z_m, b.drill.bottom_z_m) << f;
+  EXPECT_EQ(a.transfer.store_m, b.transfer.store_m) << f;
+  EXPECT_EQ(a.transfer.discard_m, b.transfer.discard_m) << f;
+  EXPECT_EQ(a.transfer.transit_time_s, b.transfer.transit_time_s) << f;
+}
+
+// SC-16: the reference file is the massprops engineer's reference case (written independently
+// in fsw/massprops/reference_case.hpp), from rest over 20 min.
+TEST(ShippedScenarios, ReferenceIsTheReferenceCase) {
+  const Scenario s = load_scenario(SPINHOLD_SOURCE_DIR "/sim/scenarios/reference.toml");
+  expect_same_config(s.config, massprops::reference_config(1.5, -22.0, 30.0), s.file);
+  const auto p = massprops::reference_profile(1200.0, true);
+  EXPECT_EQ(s.profile.duration_s, p.duration_s);
+  EXPECT_EQ(s.profile.start_rate_mps, p.start_rate_mps);
+  EXPECT_EQ(s.profile.start_accel_mps2, p.start_accel_mps2);
+  EXPECT_EQ(s.profile.alpha_start, p.alpha_start);
+  EXPECT_EQ(s.profile.alpha_end, p.alpha_end);
+  EXPECT_EQ(s.run.duration_s, 1200.0);
+  EXPECT_NEAR(s.spin.omega0_radps.norm(), massprops::thesis_spin_radps().norm(), 1e-18);
+}
+
 TEST(ShippedScenarios, ThesisMatrixComplete) {
   std::set<std::tuple<double, double, double>> cases;
   for (const auto& e : fs::directory_iterator(SPINHOLD_SOURCE_DIR "/sim/scenarios/thesis")) {
@@ -36,13 +71,17 @@ TEST(ShippedScenarios, ThesisMatrixComplete) {
     const Scenario s = load_scenario(e.path().string());
     const double T = s.profile.duration_s;
     cases.emplace(s.config.drill.radius_m, s.config.drill.bottom_z_m, T);
+    expect_same_config(s.config,
+                       massprops::reference_config(s.config.drill.radius_m,
+                                                   s.config.drill.bottom_z_m, 0.0),
+                       s.file);
     EXPECT_DOUBLE_EQ(s.profile.start_rate_mps, 1e-2 * (120.0 / T)) << s.file;
     EXPECT_DOUBLE_EQ(s.profile.start_accel_mps2, 1.5e-4 * (120.0 / T) * (120.0 / T)) << s.file;
     EXPECT_EQ(s.profile_start_s, 0.0) << s.file;
     EXPECT_EQ(s.profile.alpha_start, 0.1) << s.file;
     EXPECT_EQ(s.profile.alpha_end, 1.0) << s.file;
     EXPECT_EQ(s.config.transfer.transit_time_s, 0.0) << s.file;
-    EXPECT_EQ(s.spin.omega0_radps, Vec3(6.114e-4, 4.442e-4, 4.363e-4)) << s.file;
+    EXPECT_EQ(s.spin.omega0_radps, massprops::thesis_spin_radps()) << s.file;
     EXPECT_GE(s.run.duration_s, T) << s.file;
   }
   std::set<std::tuple<double, double, double>> want;
