@@ -7,17 +7,17 @@ namespace {
 constexpr double kU32Max = 4294967295.0;
 
 constexpr SignalDef crc(const char* name) {
-  return {name, 0, 8, false, 1.0, 0.0, 0.0, 255.0, "", SignalRole::kE2eCrc};
+  return make_signal(name, 0, 8, false, 1.0, 0.0, 0.0, 255.0, "", SignalRole::kE2eCrc);
 }
 constexpr SignalDef counter(const char* name) {
-  return {name, 8, 4, false, 1.0, 0.0, 0.0, 14.0, "", SignalRole::kE2eCounter};
+  return make_signal(name, 8, 4, false, 1.0, 0.0, 0.0, 14.0, "", SignalRole::kE2eCounter);
 }
 constexpr SignalDef u32(const char* name, std::uint16_t start) {
-  return {name, start, 32, false, 1.0, 0.0, 0.0, kU32Max, "", SignalRole::kData};
+  return make_signal(name, start, 32, false, 1.0, 0.0, 0.0, kU32Max, "", SignalRole::kData);
 }
 constexpr SignalDef data(const char* name, std::uint16_t start, std::uint8_t len, bool sgn,
                          double factor, double min, double max, const char* unit) {
-  return {name, start, len, sgn, factor, 0.0, min, max, unit, SignalRole::kData};
+  return make_signal(name, start, len, sgn, factor, 0.0, min, max, unit, SignalRole::kData);
 }
 
 // Receiver tolerance for periodic frames: one lost frame is OK-SOME-LOST (the tolerance

@@ -47,9 +47,6 @@ std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit, std::ui
   return raw;
 }
 
-std::int64_t raw_min(const SignalDef& s) { return std::llround((s.min - s.offset) / s.factor); }
-std::int64_t raw_max(const SignalDef& s) { return std::llround((s.max - s.offset) / s.factor); }
-
 CodecError encode_signal(const SignalDef& s, double phys, std::uint8_t* data) {
   if (!std::isfinite(phys)) return CodecError::kNotFinite;
   const double raw_d = (phys - s.offset) / s.factor;

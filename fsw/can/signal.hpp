@@ -26,7 +26,23 @@ struct SignalDef {
   double max;
   const char* unit;
   SignalRole role;
+  std::int64_t raw_lo;        ///< round((min - offset) / factor), precomputed (see make_signal)
+  std::int64_t raw_hi;        ///< round((max - offset) / factor)
 };
+
+/// Round half away from zero, usable in constant expressions (std::llround is not).
+[[nodiscard]] constexpr std::int64_t round_to_int64(double v) {
+  return v >= 0.0 ? static_cast<std::int64_t>(v + 0.5) : -static_cast<std::int64_t>(-v + 0.5);
+}
+
+/// A signal with its raw limits derived from the physical ones.
+[[nodiscard]] constexpr SignalDef make_signal(const char* name, std::uint16_t start_bit,
+                                              std::uint8_t length, bool is_signed, double factor,
+                                              double offset, double min, double max,
+                                              const char* unit, SignalRole role) {
+  return {name, start_bit, length, is_signed, factor, offset, min, max, unit, role,
+          round_to_int64((min - offset) / factor), round_to_int64((max - offset) / factor)};
+}
 
 enum class CodecError : std::uint8_t {
   kNone = 0,
@@ -54,8 +70,8 @@ void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length, s
                                     std::uint8_t length);
 
 /// Smallest and largest raw integers allowed by the signal's physical limits.
-[[nodiscard]] std::int64_t raw_min(const SignalDef& s);
-[[nodiscard]] std::int64_t raw_max(const SignalDef& s);
+[[nodiscard]] inline std::int64_t raw_min(const SignalDef& s) { return s.raw_lo; }
+[[nodiscard]] inline std::int64_t raw_max(const SignalDef& s) { return s.raw_hi; }
 
 /// Physical value -> raw field in data. Error (data untouched) if not finite or out of range.
 [[nodiscard]] CodecError encode_signal(const SignalDef& s, double phys, std::uint8_t* data);
