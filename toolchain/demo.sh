@@ -6,6 +6,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 toolchain/bootstrap-deps.sh core >&2
-cmake --preset host-release >&2
+cmake --preset host-release >/dev/null  # errors still reach stderr
 cmake --build --preset host-release -j "$(nproc)" --target spinhold >&2
 exec build/host-release/sim/spinhold massprops sim/scenarios/reference.toml "$@"
