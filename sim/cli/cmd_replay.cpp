@@ -1,0 +1,64 @@
+// spinhold replay LOG [--fsw-config FILE]
+// Feeds a recorded candump log to the flight task and checks that it reproduces the logged
+// FSW frames bit for bit (docs/sim.md, SIM-13). Exit 0: all reproduced; 1: a difference.
+#include <iostream>
+#include <memory>
+
+#include "fsw/hinf/reference_design.hpp"
+#include "sim/cli/commands.hpp"
+#include "sim/simulator/replay.hpp"
+#include "sim/simulator/session.hpp"
+
+namespace spinhold::cli {
+
+namespace {
+
+struct ReplayCliOptions {
+  std::string log;
+  std::string fsw_config{"sim/fsw-config/reference.cfg"};
+};
+
+int run_replay(const ReplayCliOptions& o) {
+  task::FswConfig cfg;
+  std::vector<can::CandumpRecord> log;
+  try {
+    cfg = simulator::load_fsw_config(o.fsw_config);
+    log = simulator::read_candump_file(o.log);
+  } catch (const std::exception& e) {
+    throw InputError(e.what());
+  }
+  const simulator::ReplayResult r = simulator::replay(log, cfg, hinf::reference_design());
+  std::cout << "spinhold replay: " << o.log << ": " << log.size() << " frames, " << r.cycles
+            << (r.lockstep ? " cycles (tick frames)" : " cycles (from the torque commands)")
+            << ", " << r.compared << " FSW frames compared (" << r.torque_commands
+            << " torque commands), " << r.mismatches << " different\n";
+  if (r.compared == 0) {
+    std::cout << "  the log holds no FSW frames to compare\n";
+    return 1;
+  }
+  if (r.mismatches != 0) {
+    std::cout << "  first difference: " << r.first_mismatch << '\n';
+    return 1;
+  }
+  std::cout << "  all reproduced bit for bit\n";
+  return 0;
+}
+
+}  // namespace
+
+void register_replay(CLI::App& app) {
+  auto o = std::make_shared<ReplayCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "replay", "Feed a recorded candump log to the flight task and check that it reproduces "
+                "the logged commands bit for bit");
+  sub->add_option("log", o->log, "candump log (e.g. bus.log of spinhold sim)")->required();
+  sub->add_option("--fsw-config", o->fsw_config,
+                  "FSW configuration the log was recorded with (default "
+                  "sim/fsw-config/reference.cfg)");
+  sub->callback([o] {
+    const int rc = run_replay(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace spinhold::cli

@@ -1,0 +1,85 @@
+// spinhold sim SCENARIO [--can IFACE] [--lockstep | --realtime [--speed X]] [--inproc]
+//                       [--out DIR] [--fsw-config FILE] [--duration S] [--timeout-ms N]
+//                       [--no-plots]
+// The closed loop against the flight software (docs/sim.md, SIM-01).
+#include <iostream>
+#include <memory>
+
+#include "sim/cli/commands.hpp"
+#include "sim/simulator/record.hpp"
+#include "sim/simulator/session.hpp"
+
+namespace spinhold::cli {
+
+namespace {
+
+struct SimCliOptions {
+  simulator::SessionOptions session;
+  bool lockstep{false};
+  bool realtime{false};
+  double speed{1.0};
+  double duration_s{0.0};
+  int timeout_ms{2000};
+  bool no_plots{false};
+};
+
+void run_sim(SimCliOptions& o) {
+  if (!(o.speed > 0.0) || !std::isfinite(o.speed))
+    throw InputError("--speed must be a positive number (got " + std::to_string(o.speed) + ")");
+  if (o.duration_s < 0.0 || !std::isfinite(o.duration_s))
+    throw InputError("--duration must be positive seconds");
+  if (o.timeout_ms <= 0) throw InputError("--timeout-ms must be positive");
+  auto& s = o.session;
+  s.run.time = o.realtime ? simulator::TimeMode::kRealtime : simulator::TimeMode::kLockstep;
+  s.run.speed = o.speed;
+  s.run.duration_s = o.duration_s;
+  s.run.timeout_ns = static_cast<std::int64_t>(o.timeout_ms) * 1000000;
+  s.plots = !o.no_plots;
+  nlohmann::json summary;
+  try {
+    summary = simulator::run_session(s);
+  } catch (const simulator::SessionError& e) {
+    throw InputError(e.what());
+  }
+  std::cout << "spinhold sim: " << summary["scenario"].get<std::string>() << " ("
+            << summary["mode"].get<std::string>() << ", " << summary["link"].get<std::string>()
+            << ", plant " << summary["plant"].get<std::string>() << ")\n"
+            << simulator::format_summary_table(summary)
+            << "  outputs in " << summary["out_dir"].get<std::string>()
+            << "/: timeseries.csv summary.json bus.log"
+            << (s.plots ? " rate_error.png torque.png inertia.png" : "") << '\n';
+}
+
+}  // namespace
+
+void register_sim(CLI::App& app) {
+  auto o = std::make_shared<SimCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "sim", "Closed loop: truth plant, sensors and thrusters against the flight software, "
+             "over CAN (spinhold-fsw on IFACE) or in process");
+  sub->add_option("scenario", o->session.scenario_file, "scenario file (docs/scenario.md)")
+      ->required();
+  auto* can = sub->add_option("--can", o->session.iface, "CAN interface (default vcan0)");
+  auto* ls = sub->add_flag("--lockstep", o->lockstep,
+                           "one FSW cycle per tick frame, bit-reproducible (the default)");
+  auto* rt = sub->add_flag("--realtime", o->realtime,
+                           "wall-clock pacing; the FSW free-runs on its own clock");
+  ls->excludes(rt);
+  sub->add_option("--speed", o->speed, "real time: simulated seconds per wall second (default 1)")
+      ->needs(rt);
+  auto* ip = sub->add_flag("--inproc", o->session.inproc,
+                           "run the flight task in this process (no bus; same trajectory as "
+                           "lockstep over CAN)");
+  ip->excludes(rt);
+  ip->excludes(can);
+  sub->add_option("--out", o->session.out_dir, "output folder (default out/<scenario name>)");
+  sub->add_option("--fsw-config", o->session.fsw_config_file,
+                  "FSW configuration (default: the scenario's [sim].fsw_config)");
+  sub->add_option("--duration", o->duration_s, "simulated seconds (default: the scenario's run)");
+  sub->add_option("--timeout-ms", o->timeout_ms,
+                  "lockstep: longest wait for the FSW's answer to a tick (default 2000)");
+  sub->add_flag("--no-plots", o->no_plots, "skip the PNG plots");
+  sub->callback([o] { run_sim(*o); });
+}
+
+}  // namespace spinhold::cli

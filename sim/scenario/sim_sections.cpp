@@ -1,0 +1,103 @@
+// The scenario sections of the simulator: [sim], [sensors.gyro], [sensors.drill], [thrusters]
+// (docs/scenario.md; requirements SIM-0x in docs/sdd/sim.md). All optional; defaults in
+// sim/simulator/params.hpp. Owned by the simulator; called from parse_scenario().
+#include <cmath>
+#include <filesystem>
+
+#include "sim/scenario/reader.hpp"
+#include "sim/scenario/scenario.hpp"
+
+namespace spinhold::scenario {
+
+namespace {
+
+void non_negative(TableReader& t, std::string_view key, double& field) {
+  if (auto v = t.number_or(key, field)) {
+    if (t.check(*v >= 0.0, key, "must not be negative (got " + format_number(*v) + ")"))
+      field = *v;
+  }
+}
+
+void positive(TableReader& t, std::string_view key, double& field) {
+  if (auto v = t.number_or(key, field)) {
+    if (t.check(*v > 0.0, key, "must be positive (got " + format_number(*v) + ")")) field = *v;
+  }
+}
+
+void optional_vec3(TableReader& t, std::string_view key, Vec3& field) {
+  if (!t.has(key)) return;
+  if (auto v = t.vec3(key)) field = *v;
+}
+
+}  // namespace
+
+void read_sim_sections(TableReader& root, SimSection& sim, const std::string& scenario_file) {
+  auto& p = sim.params;
+  if (auto t = root.table("sim", false)) {
+    if (auto v = t->string("plant", std::string("full"))) {
+      if (*v == "full") p.plant = simulator::PlantVariant::kFull;
+      else if (*v == "quasi-static") p.plant = simulator::PlantVariant::kQuasiStatic;
+      else if (*v == "thesis") p.plant = simulator::PlantVariant::kThesis;
+      else t->fail("plant", "must be \"full\", \"quasi-static\" or \"thesis\" (got \"" + *v + "\")");
+    }
+    if (auto v = t->number_or("seed", 1.0)) {
+      if (t->check(*v >= 0.0 && *v <= 9007199254740992.0 && std::floor(*v) == *v, "seed",
+                   "must be a whole number in [0, 2^53] (got " + format_number(*v) + ")"))
+        p.seed = static_cast<std::uint64_t>(*v);
+    }
+    if (auto v = t->string("fsw_config", std::string())) {
+      // Relative to the scenario file's folder, so a scenario names its FSW configuration
+      // wherever it is run from.
+      if (!v->empty()) {
+        const std::filesystem::path f(*v);
+        sim.fsw_config = f.is_absolute()
+                             ? *v
+                             : (std::filesystem::path(scenario_file).parent_path() / f)
+                                   .lexically_normal()
+                                   .string();
+      }
+    }
+    t->finish();
+  }
+  if (auto sensors = root.table("sensors", false)) {
+    if (auto g = sensors->table("gyro", false)) {
+      positive(*g, "rate_hz", p.gyro.rate_hz);
+      non_negative(*g, "noise_sigma_radps", p.gyro.noise_sigma_radps);
+      optional_vec3(*g, "bias_radps", p.gyro.bias_radps);
+      non_negative(*g, "bias_walk_radps_per_sqrts", p.gyro.bias_walk_radps_per_sqrts);
+      non_negative(*g, "quantum_radps", p.gyro.quantum_radps);
+      non_negative(*g, "range_radps", p.gyro.range_radps);
+      g->finish();
+    }
+    if (auto d = sensors->table("drill", false)) {
+      positive(*d, "rate_hz", p.drill.rate_hz);
+      non_negative(*d, "position_sigma_m", p.drill.position_sigma_m);
+      non_negative(*d, "position_quantum_m", p.drill.position_quantum_m);
+      non_negative(*d, "velocity_sigma_mps", p.drill.velocity_sigma_mps);
+      non_negative(*d, "velocity_quantum_mps", p.drill.velocity_quantum_mps);
+      non_negative(*d, "mass_sigma_kg", p.drill.mass_sigma_kg);
+      non_negative(*d, "mass_quantum_kg", p.drill.mass_quantum_kg);
+      d->finish();
+    }
+    sensors->finish();
+  }
+  if (auto t = root.table("thrusters", false)) {
+    auto& th = p.thrusters;
+    optional_vec3(*t, "limit_Nm", th.limit_Nm);
+    t->check((th.limit_Nm.array() > 0.0).all(), "limit_Nm", "every axis limit must be positive");
+    if (auto v = t->number_or("latency_cycles", th.latency_cycles)) {
+      if (t->check(*v >= 0.0 && *v <= 100.0 && std::floor(*v) == *v, "latency_cycles",
+                   "must be a whole number of cycles in [0, 100] (got " + format_number(*v) + ")"))
+        th.latency_cycles = static_cast<int>(*v);
+    }
+    optional_vec3(*t, "misalignment_rad", th.misalignment_rad);
+    t->check(th.misalignment_rad.norm() <= 0.1, "misalignment_rad",
+             "a misalignment is a small rotation: at most 0.1 rad");
+    optional_vec3(*t, "scale_error", th.scale_error);
+    t->check((th.scale_error.array() > -1.0).all(), "scale_error",
+             "each axis must keep a positive gain (scale error > -1)");
+    t->finish();
+  }
+}
+
+}  // namespace spinhold::scenario

@@ -1,0 +1,55 @@
+#include "sim/simulator/link.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "fsw/can/dictionary.hpp"
+
+namespace spinhold::simulator {
+
+bool PortLink::send(const can::CanFrame& frame) { return port_.send(frame) == bsp::TxStatus::kOk; }
+
+bool PortLink::receive(can::CanFrame& out, std::int64_t timeout_ns) {
+  if (port_.receive(out) == bsp::RxStatus::kFrame) return true;
+  if (timeout_ns <= 0) return false;
+  if (port_.wait_readable(timeout_ns) != bsp::WaitStatus::kReadable) return false;
+  return port_.receive(out) == bsp::RxStatus::kFrame;
+}
+
+InprocLink::InprocLink(const task::FswConfig& config, const hinf::Design& design)
+    : state_(std::make_unique<task::State>()) {
+  const task::InitResult r = task::init(*state_, config, design);
+  if (r.status != task::InitStatus::kOk)
+    throw std::invalid_argument("flight task refused its configuration (init status " +
+                                std::to_string(static_cast<int>(r.status)) + ")");
+  pending_.reserve(task::kMaxRxFrames);
+}
+
+bool InprocLink::send(const can::CanFrame& frame) {
+  if (frame.id != can::kIdLockstepTick) {
+    pending_.push_back(frame);
+    return true;
+  }
+  can::LockstepTick tick;
+  if (!can::decode(frame, tick).ok()) return true;  // the FSW ignores a malformed tick too
+  run_cycle(tick.step, 0);
+  return true;
+}
+
+void InprocLink::run_cycle(std::uint32_t cycle, std::uint32_t missed_cycles) {
+  std::array<can::CanFrame, task::kTxFrames> tx{};
+  int n = 0;
+  task::cycle(*state_, pending_.data(), static_cast<int>(pending_.size()), cycle, missed_cycles,
+              false, tx, n);
+  pending_.clear();
+  for (int i = 0; i < n; ++i) out_.push_back(tx[static_cast<std::size_t>(i)]);
+}
+
+bool InprocLink::receive(can::CanFrame& out, std::int64_t) {
+  if (out_.empty()) return false;
+  out = out_.front();
+  out_.pop_front();
+  return true;
+}
+
+}  // namespace spinhold::simulator

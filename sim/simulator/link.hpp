@@ -1,0 +1,62 @@
+#pragma once
+// How the simulator reaches the flight software: over a CAN port (SocketCAN on vcan0, or the
+// in-memory bus), or in process, calling the flight task's cycle directly on the same frames.
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "bsp/can_port.hpp"
+#include "fsw/can/frame.hpp"
+#include "fsw/hinf/controller.hpp"
+#include "fsw/task/config.hpp"
+#include "fsw/task/task.hpp"
+
+namespace spinhold::simulator {
+
+class FswLink {
+ public:
+  virtual ~FswLink() = default;
+  /// Sends one frame to the FSW. False if the port refused it (counted by the port).
+  virtual bool send(const can::CanFrame& frame) = 0;
+  /// The next frame from the FSW, waiting at most timeout_ns (0: poll). False: none.
+  virtual bool receive(can::CanFrame& out, std::int64_t timeout_ns) = 0;
+  /// Receive-side drops the port counted (queue overflow), for "frames lost".
+  virtual std::uint64_t rx_dropped() const = 0;
+};
+
+/// A CAN port shared with an FSW on the other end (another process on vcan0, or a thread on
+/// the in-memory bus).
+class PortLink final : public FswLink {
+ public:
+  explicit PortLink(bsp::CanPort& port) : port_(port) {}
+  bool send(const can::CanFrame& frame) override;
+  bool receive(can::CanFrame& out, std::int64_t timeout_ns) override;
+  std::uint64_t rx_dropped() const override { return port_.counters().rx_dropped; }
+
+ private:
+  bsp::CanPort& port_;
+};
+
+/// The flight task in this process (SIM-04). Frames sent are queued as the FSW's receive
+/// queue would hold them; a tick frame runs exactly one task::cycle on the frames that came
+/// before it, as spinhold-fsw does in lockstep, and the cycle's frames become receivable.
+class InprocLink final : public FswLink {
+ public:
+  /// Throws std::invalid_argument when the task refuses the configuration or design.
+  InprocLink(const task::FswConfig& config, const hinf::Design& design);
+  bool send(const can::CanFrame& frame) override;
+  bool receive(can::CanFrame& out, std::int64_t timeout_ns) override;
+  std::uint64_t rx_dropped() const override { return dropped_; }
+  /// Runs one task::cycle on the frames sent since the previous one (what a tick does).
+  void run_cycle(std::uint32_t cycle, std::uint32_t missed_cycles);
+  const task::State& state() const { return *state_; }
+
+ private:
+  std::unique_ptr<task::State> state_;
+  std::vector<can::CanFrame> pending_;
+  std::deque<can::CanFrame> out_;
+  std::uint64_t dropped_{0};
+};
+
+}  // namespace spinhold::simulator

@@ -1,0 +1,38 @@
+#pragma once
+// Everything `spinhold sim` does around the closed loop: reading the FSW configuration,
+// choosing the link (SocketCAN, in-process), writing the output folder (SIM-01, SIM-10..12).
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "fsw/task/config.hpp"
+#include "sim/scenario/scenario.hpp"
+#include "sim/simulator/simulator.hpp"
+
+namespace spinhold::simulator {
+
+/// Bad input found while preparing a run (unreadable or invalid FSW configuration, an
+/// interface that cannot be opened): the command line reports it and exits with status 2.
+class SessionError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads and checks an FSW configuration file (fsw/task/config_parser.hpp).
+task::FswConfig load_fsw_config(const std::string& path);
+
+struct SessionOptions {
+  std::string scenario_file;
+  std::string fsw_config_file;   ///< empty: the scenario's [sim].fsw_config
+  std::string out_dir;           ///< empty: out/<scenario name>
+  std::string iface{"vcan0"};
+  bool inproc{false};
+  bool plots{true};
+  RunOptions run{};
+};
+
+/// Runs the simulation and writes timeseries.csv, summary.json, bus.log (candump) and the
+/// plots into the output folder. Returns the summary.
+nlohmann::json run_session(const SessionOptions& options);
+
+}  // namespace spinhold::simulator

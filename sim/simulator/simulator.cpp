@@ -1,0 +1,410 @@
+#include "sim/simulator/simulator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+#include "fsw/can/candump.hpp"
+#include "fsw/can/dictionary.hpp"
+#include "sim/simulator/record.hpp"
+#include "sim/simulator/sensors.hpp"
+#include "sim/simulator/stats.hpp"
+#include "sim/simulator/thrusters.hpp"
+#include "sim/simulator/truth.hpp"
+
+namespace spinhold::simulator {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::int64_t period_ns(double rate_hz) {
+  return static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
+}
+
+double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+
+/// The simulator's receiving end of the FSW's frames: E2E check, decode, and the latest
+/// content of each message (SIM-09).
+class FswReceiver {
+ public:
+  /// Returns the frame's message identifier when it was usable, 0 otherwise.
+  std::uint32_t take(const can::CanFrame& f) {
+    switch (f.id) {
+      case can::kIdTorqueCommand: return accept(f, torque_state_, torque_, 0) ? f.id : 0;
+      case can::kIdFswStatus: return accept(f, status_state_, status_, 1) ? f.id : 0;
+      case can::kIdMassPropsA:
+        if (!accept(f, a_state_, a_, 2)) return 0;
+        fuse();
+        return f.id;
+      case can::kIdMassPropsB:
+        if (!accept(f, b_state_, b_, 3)) return 0;
+        fuse();
+        return f.id;
+      default: ++foreign_; return 0;
+    }
+  }
+
+  /// Index of an FSW message among the four of a cycle, -1 for others.
+  static int slot_of(std::uint32_t id) {
+    switch (id) {
+      case can::kIdTorqueCommand: return 0;
+      case can::kIdFswStatus: return 1;
+      case can::kIdMassPropsA: return 2;
+      case can::kIdMassPropsB: return 3;
+      default: return -1;
+    }
+  }
+  /// Cycle number carried by the last usable frame of message id.
+  std::uint32_t cycle_of(std::uint32_t id) const {
+    switch (id) {
+      case can::kIdTorqueCommand: return torque_.cycle;
+      case can::kIdFswStatus: return status_.cycle;
+      case can::kIdMassPropsA: return a_.cycle;
+      case can::kIdMassPropsB: return b_.cycle;
+      default: return 0;
+    }
+  }
+  const can::TorqueCommand& torque() const { return torque_; }
+  const can::FswStatus& status() const { return status_; }
+  const can::MassPropsEstimate& estimate() const { return estimate_; }
+  bool have_torque() const { return have_torque_; }
+  std::uint64_t e2e_errors() const { return e2e_errors_; }
+  std::uint64_t lost() const { return lost_; }
+  std::uint64_t foreign() const { return foreign_; }
+
+ private:
+  template <class M>
+  bool accept(const can::CanFrame& f, can::E2eP01CheckState& st, M& out, int slot) {
+    // Frames lost: gaps in the sender's alive counter (0..14), whatever the E2E state machine
+    // tolerates.
+    if (f.len >= 2) {
+      const std::uint8_t c = can::e2e_p01_read_counter(can::def_of<M>().e2e, f.data.data());
+      if (seen_[slot] && c <= can::kE2eP01MaxCounter)
+        lost_ += static_cast<std::uint64_t>((c + 15 - last_counter_[slot] - 1) % 15);
+      if (c <= can::kE2eP01MaxCounter) {
+        last_counter_[slot] = c;
+        seen_[slot] = true;
+      }
+    }
+    M msg{};
+    const can::RxResult r = can::receive(&f, st, msg);
+    if (!r.usable()) {
+      ++e2e_errors_;
+      return false;
+    }
+    out = msg;
+    if constexpr (std::is_same_v<M, can::TorqueCommand>) have_torque_ = true;
+    return true;
+  }
+  void fuse() {
+    can::MassPropsEstimate e;
+    if (can::fuse(a_, b_, e)) estimate_ = e;
+  }
+
+  can::E2eP01CheckState torque_state_{}, status_state_{}, a_state_{}, b_state_{};
+  can::TorqueCommand torque_{};
+  can::FswStatus status_{};
+  can::MassPropsA a_{};
+  can::MassPropsB b_{};
+  can::MassPropsEstimate estimate_{};
+  bool have_torque_{false};
+  bool seen_[4]{false, false, false, false};
+  std::uint8_t last_counter_[4]{0, 0, 0, 0};
+  std::uint64_t e2e_errors_{0}, lost_{0}, foreign_{0};
+};
+
+/// Sensor side: samples on their own schedules, frames with E2E (SIM-06, SIM-07, SIM-09).
+class SensorSide {
+ public:
+  SensorSide(const SimParams& p)
+      : gyro_(p.gyro, stream_seed(p.seed, 0)),
+        drill_(p.drill, stream_seed(p.seed, 1)),
+        gyro_period_ns_(period_ns(p.gyro.rate_hz)),
+        drill_period_ns_(period_ns(p.drill.rate_hz)) {}
+
+  bool is_sample_time(std::int64_t t_ns) const {
+    return t_ns % gyro_period_ns_ == 0 || t_ns % drill_period_ns_ == 0;
+  }
+  /// Next sample instant after t_ns.
+  std::int64_t next_event_after(std::int64_t t_ns) const {
+    const std::int64_t g = (t_ns / gyro_period_ns_ + 1) * gyro_period_ns_;
+    const std::int64_t d = (t_ns / drill_period_ns_ + 1) * drill_period_ns_;
+    return std::min(g, d);
+  }
+
+  /// Takes the samples due at t_ns and appends their frames to `out`.
+  void sample(std::int64_t t_ns, const TruthSample& truth, std::vector<can::CanFrame>& out) {
+    if (t_ns % gyro_period_ns_ == 0) {
+      const double dt = gyro_samples_ == 0 ? 0.0 : seconds(gyro_period_ns_);
+      can::RateTelemetry m;
+      m.sample = gyro_samples_++;
+      m.sensor_ok = true;
+      m.rate_radps = gyro_.sample(truth.omega_radps, dt);
+      push(m, rate_tx_, out);
+    }
+    if (t_ns % drill_period_ns_ == 0) {
+      const DrillTruth d = drill_.sample(truth.drill);
+      can::DrillTelemetry m;
+      m.sample = drill_samples_++;
+      m.state = truth.drill_state;
+      m.core_bottom_pos_m = d.bottom_z_m;
+      m.core_bottom_rate_mps = d.bottom_rate_mps;
+      m.stored_mass_kg = d.stored_kg;
+      m.discarded_mass_kg = d.discarded_kg;
+      push(m, drill_tx_, out);
+    }
+  }
+
+  std::uint64_t encode_errors() const { return encode_errors_; }
+
+ private:
+  template <class M>
+  void push(const M& m, can::E2eP01ProtectState& st, std::vector<can::CanFrame>& out) {
+    can::CanFrame f;
+    // A value the dictionary cannot carry (e.g. a rate beyond the gyro frame's range) is not
+    // sent: the FSW sees the sample missing, as it would a sensor that stopped.
+    if (can::encode_protected(m, st, f).ok())
+      out.push_back(f);
+    else
+      ++encode_errors_;
+  }
+
+  Gyro gyro_;
+  DrillSensors drill_;
+  std::int64_t gyro_period_ns_, drill_period_ns_;
+  std::uint32_t gyro_samples_{0}, drill_samples_{0};
+  can::E2eP01ProtectState rate_tx_{}, drill_tx_{};
+  std::uint64_t encode_errors_{0};
+};
+
+class BusLog {
+ public:
+  BusLog(std::ostream* out, const std::string& iface) : out_(out), iface_(iface) {}
+  void write(const can::CanFrame& f, std::int64_t t_ns) {
+    if (out_ == nullptr) return;
+    char line[can::kMaxCandumpLine + 1];
+    if (can::format_candump_line(f, t_ns, iface_.c_str(), line, sizeof line) == 0)
+      throw std::runtime_error("candump log: frame 0x" + std::to_string(f.id) +
+                               " cannot be written");
+    *out_ << line << '\n';
+  }
+
+ private:
+  std::ostream* out_;
+  std::string iface_;
+};
+
+void validate(const SimParams& p, const RunOptions& o) {
+  auto need = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument(what);
+  };
+  need(o.cycle_s > 0.0 && std::isfinite(o.cycle_s), "FSW cycle period must be positive");
+  need(p.gyro.rate_hz > 0.0 && p.drill.rate_hz > 0.0, "sensor rates must be positive");
+  need(o.speed > 0.0 && std::isfinite(o.speed), "--speed must be positive");
+}
+
+}  // namespace
+
+nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimParams& params,
+                               FswLink& link, const RunOptions& opt, const RunSinks& sinks) {
+  validate(params, opt);
+  const double duration = opt.duration_s > 0.0 ? opt.duration_s : scenario.run.duration_s;
+  const std::int64_t cycle_ns = period_ns(1.0 / opt.cycle_s);
+  const auto cycles = static_cast<std::int64_t>(std::ceil(duration / opt.cycle_s - 1e-9));
+  const bool lockstep = opt.time == TimeMode::kLockstep;
+
+  Truth truth(scenario, params.plant, opt.cycle_s);
+  SensorSide sensors(params);
+  Thrusters thrusters(params.thrusters);
+  FswReceiver rx;
+  BusLog log(sinks.candump, opt.iface);
+  SummaryBuilder summary(opt.cycle_s, truth.omega0_norm());
+  if (sinks.csv != nullptr) write_csv_header(*sinks.csv);
+
+  std::vector<can::CanFrame> outbox;
+  outbox.reserve(16);
+  std::vector<double> rtt_us, arrival_jitter_us;
+  rtt_us.reserve(lockstep ? static_cast<std::size_t>(cycles) : 0);
+  std::uint64_t late_events = 0, tx_refused = 0;
+  double max_lateness_s = 0.0;
+  std::int64_t first_arrival_ns = -1;
+  std::uint32_t first_arrival_cycle = 0, last_arrival_cycle = 0;
+  std::uint64_t commands_received = 0;
+  bool have_first_status = false;
+  std::uint32_t first_overruns = 0;
+
+  const auto wall0 = Clock::now();
+  auto wall_ns = [&wall0]() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - wall0).count();
+  };
+  // Log time: simulated in lockstep (reproducible), wall clock since start in real time.
+  auto log_time = [&](std::int64_t sim_ns) { return lockstep ? sim_ns : wall_ns(); };
+  auto deadline_ns = [&](std::int64_t sim_ns) {
+    return static_cast<std::int64_t>(static_cast<double>(sim_ns) / opt.speed);
+  };
+
+  auto on_frame = [&](const can::CanFrame& f, std::int64_t sim_ns) {
+    log.write(f, log_time(sim_ns));
+    const std::uint32_t id = rx.take(f);
+    if (id == can::kIdFswStatus && !have_first_status) {
+      have_first_status = true;
+      first_overruns = rx.status().overruns;
+    }
+    if (!lockstep && id == can::kIdTorqueCommand) {
+      ++commands_received;
+      const std::int64_t now = wall_ns();
+      const std::uint32_t c = rx.torque().cycle;
+      if (first_arrival_ns < 0) {
+        first_arrival_ns = now;
+        first_arrival_cycle = c;
+      } else {
+        // Offset from the FSW's ideal cycle grid as seen at the bus (jitter of cycle start
+        // plus the variation of the bus latency).
+        const double ideal = static_cast<double>(first_arrival_ns) +
+                             static_cast<double>(c - first_arrival_cycle) * opt.cycle_s * 1e9;
+        arrival_jitter_us.push_back((static_cast<double>(now) - ideal) * 1e-3);
+      }
+      last_arrival_cycle = c;
+    }
+    return id;
+  };
+  auto send_all = [&](std::int64_t sim_ns) {
+    for (const auto& f : outbox) {
+      if (!link.send(f)) ++tx_refused;
+      log.write(f, log_time(sim_ns));
+    }
+    outbox.clear();
+  };
+  // Real time: receive until the wall clock reaches the deadline of simulated time sim_ns.
+  auto wait_until = [&](std::int64_t sim_ns) {
+    const std::int64_t deadline = deadline_ns(sim_ns);
+    can::CanFrame f;
+    for (;;) {
+      const std::int64_t now = wall_ns();
+      if (now >= deadline) {
+        const double late = seconds(now - deadline);
+        if (late > 0.5 * opt.cycle_s / opt.speed) ++late_events;
+        max_lateness_s = std::max(max_lateness_s, late);
+        while (link.receive(f, 0)) on_frame(f, sim_ns);
+        return;
+      }
+      if (link.receive(f, deadline - now)) on_frame(f, sim_ns);
+    }
+  };
+
+  std::int64_t t_ns = 0;
+  can::E2eP01ProtectState tick_tx{};
+  sensors.sample(0, truth.sample(), outbox);
+  for (std::int64_t k = 0; k < cycles; ++k) {
+    if (!lockstep) wait_until(t_ns);
+    send_all(t_ns);
+    if (lockstep) {
+      can::LockstepTick tick;
+      tick.step = static_cast<std::uint32_t>(k);
+      can::CanFrame f;
+      if (!can::encode_protected(tick, tick_tx, f).ok())
+        throw std::logic_error("tick frame cannot be encoded");
+      outbox.push_back(f);
+      const auto sent = Clock::now();
+      send_all(t_ns);
+      // The four frames of this cycle: torque command, status, mass properties A and B.
+      bool done[4] = {false, false, false, false};
+      int got = 0;
+      can::CanFrame in;
+      while (got < 4) {
+        const std::int64_t left =
+            opt.timeout_ns -
+            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - sent).count();
+        if (left <= 0 || !link.receive(in, left))
+          throw std::runtime_error("lockstep: the FSW did not answer tick " + std::to_string(k) +
+                                   " within " + std::to_string(opt.timeout_ns / 1000000) +
+                                   " ms (" + std::to_string(got) + " of its 4 frames arrived)");
+        const std::uint32_t id = on_frame(in, t_ns);
+        const int slot = FswReceiver::slot_of(id);
+        if (slot < 0 || done[slot] || rx.cycle_of(id) != tick.step) continue;
+        if (id == can::kIdTorqueCommand)
+          rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
+        done[slot] = true;
+        ++got;
+      }
+    }
+
+    // Row of t_k.
+    const TruthSample ts = truth.sample();
+    const Vec3 command = rx.have_torque() ? rx.torque().torque_Nm : Vec3::Zero();
+    const Vec3 applied = thrusters.step(command);
+    CycleRecord r;
+    r.t_s = ts.t_s;
+    r.omega_radps = ts.omega_radps;
+    r.omega_ref_radps = ts.omega_ref_radps;
+    r.attitude_error_rad = ts.attitude_error_rad;
+    r.command_Nm = command;
+    r.applied_Nm = applied;
+    r.feedforward_ideal_Nm = ts.feedforward_ideal_Nm;
+    r.saturated = thrusters.saturated();
+    r.inertia_true_kgm2 = ts.inertia_kgm2;
+    r.cg_true_m = ts.cg_m;
+    r.moved_mass_true_kg = ts.moved_mass_kg;
+    r.inertia_est_kgm2 = rx.estimate().inertia_kgm2;
+    r.cg_est_m = rx.estimate().cg_m;
+    r.moved_mass_est_kg = rx.estimate().mass_kg;
+    r.mode = static_cast<int>(rx.torque().mode);
+    r.fault_bits = rx.status().faults;
+    summary.add(r);
+    if (sinks.csv != nullptr) write_csv_row(*sinks.csv, r);
+
+    // Advance to t_{k+1}, stopping at each sensor sample instant. Samples at t_{k+1} go out
+    // with the next tick; in real time those between ticks go out when their time comes.
+    const std::int64_t t_next = (k + 1) * cycle_ns;
+    while (t_ns < t_next) {
+      const std::int64_t t_event = std::min(sensors.next_event_after(t_ns), t_next);
+      truth.advance_to(seconds(t_event), applied);
+      t_ns = t_event;
+      if (!sensors.is_sample_time(t_ns)) continue;
+      sensors.sample(t_ns, truth.sample(), outbox);
+      if (!lockstep && t_ns < t_next) {
+        wait_until(t_ns);
+        send_all(t_ns);
+      }
+    }
+  }
+  const double wall_s = seconds(wall_ns());
+
+  nlohmann::json extra;
+  extra["mode"] = lockstep ? "lockstep" : "realtime";
+  extra["plant"] = params.plant == PlantVariant::kFull          ? "full"
+                   : params.plant == PlantVariant::kQuasiStatic ? "quasi-static"
+                                                                : "thesis";
+  extra["cycle_s"] = opt.cycle_s;
+  extra["overruns"] = static_cast<long long>(rx.status().overruns);
+  extra["frames_lost"] = static_cast<long long>(rx.lost() + link.rx_dropped());
+  extra["e2e_errors"] = static_cast<long long>(rx.e2e_errors());
+  extra["encode_errors"] = static_cast<long long>(sensors.encode_errors());
+  extra["tx_refused"] = static_cast<long long>(tx_refused);
+  extra["final_fault_bits"] = rx.status().faults;
+  extra["wall_time_s"] = wall_s;
+  extra["realtime_factor"] = wall_s > 0.0 ? duration / wall_s : 0.0;
+  if (lockstep) {
+    extra["round_trip_us"] = to_json(percentiles(rtt_us));
+  } else {
+    extra["speed"] = opt.speed;
+    extra["late_events"] = static_cast<long long>(late_events);
+    extra["max_lateness_s"] = max_lateness_s;
+    std::vector<double> abs_jitter;
+    for (double j : arrival_jitter_us) abs_jitter.push_back(std::abs(j));
+    extra["command_arrival_jitter_us"] = to_json(percentiles(abs_jitter));
+    extra["fsw_commands_received"] = static_cast<long long>(commands_received);
+    extra["fsw_cycle_span"] =
+        commands_received == 0 ? 0LL
+                               : static_cast<long long>(last_arrival_cycle - first_arrival_cycle) + 1;
+    extra["fsw_overruns_during_run"] = static_cast<long long>(rx.status().overruns - first_overruns);
+  }
+  return summary.to_json(extra);
+}
+
+}  // namespace spinhold::simulator

@@ -1,0 +1,52 @@
+#pragma once
+// The closed loop: truth plant, sensors and thrusters on this side, the flight software on the
+// other side of a FswLink (SIM-01..SIM-04, SIM-09..SIM-14).
+//
+// Lockstep, cycle k (t_k = k * cycle):
+//   1. send the sensor frames of the samples taken in (t_{k-1}, t_k] (all at t = 0 for k = 0),
+//   2. send the tick frame with step k,
+//   3. wait for the FSW's four frames of cycle k (torque command, status, mass properties A and
+//      B); the tick-to-command time is the round trip,
+//   4. record the row of t_k, pass the command to the thrusters, and advance the truth to
+//      t_{k+1}, stopping at every sensor sample instant (and, inside the plant, at every
+//      profile breakpoint).
+// Nothing depends on wall time, so two runs are identical bit for bit, and the in-process link
+// (which runs the same task::cycle on the same frames) gives the same trajectory as CAN.
+//
+// Real time: the same schedule paced by the monotonic clock at `speed` simulated seconds per
+// wall second, no tick frames; the FSW free-runs on its own clock and the thrusters take, at
+// each t_k, the last command received before it.
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/scenario/scenario.hpp"
+#include "sim/simulator/link.hpp"
+#include "sim/simulator/params.hpp"
+
+namespace spinhold::simulator {
+
+enum class TimeMode { kLockstep, kRealtime };
+
+struct RunOptions {
+  TimeMode time{TimeMode::kLockstep};
+  double speed{1.0};               ///< real time only: simulated seconds per wall second
+  double cycle_s{0.1};             ///< FSW cycle period (the FSW configuration's sample time)
+  double duration_s{0.0};          ///< simulated time; <= 0: the scenario's [run] duration
+  std::int64_t timeout_ns{2'000'000'000};  ///< lockstep: longest wait for a cycle's frames
+  std::string iface{"vcan0"};      ///< interface name written in the candump log
+};
+
+struct RunSinks {
+  std::ostream* csv{nullptr};      ///< time series (SIM-10), or none
+  std::ostream* candump{nullptr};  ///< bus log (SIM-12), or none
+};
+
+/// Runs the closed loop and returns the JSON summary (SIM-11). Throws std::runtime_error
+/// when the FSW stops answering in lockstep (which cycle, how long it waited).
+nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimParams& params,
+                               FswLink& link, const RunOptions& options, const RunSinks& sinks);
+
+}  // namespace spinhold::simulator

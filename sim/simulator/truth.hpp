@@ -1,0 +1,59 @@
+#pragma once
+// The truth side of a simulation: the scenario's plant (sim/plant) stepping exactly onto the
+// profile breakpoints, the torque-free reference, the ideal feed-forward, and what the
+// sensors see. Ground code (SIM-02).
+#include <memory>
+
+#include <Eigen/Geometry>
+
+#include "fsw/can/dictionary.hpp"
+#include "fsw/common/linalg.hpp"
+#include "sim/plant/plant.hpp"
+#include "sim/scenario/history.hpp"
+#include "sim/scenario/scenario.hpp"
+#include "sim/simulator/params.hpp"
+#include "sim/simulator/reference.hpp"
+#include "sim/simulator/sensors.hpp"
+
+namespace spinhold::simulator {
+
+plant::Variant to_plant_variant(PlantVariant v);
+
+/// The truth at one instant.
+struct TruthSample {
+  double t_s{0.0};
+  Vec3 omega_radps{Vec3::Zero()};
+  Vec3 omega_ref_radps{Vec3::Zero()};
+  double attitude_error_rad{0.0};
+  Mat3 inertia_kgm2{Mat3::Zero()};  ///< the variant's inertia (I_G; I_D for thesis)
+  Vec3 cg_m{Vec3::Zero()};
+  double moved_mass_kg{0.0};         ///< stored + discarded + in transit
+  Vec3 feedforward_ideal_Nm{Vec3::Zero()};
+  DrillTruth drill{};
+  can::DrillState drill_state{can::DrillState::kIdle};
+};
+
+class Truth {
+ public:
+  /// max_step_s: longest plant sub-step (the plant also stops on every breakpoint).
+  Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s);
+
+  /// Advances to t_end_s > t_s() with the torque held constant.
+  void advance_to(double t_end_s, const Vec3& torque_Nm);
+  double t_s() const { return plant_->t_s(); }
+  /// The truth now. Evaluates the mass properties once.
+  TruthSample sample() const;
+  /// Norm of the initial spin (for relative errors).
+  double omega0_norm() const { return omega0_norm_; }
+
+ private:
+  scenario::Timeline timeline_;
+  std::unique_ptr<plant::Plant> plant_;
+  TruthReference reference_;
+  Mat3 inertia0_;
+  Mat3 inertia0_inv_;
+  double omega0_norm_;
+  double duration_s_;
+};
+
+}  // namespace spinhold::simulator

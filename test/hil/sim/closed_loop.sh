@@ -1,0 +1,136 @@
+#!/usr/bin/env bash
+# HIL: the reference scenario closed loop as two processes, spinhold-fsw and spinhold sim, over
+# real SocketCAN (docs/sdd/sim.md SIM-15, docs/hil.md). Asserts behaviour; timing figures are
+# printed and written to JSON, never asserted.
+#
+# Usage: closed_loop.sh lockstep|realtime SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR
+#                       [ECHO_JSON | CYCLICTEST_JSON]
+#   lockstep  full reference extraction in lockstep over CAN; must meet peak |w - w_ref|/|w0|
+#             <= 1e-3, equal the --inproc run bit for bit (CSV and bus log), replay bit for bit,
+#             and its log must play back through canplayer; tick-to-command round trip beside
+#             the bare echo round trip of ECHO_JSON (when present)
+#   realtime  60 s simulated at --speed 1 with spinhold-fsw free-running; must complete with
+#             every FSW release accounted for (a command received, or a reported overrun);
+#             command-arrival jitter beside the cyclictest baseline of CYCLICTEST_JSON
+# Exit: 0 pass; 1 fail; 77 skipped (no CAN here and SPINHOLD_HIL_REQUIRE_CAN not set); 2 usage.
+set -euo pipefail
+me="hil-sim"
+[ $# -ge 6 ] || { echo "usage: $me lockstep|realtime SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR [JSON]" >&2; exit 2; }
+mode="$1"; spinhold="$2"; fsw="$3"; scenario="$4"; cfg="$5"; out="$6"; baseline="${7:-}"
+iface="${SPINHOLD_HIL_IFACE:-vcan0}"
+fail() { echo "$me: FAILED: $*" >&2; exit 1; }
+
+# No CAN here: skip with the reason, unless this run promised CAN (the VM, CI).
+if [ ! -e "/sys/class/net/$iface" ]; then
+  why="no CAN interface $iface on this host (run through test/hil/vm/run-in-vm.sh, docs/hil.md)"
+  [ "${SPINHOLD_HIL_REQUIRE_CAN:-0}" = 1 ] && fail "SPINHOLD_HIL_REQUIRE_CAN=1 but $why"
+  echo "$me: SKIPPED: $why"
+  exit 77
+fi
+
+# summary.json value of "key" (first occurrence; numbers only).
+json_num() { awk -v k="\"$2\":" '$1 == k { gsub(/,$/, "", $2); print $2; exit }' "$1"; }
+json_in() {  # value of key $3 inside the object named $2
+  awk -v o="\"$2\":" -v k="\"$3\":" '$1 == o { inside = 1 } inside && $1 == k { gsub(/,$/, "", $2); print $2; exit }' "$1"
+}
+
+fsw_pid=""
+cleanup() { [ -z "$fsw_pid" ] || kill "$fsw_pid" 2>/dev/null || true; }
+trap cleanup EXIT
+start_fsw() {
+  "$fsw" --can "$iface" --config "$cfg" "$@" >"$out/fsw.log" 2>&1 &
+  fsw_pid=$!
+  sleep 0.3
+  kill -0 "$fsw_pid" 2>/dev/null || { cat "$out/fsw.log" >&2; fail "spinhold-fsw did not start"; }
+}
+stop_fsw() { kill "$fsw_pid" 2>/dev/null || true; wait "$fsw_pid" 2>/dev/null || true; fsw_pid=""; }
+
+rm -rf "$out"
+mkdir -p "$out"
+
+case "$mode" in
+lockstep)
+  start_fsw --lockstep
+  "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --lockstep --out "$out/can" \
+    --no-plots --timeout-ms 5000 || fail "spinhold sim over $iface exited with $?"
+  stop_fsw
+  "$spinhold" sim "$scenario" --fsw-config "$cfg" --inproc --out "$out/inproc" --no-plots \
+    >/dev/null || fail "spinhold sim --inproc exited with $?"
+
+  peak=$(json_in "$out/can/summary.json" rate_error peak_rel)
+  peak_torque=$(json_num "$out/can/summary.json" peak_applied_torque_Nm)
+  echo "$me: lockstep over $iface: peak |w - w_ref|/|w0| = $peak, peak |torque| = $peak_torque N m"
+  awk -v p="$peak" 'BEGIN { exit !(p <= 1e-3) }' || fail "control target missed: peak $peak > 1e-3"
+  awk -v p="$peak_torque" 'BEGIN { exit !(p <= 1000) }' || fail "torque beyond 1000 N m: $peak_torque"
+  cmp "$out/can/timeseries.csv" "$out/inproc/timeseries.csv" ||
+    fail "the trajectory over CAN differs from the in-process one"
+  cmp "$out/can/bus.log" "$out/inproc/bus.log" || fail "the bus log over CAN differs from the in-process one"
+  echo "$me: CAN and in-process runs identical bit for bit ($(wc -l <"$out/can/timeseries.csv") rows, $(wc -l <"$out/can/bus.log") frames)"
+  "$spinhold" replay "$out/can/bus.log" --fsw-config "$cfg" || fail "replay did not reproduce the log"
+
+  # canplayer (can-utils) must accept the log: play its first frames onto the bus and record
+  # them with candump; identifiers and payloads must come back unchanged.
+  if command -v canplayer >/dev/null && command -v candump >/dev/null; then
+    head -n 120 "$out/can/bus.log" >"$out/short.log"
+    candump -L "$iface" >"$out/played.log" &
+    dump_pid=$!
+    sleep 0.3
+    canplayer -I "$out/short.log" -t -g 2 || { kill "$dump_pid"; fail "canplayer rejected the log"; }
+    sleep 0.3
+    kill "$dump_pid"; wait "$dump_pid" 2>/dev/null || true
+    diff <(awk '{ print $3 }' "$out/short.log") <(awk '{ print $3 }' "$out/played.log") ||
+      fail "canplayer did not play the log as written"
+    echo "$me: canplayer played $(wc -l <"$out/short.log") logged frames onto $iface unchanged"
+  else
+    fail "canplayer/candump missing (Debian package can-utils: toolchain/bootstrap-deps.sh hil)"
+  fi
+
+  rtt_p50=$(json_in "$out/can/summary.json" round_trip_us p50)
+  rtt_p99=$(json_in "$out/can/summary.json" round_trip_us p99)
+  rtt_max=$(json_in "$out/can/summary.json" round_trip_us max)
+  echo_p99=""
+  if [ -n "$baseline" ] && [ -f "$baseline" ]; then
+    echo_p99=$(awk -F'[:,]' '/"p99_us"/ { gsub(/ /, "", $2); print $2; exit }' "$baseline")
+  fi
+  ratio=$(awk -v a="$rtt_p99" -v b="${echo_p99:-0}" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "null" }')
+  echo "$me: tick-to-command round trip p50 $rtt_p50 us, p99 $rtt_p99 us, max $rtt_max us; bare echo p99 ${echo_p99:-n/a} us; ratio $ratio"
+  printf '{"iface": "%s", "round_trip_us": {"p50": %s, "p99": %s, "max": %s}, "echo_p99_us": %s, "p99_ratio_to_echo": %s}\n' \
+    "$iface" "$rtt_p50" "$rtt_p99" "$rtt_max" "${echo_p99:-null}" "$ratio" >"$out/figures.json"
+  ;;
+realtime)
+  start_fsw
+  "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --realtime --speed 1 \
+    --duration 60 --out "$out/rt" --no-plots || fail "spinhold sim --realtime exited with $?"
+  stop_fsw
+  s="$out/rt/summary.json"
+  cycles=$(json_num "$s" cycles)
+  [ "$cycles" = 600 ] || fail "expected 600 simulator cycles, got $cycles"
+  received=$(json_num "$s" fsw_commands_received)
+  span=$(json_num "$s" fsw_cycle_span)
+  overruns=$(json_num "$s" fsw_overruns_during_run)
+  lost=$(json_num "$s" frames_lost)
+  late=$(json_num "$s" late_events)
+  echo "$me: real time 60 s: FSW releases $span, commands received $received, overruns reported $overruns, frames lost $lost, simulator late events $late"
+  [ "$received" -gt 0 ] || fail "no torque command received"
+  # Every FSW release in the window is either a command we received (or lost on the bus, and
+  # counted) or a skipped release that the FSW reported as an overrun.
+  unaccounted=$(( span - received - lost ))
+  if [ "$unaccounted" -gt 0 ] && [ "$overruns" -eq 0 ]; then
+    fail "$unaccounted FSW releases without a command, and no overrun reported"
+  fi
+  j50=$(json_in "$s" command_arrival_jitter_us p50)
+  j99=$(json_in "$s" command_arrival_jitter_us p99)
+  jmax=$(json_in "$s" command_arrival_jitter_us max)
+  c50=null; c99=null; cmax=null
+  if [ -n "$baseline" ] && [ -f "$baseline" ]; then
+    c50=$(awk -F'[:,]' '/"p50_us"/ { gsub(/ /, "", $2); print $2; exit }' "$baseline")
+    c99=$(awk -F'[:,]' '/"p99_us"/ { gsub(/ /, "", $2); print $2; exit }' "$baseline")
+    cmax=$(awk -F'[:,]' '/"max_us"/ { gsub(/ /, "", $2); print $2; exit }' "$baseline")
+  fi
+  echo "$me: FSW cycle-start jitter at the bus p50 $j50 us, p99 $j99 us, max $jmax us; cyclictest p50 $c50 us, p99 $c99 us, max $cmax us"
+  printf '{"iface": "%s", "fsw_jitter_us": {"p50": %s, "p99": %s, "max": %s}, "cyclictest_us": {"p50": %s, "p99": %s, "max": %s}, "overruns": %s, "late_events": %s}\n' \
+    "$iface" "$j50" "$j99" "$jmax" "${c50:-null}" "${c99:-null}" "${cmax:-null}" "$overruns" "$late" >"$out/figures.json"
+  ;;
+*) echo "$me: unknown mode '$mode' (lockstep or realtime)" >&2; exit 2 ;;
+esac
+echo "$me: PASSED ($mode)"

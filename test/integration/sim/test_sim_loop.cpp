@@ -1,0 +1,158 @@
+// Integration tests of the simulator on the host: the closed loop in process and in lockstep
+// over the in-memory bus, determinism, replay (docs/sdd/sim.md).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/simulator/replay.hpp"
+#include "sim/simulator/simulator.hpp"
+#include "test/integration/sim/loop_fixture.hpp"
+
+namespace sim = spinhold::simulator;
+namespace st = spinhold::simulator::testing;
+using spinhold::Vec3;
+
+namespace {
+
+struct Run {
+  nlohmann::json summary;
+  std::string csv;
+  std::string log;
+};
+
+Run run_inproc(const spinhold::scenario::Scenario& s, double duration_s) {
+  const auto cfg = st::reference_fsw_config();
+  sim::InprocLink link(cfg, st::reference_design());
+  sim::RunOptions o;
+  o.cycle_s = cfg.sample_time_s;
+  o.duration_s = duration_s;
+  std::ostringstream csv, log;
+  Run r;
+  r.summary = sim::run_closed_loop(s, s.sim.params, link, o, {&csv, &log});
+  r.csv = csv.str();
+  r.log = log.str();
+  return r;
+}
+
+}  // namespace
+
+// SIM-15 (host part), SIM-02, SIM-08: the reference extraction in process meets the control
+// target with the thrusters limited to 1000 N m per axis.
+TEST(SimLoop, ReferenceExtractionInProcessMeetsControlTarget) {
+  const auto s = st::reference_scenario();
+  const Run r = run_inproc(s, 0.0);
+  const auto& e = r.summary["rate_error"];
+  std::printf("reference in process: peak |w - w_ref|/|w0| = %.3g, rms %.3g, peak torque %.4g N m, "
+              "impulse %.4g N m s (ideal ff %.4g), %.3g s wall\n",
+              e["peak_rel"].get<double>(), e["rms_rel"].get<double>(),
+              r.summary["peak_applied_torque_Nm"].get<double>(),
+              r.summary["angular_impulse_Nms"]["applied"].get<double>(),
+              r.summary["angular_impulse_Nms"]["ideal_feedforward"].get<double>(),
+              r.summary["wall_time_s"].get<double>());
+  EXPECT_LE(e["peak_rel"].get<double>(), 1e-3);
+  EXPECT_LE(r.summary["peak_applied_torque_Nm"].get<double>(), 1000.0);
+  EXPECT_EQ(r.summary["frames_lost"].get<long long>(), 0);
+  EXPECT_EQ(r.summary["e2e_errors"].get<long long>(), 0);
+  EXPECT_EQ(r.summary["cycles"].get<int>(),
+            static_cast<int>(std::llround(s.run.duration_s / 0.1)));
+  // The FSW engaged (standby -> active) and never fell into safe mode.
+  bool active = false;
+  for (const auto& t : r.summary["mode_transitions"]) {
+    if (t["to"].get<int>() == 1) active = true;
+    EXPECT_NE(t["to"].get<int>(), 2) << "safe mode at t = " << t["t_s"].get<double>();
+  }
+  EXPECT_TRUE(active);
+}
+
+// SIM-03, SIM-05: two runs with the same seed are identical bit for bit; another seed differs.
+TEST(SimLoop, SameSeedSameRunOtherSeedOtherNoise) {
+  auto s = st::reference_scenario();
+  const Run a = run_inproc(s, 30.0);
+  const Run b = run_inproc(s, 30.0);
+  EXPECT_EQ(a.csv, b.csv);
+  EXPECT_EQ(a.log, b.log);
+  s.sim.params.seed += 1;
+  const Run c = run_inproc(s, 30.0);
+  if (s.sim.params.gyro.noise_sigma_radps > 0.0) EXPECT_NE(a.csv, c.csv);
+}
+
+// SIM-03, SIM-04: lockstep over a bus (the in-memory one, with the flight task in its own
+// thread as spinhold-fsw runs it) gives the in-process trajectory and bus log bit for bit.
+TEST(SimLoop, LockstepOverMemoryBusEqualsInProcess) {
+  const auto s = st::reference_scenario();
+  const auto cfg = st::reference_fsw_config();
+  spinhold::bsp::MemoryBus bus;
+  spinhold::bsp::MemoryPortConfig pc;
+  pc.accept_all = true;
+  pc.depth = 256;
+  auto* sim_port = bus.open_port(pc);
+  auto* fsw_port = bus.open_port(pc);
+  ASSERT_NE(sim_port, nullptr);
+  ASSERT_NE(fsw_port, nullptr);
+  std::ostringstream csv, log;
+  nlohmann::json summary;
+  {
+    st::LockstepFswThread fsw(*fsw_port, cfg);
+    sim::PortLink link(*sim_port);
+    sim::RunOptions o;
+    o.cycle_s = cfg.sample_time_s;
+    o.duration_s = 60.0;
+    summary = sim::run_closed_loop(s, s.sim.params, link, o, {&csv, &log});
+  }
+  const Run inproc = run_inproc(s, 60.0);
+  EXPECT_EQ(csv.str(), inproc.csv);
+  EXPECT_EQ(log.str(), inproc.log);
+  EXPECT_EQ(summary["round_trip_us"]["count"].get<std::size_t>(), 600u);
+}
+
+// SIM-13: the bus log of a run replays through the flight task bit for bit, and a changed
+// logged command is found.
+TEST(SimLoop, ReplayReproducesLoggedCommandsAndFindsAChange) {
+  const auto s = st::reference_scenario();
+  const Run r = run_inproc(s, 60.0);
+  const auto dir = std::filesystem::temp_directory_path() / "spinhold_sim_replay_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "bus.log").string();
+  std::ofstream(path) << r.log;
+  const auto log = sim::read_candump_file(path);
+  const auto cfg = st::reference_fsw_config();
+  const sim::ReplayResult ok = sim::replay(log, cfg, st::reference_design());
+  EXPECT_TRUE(ok.lockstep);
+  EXPECT_EQ(ok.cycles, 600u);
+  EXPECT_EQ(ok.compared, 4u * 600u);
+  EXPECT_EQ(ok.torque_commands, 600u);
+  EXPECT_EQ(ok.mismatches, 0u) << ok.first_mismatch;
+
+  // Change one payload byte of the 300th torque command (its CRC no longer matches either).
+  auto changed = log;
+  int seen = 0;
+  for (auto& rec : changed) {
+    if (rec.frame.id == spinhold::can::kIdTorqueCommand && ++seen == 300) {
+      rec.frame.data[5] ^= 0x01;
+      break;
+    }
+  }
+  const sim::ReplayResult bad = sim::replay(changed, cfg, st::reference_design());
+  EXPECT_EQ(bad.mismatches, 1u);
+  EXPECT_NE(bad.first_mismatch.find("logged"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+// SIM-12: a malformed log line is reported with file, line and column.
+TEST(SimLoop, MalformedLogIsReportedWithItsLine) {
+  const auto dir = std::filesystem::temp_directory_path() / "spinhold_sim_badlog_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "bad.log").string();
+  std::ofstream(path) << "(0000000000.000000) vcan0 110##0" << std::string(40, '0') << "\n"
+                      << "(0000000000.100000) vcan0 11X#00\n";
+  try {
+    (void)sim::read_candump_file(path);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.log:2:"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
