@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "sim/scenario/reader.hpp"
+#include "sim/scenario/sim_sections.hpp"
 #include "sim/scenario/validate.hpp"
 
 namespace spinhold::scenario {
@@ -194,6 +195,7 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source_na
   read_profiles(root, s.profile, s.profile_start_s);
   read_spin(root, s.spin, spin_request);
   read_run(root, s.run);
+  read_sim_sections(root, s.sim, source_name);
   root.finish();
   if (!diag.empty()) fail(source_name, diag);
 

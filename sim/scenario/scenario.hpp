@@ -8,6 +8,7 @@
 
 #include "fsw/common/linalg.hpp"
 #include "fsw/massprops/config.hpp"
+#include "sim/simulator/params.hpp"
 #include "fsw/massprops/profiles.hpp"
 
 namespace spinhold::scenario {
@@ -31,6 +32,12 @@ struct Run {
   double duration_s{0.0};
 };
 
+/// The simulator's sections ([sim], [sensors.*], [thrusters]; sim/scenario/sim_sections.hpp).
+struct SimSection {
+  simulator::SimParams params{};
+  std::string fsw_config;  ///< [sim].fsw_config resolved against the scenario's folder, or empty
+};
+
 struct Scenario {
   std::string file;         ///< the path it was read from (or the name given to parse_scenario)
   std::string name;         ///< [scenario].name, default: the file name without directory
@@ -42,6 +49,7 @@ struct Scenario {
   double profile_start_s{0.0};
   Spin spin{};
   Run run{};
+  SimSection sim{};
 };
 
 /// Reads and validates a scenario file. Throws ScenarioError (sim/scenario/error.hpp) listing

@@ -4,8 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "sim/scenario/reader.hpp"
-#include "sim/scenario/scenario.hpp"
+#include "sim/scenario/sim_sections.hpp"
 
 namespace spinhold::scenario {
 
@@ -45,6 +44,7 @@ void read_sim_sections(TableReader& root, SimSection& sim, const std::string& sc
                    "must be a whole number in [0, 2^53] (got " + format_number(*v) + ")"))
         p.seed = static_cast<std::uint64_t>(*v);
     }
+    non_negative(*t, "standby_s", p.standby_s);
     if (auto v = t->string("fsw_config", std::string())) {
       // Relative to the scenario file's folder, so a scenario names its FSW configuration
       // wherever it is run from.

@@ -44,6 +44,7 @@ enum class PlantVariant { kFull, kQuasiStatic, kThesis };
 struct SimParams {
   PlantVariant plant{PlantVariant::kFull};
   std::uint64_t seed{1};       ///< all noise streams derive from it
+  double standby_s{0.0};       ///< simulated time before the scenario's t = 0 (FSW capture)
   GyroParams gyro{};
   DrillSensorParams drill{};
   ThrusterParams thrusters{};

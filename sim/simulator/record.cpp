@@ -35,9 +35,9 @@ void write_csv_header(std::ostream& out) {
          "cmd_x_Nm,cmd_y_Nm,cmd_z_Nm,applied_x_Nm,applied_y_Nm,applied_z_Nm,"
          "ff_ideal_x_Nm,ff_ideal_y_Nm,ff_ideal_z_Nm,saturated,"
          "I_true_xx,I_true_yy,I_true_zz,I_true_xy,I_true_xz,I_true_yz,"
-         "cg_true_x_m,cg_true_y_m,cg_true_z_m,moved_true_kg,"
+         "cg_true_x_m,cg_true_y_m,cg_true_z_m,mass_true_kg,"
          "I_est_xx,I_est_yy,I_est_zz,I_est_xy,I_est_xz,I_est_yz,"
-         "cg_est_x_m,cg_est_y_m,cg_est_z_m,moved_est_kg,mode,fault_bits\n";
+         "cg_est_x_m,cg_est_y_m,cg_est_z_m,mass_est_kg,density_scale_est,mode,fault_bits\n";
 }
 
 void write_csv_row(std::ostream& out, const CycleRecord& r) {
@@ -56,10 +56,11 @@ void write_csv_row(std::ostream& out, const CycleRecord& r) {
   out << ',' << (r.saturated ? 1 : 0);
   inertia(out, r.inertia_true_kgm2);
   vec(out, r.cg_true_m);
-  num(out, r.moved_mass_true_kg);
+  num(out, r.mass_true_kg);
   inertia(out, r.inertia_est_kgm2);
   vec(out, r.cg_est_m);
-  num(out, r.moved_mass_est_kg);
+  num(out, r.mass_est_kg);
+  num(out, r.density_scale_est);
   out << ',' << r.mode << ',' << r.fault_bits << '\n';
 }
 

@@ -24,10 +24,11 @@ struct CycleRecord {
   bool saturated{false};
   Mat3 inertia_true_kgm2{Mat3::Zero()};  ///< I_G, true
   Vec3 cg_true_m{Vec3::Zero()};          ///< d_G, true
-  double moved_mass_true_kg{0.0};        ///< stored + discarded + in transit, true
+  double mass_true_kg{0.0};              ///< total mass, true
   Mat3 inertia_est_kgm2{Mat3::Zero()};   ///< I_G as last reported by the FSW
   Vec3 cg_est_m{Vec3::Zero()};
-  double moved_mass_est_kg{0.0};
+  double mass_est_kg{0.0};               ///< total mass as estimated by the FSW
+  double density_scale_est{0.0};         ///< estimated / prior density of the zones crossed
   int mode{0};                           ///< FSW mode as reported in the command frame
   std::uint32_t fault_bits{0};           ///< FSW fault bits as reported in its status
 };

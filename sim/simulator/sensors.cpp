@@ -34,8 +34,9 @@ DrillTruth DrillSensors::sample(const DrillTruth& t) {
   DrillTruth m;
   m.bottom_z_m = noisy(t.bottom_z_m, p_.position_sigma_m, p_.position_quantum_m);
   m.bottom_rate_mps = noisy(t.bottom_rate_mps, p_.velocity_sigma_mps, p_.velocity_quantum_mps);
-  m.stored_kg = noisy(t.stored_kg, p_.mass_sigma_kg, p_.mass_quantum_kg);
-  m.discarded_kg = noisy(t.discarded_kg, p_.mass_sigma_kg, p_.mass_quantum_kg);
+  // A load cell under a bin reads its net weight: never below empty.
+  m.stored_kg = std::max(0.0, noisy(t.stored_kg, p_.mass_sigma_kg, p_.mass_quantum_kg));
+  m.discarded_kg = std::max(0.0, noisy(t.discarded_kg, p_.mass_sigma_kg, p_.mass_quantum_kg));
   return m;
 }
 

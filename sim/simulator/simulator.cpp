@@ -206,6 +206,7 @@ void validate(const SimParams& p, const RunOptions& o) {
   need(o.cycle_s > 0.0 && std::isfinite(o.cycle_s), "FSW cycle period must be positive");
   need(p.gyro.rate_hz > 0.0 && p.drill.rate_hz > 0.0, "sensor rates must be positive");
   need(o.speed > 0.0 && std::isfinite(o.speed), "--speed must be positive");
+  need(p.standby_s >= 0.0 && std::isfinite(p.standby_s), "[sim].standby_s must not be negative");
 }
 
 }  // namespace
@@ -215,10 +216,14 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   validate(params, opt);
   const double duration = opt.duration_s > 0.0 ? opt.duration_s : scenario.run.duration_s;
   const std::int64_t cycle_ns = period_ns(1.0 / opt.cycle_s);
-  const auto cycles = static_cast<std::int64_t>(std::ceil(duration / opt.cycle_s - 1e-9));
+  // Simulated time runs from -standby_s (the FSW captures the spin) to the run's end; event
+  // times below are counted from the start, truth times are scenario times.
+  const double t0 = -params.standby_s;
+  const auto cycles =
+      static_cast<std::int64_t>(std::ceil((duration - t0) / opt.cycle_s - 1e-9));
   const bool lockstep = opt.time == TimeMode::kLockstep;
 
-  Truth truth(scenario, params.plant, opt.cycle_s);
+  Truth truth(scenario, params.plant, opt.cycle_s, t0);
   SensorSide sensors(params);
   Thrusters thrusters(params.thrusters);
   FswReceiver rx;
@@ -349,10 +354,11 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     r.saturated = thrusters.saturated();
     r.inertia_true_kgm2 = ts.inertia_kgm2;
     r.cg_true_m = ts.cg_m;
-    r.moved_mass_true_kg = ts.moved_mass_kg;
+    r.mass_true_kg = ts.mass_kg;
     r.inertia_est_kgm2 = rx.estimate().inertia_kgm2;
     r.cg_est_m = rx.estimate().cg_m;
-    r.moved_mass_est_kg = rx.estimate().mass_kg;
+    r.mass_est_kg = rx.estimate().mass_kg;
+    r.density_scale_est = rx.estimate().density_scale;
     r.mode = static_cast<int>(rx.torque().mode);
     r.fault_bits = rx.status().faults;
     summary.add(r);
@@ -363,7 +369,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     const std::int64_t t_next = (k + 1) * cycle_ns;
     while (t_ns < t_next) {
       const std::int64_t t_event = std::min(sensors.next_event_after(t_ns), t_next);
-      truth.advance_to(seconds(t_event), applied);
+      truth.advance_to(t0 + seconds(t_event), applied);
       t_ns = t_event;
       if (!sensors.is_sample_time(t_ns)) continue;
       sensors.sample(t_ns, truth.sample(), outbox);

@@ -22,7 +22,7 @@ plant::Variant to_plant_variant(PlantVariant v) {
   throw std::invalid_argument("unknown plant variant");
 }
 
-Truth::Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s)
+Truth::Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s, double t0_s)
     : timeline_(s),
       reference_(variant_inertia(variant, timeline_.at(0.0)), s.spin.omega0_radps),
       inertia0_(variant_inertia(variant, timeline_.at(0.0))),
@@ -36,7 +36,7 @@ Truth::Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_
   for (double& b : opt.breakpoints) b += timeline_.profile_start_s();
   const scenario::Timeline* tl = &timeline_;
   plant_ = std::make_unique<plant::Plant>(
-      opt, [tl](double t, massprops::Side side) { return tl->at(t, side); }, 0.0,
+      opt, [tl](double t, massprops::Side side) { return tl->at(t, side); }, t0_s,
       s.spin.omega0_radps);
 }
 
@@ -59,7 +59,7 @@ TruthSample Truth::sample() const {
   s.attitude_error_rad = attitude_angle_rad(plant_->attitude(), reference_.attitude());
   s.inertia_kgm2 = inertia;
   s.cg_m = mp.barycenter_m;
-  s.moved_mass_kg = mp.stored_mass_kg + mp.discarded_mass_kg + mp.transit_mass_kg;
+  s.mass_kg = mp.mass_kg;
 
   // Exact feed-forward with the true quantities of the variant (physics note §6).
   const Vec3& wr = s.omega_ref_radps;

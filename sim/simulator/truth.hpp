@@ -27,7 +27,7 @@ struct TruthSample {
   double attitude_error_rad{0.0};
   Mat3 inertia_kgm2{Mat3::Zero()};  ///< the variant's inertia (I_G; I_D for thesis)
   Vec3 cg_m{Vec3::Zero()};
-  double moved_mass_kg{0.0};         ///< stored + discarded + in transit
+  double mass_kg{0.0};               ///< total mass
   Vec3 feedforward_ideal_Nm{Vec3::Zero()};
   DrillTruth drill{};
   can::DrillState drill_state{can::DrillState::kIdle};
@@ -36,7 +36,8 @@ struct TruthSample {
 class Truth {
  public:
   /// max_step_s: longest plant sub-step (the plant also stops on every breakpoint).
-  Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s);
+  /// Starts at scenario time t0_s (<= 0: before the extraction) with the scenario's spin.
+  Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s, double t0_s);
 
   /// Advances to t_end_s > t_s() with the torque held constant.
   void advance_to(double t_end_s, const Vec3& torque_Nm);

@@ -41,7 +41,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"unknown_key.toml",
                 {"unknown_key.toml:", "lander.mas_kg: unknown key (did you mean 'mass_kg'?)",
                  "lander.mass_kg: missing required key"}},
-        BadFile{"unknown_section.toml", {"unknown_section.toml:", "thrusters: unknown table"}},
+        BadFile{"unknown_section.toml", {"unknown_section.toml:", "propulsion: unknown table"}},
         BadFile{"missing_field.toml", {"drill.radius_m: missing required key"}},
         BadFile{"wrong_type.toml", {"lander.mass_kg: expected a number, got a string"}},
         BadFile{"density_zero.toml", {"body.box[1].density_kgpm3: density must be > 0 (got 0)"}},

@@ -204,7 +204,7 @@ TEST(ScenarioErrors, UnknownKeys) {
   expect_error(edited("mass_kg = 5000.0", "mas_kg = 5000.0"),
                {"lander.mas_kg: unknown key (did you mean 'mass_kg'?)",
                 "lander.mass_kg: missing required key"});
-  expect_error(edited("[run]", "[thrusters]\ncount = 8\n\n[run]"), {"thrusters: unknown table"});
+  expect_error(edited("[run]", "[propulsion]\ncount = 8\n\n[run]"), {"propulsion: unknown table"});
   expect_error(edited("density_kgpm3 = 5000.0", "density_kgpm3 = 5000.0\ncolour = \"red\""),
                {"body.box[1].colour: unknown key"});
   expect_error(edited("alpha0 = 0.1", "alpha0 = 0.1\nalpha2 = 1.0"),

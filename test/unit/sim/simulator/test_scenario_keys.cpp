@@ -1,0 +1,104 @@
+// SIM-01, SIM-02, SIM-06..08: the simulator's scenario sections, their defaults and checks.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "sim/scenario/error.hpp"
+#include "sim/scenario/scenario.hpp"
+
+using namespace spinhold;
+using scenario::parse_scenario;
+
+namespace {
+
+std::string reference_text() {
+  std::ifstream f(SPINHOLD_SOURCE_DIR "/sim/scenarios/reference.toml");
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The reference text with everything from "# Simulator" on replaced by `tail`.
+std::string with_sim_sections(const std::string& tail) {
+  std::string t = reference_text();
+  const auto at = t.find("# Simulator (spinhold sim");
+  EXPECT_NE(at, std::string::npos);
+  return t.substr(0, at) + tail;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse_scenario(text, "dir/x.toml");
+  } catch (const scenario::ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(SimScenarioKeys, ReferenceScenarioSections) {
+  const auto s = parse_scenario(reference_text(), "sim/scenarios/reference.toml");
+  const auto& p = s.sim.params;
+  EXPECT_EQ(p.plant, simulator::PlantVariant::kFull);
+  EXPECT_EQ(p.seed, 1u);
+  EXPECT_EQ(p.standby_s, 15.0);
+  EXPECT_EQ(s.sim.fsw_config, "sim/fsw-config/reference.cfg");
+  EXPECT_EQ(p.gyro.noise_sigma_radps, 2e-8);
+  EXPECT_EQ(p.gyro.quantum_radps, 1e-9);
+  EXPECT_EQ(p.drill.mass_sigma_kg, 1.0);
+  EXPECT_EQ(p.thrusters.limit_Nm, Vec3(1000, 1000, 1000));
+  EXPECT_EQ(p.thrusters.latency_cycles, 1);
+}
+
+TEST(SimScenarioKeys, AllOptionalWithDocumentedDefaults) {
+  const auto s = parse_scenario(with_sim_sections(""), "x.toml");
+  const simulator::SimParams d;
+  EXPECT_EQ(s.sim.params.plant, simulator::PlantVariant::kFull);
+  EXPECT_EQ(s.sim.params.seed, 1u);
+  EXPECT_EQ(s.sim.params.gyro.rate_hz, 10.0);
+  EXPECT_EQ(s.sim.params.thrusters.limit_Nm, d.thrusters.limit_Nm);
+  EXPECT_EQ(s.sim.params.thrusters.latency_cycles, 1);
+  EXPECT_TRUE(s.sim.fsw_config.empty());
+}
+
+TEST(SimScenarioKeys, VariantsMisalignmentAndScale) {
+  const auto s = parse_scenario(
+      with_sim_sections("[sim]\nplant = \"thesis\"\nfsw_config = \"/abs/f.cfg\"\n"
+                        "[thrusters]\nmisalignment_rad = [0.0, 0.0, 0.01]\n"
+                        "scale_error = [0.02, 0.0, -0.02]\nlatency_cycles = 0\n"),
+      "x.toml");
+  EXPECT_EQ(s.sim.params.plant, simulator::PlantVariant::kThesis);
+  EXPECT_EQ(s.sim.fsw_config, "/abs/f.cfg");
+  EXPECT_EQ(s.sim.params.thrusters.misalignment_rad, Vec3(0, 0, 0.01));
+  EXPECT_EQ(s.sim.params.thrusters.scale_error, Vec3(0.02, 0, -0.02));
+  EXPECT_EQ(s.sim.params.thrusters.latency_cycles, 0);
+  EXPECT_EQ(parse_scenario(with_sim_sections("[sim]\nplant = \"quasi-static\"\n"), "x.toml")
+                .sim.params.plant,
+            simulator::PlantVariant::kQuasiStatic);
+}
+
+TEST(SimScenarioKeys, BadValuesNameKeyAndReason) {
+  EXPECT_NE(error_of(with_sim_sections("[sim]\nplant = \"rigid\"\n")).find("sim.plant"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_sim_sections("[sim]\nseed = 1.5\n")).find("sim.seed"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_sim_sections("[sensors.gyro]\nrate_hz = 0\n"))
+                .find("sensors.gyro.rate_hz: must be positive"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_sim_sections("[sensors.drill]\nmass_sigma_kg = -1\n"))
+                .find("sensors.drill.mass_sigma_kg"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_sim_sections("[thrusters]\nlimit_Nm = [1000, 0, 1000]\n"))
+                .find("thrusters.limit_Nm"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_sim_sections("[thrusters]\nlatency_cycles = 2.5\n"))
+                .find("thrusters.latency_cycles"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_sim_sections("[thrusters]\nscale_error = [-1, 0, 0]\n"))
+                .find("thrusters.scale_error"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_sim_sections("[sensors.gyro]\nnoise = 1\n")).find("sensors.gyro.noise"),
+            std::string::npos);  // unknown key
+}
