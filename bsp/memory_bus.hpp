@@ -42,6 +42,7 @@ class MemoryPort final : public CanPort {
   RxStatus receive(can::CanFrame& out) override;
   /// Blocks up to timeout_ns for a frame from another thread (0: poll).
   WaitStatus wait_readable(std::int64_t timeout_ns) override;
+  /// Not locked: read it while no other thread uses the bus (e.g. after joining).
   [[nodiscard]] const PortCounters& counters() const override;
   [[nodiscard]] BusState bus_state() const override;
   /// Frames waiting in the receive queue.

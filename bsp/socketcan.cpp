@@ -220,9 +220,12 @@ RxStatus SocketCanPort::receive(can::CanFrame& out) {
       continue;
     }
     const bool fd = n == static_cast<ssize_t>(CANFD_MTU);
-    const std::uint8_t max_len = fd ? can::kMaxFdLen : can::kMaxClassicLen;
+    if (in.len > (fd ? can::kMaxFdLen : can::kMaxClassicLen)) {
+      ++counters_.rx_errors;  // the kernel never does this; refuse rather than truncate
+      return RxStatus::kError;
+    }
     out = can::CanFrame{};
-    out.len = in.len <= max_len ? in.len : max_len;
+    out.len = in.len;
     const bool ext = (in.can_id & CAN_EFF_FLAG) != 0;
     out.id = in.can_id & (ext ? CAN_EFF_MASK : CAN_SFF_MASK);
     out.flags = static_cast<std::uint8_t>((fd ? can::kFlagFd : 0) | (ext ? can::kFlagExtended : 0) |

@@ -8,6 +8,7 @@ constexpr std::uint8_t kLogBrs = 0x1;  // flags nibble as can-utils writes it (C
 constexpr std::uint8_t kLogEsi = 0x2;  // CANFD_ESI
 constexpr std::uint8_t kLogFdf = 0x4;  // CANFD_FDF: set by the kernel on every FD frame
 constexpr std::uint32_t kErrFlag = 0x20000000u;  // CAN_ERR_FLAG in a logged identifier
+constexpr std::uint64_t kMaxSeconds = 9'223'372'035u;
 
 int hex_value(char c) {
   if (c >= '0' && c <= '9') return c - '0';
@@ -111,12 +112,15 @@ CandumpParse parse_candump_line(const char* line, std::size_t len, CandumpRecord
   ++p;
   std::uint64_t sec = 0;
   std::size_t digits = 0;
-  while (p < len && is_digit(line[p]) && digits < 12) {
+  while (p < len && is_digit(line[p]) && digits < 10) {
     sec = sec * 10 + static_cast<std::uint64_t>(line[p] - '0');
     ++p;
     ++digits;
   }
-  if (digits == 0 || p >= len || line[p] != '.') return fail(CandumpError::kTimestamp);
+  // Seconds must fit int64 nanoseconds (up to the year 2262).
+  if (digits == 0 || sec > kMaxSeconds || p >= len || line[p] != '.') {
+    return fail(CandumpError::kTimestamp);
+  }
   ++p;
   std::uint64_t usec = 0;
   digits = 0;

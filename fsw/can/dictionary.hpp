@@ -217,7 +217,8 @@ struct RxResult {
 /// check + decode: frame == nullptr means no new frame this cycle. A frame of another
 /// identifier or length is reported (codec error) and counts as no new data. The frame is decoded
 /// whenever its CRC is right (any status but WRONGCRC / NONEWDATA), so that out-of-range
-/// content is reported even while the counter is re-synchronising.
+/// content is reported even while the counter is re-synchronising: out is then overwritten
+/// even if the data is not usable. Use it only when usable().
 template <class M>
 RxResult receive(const CanFrame* frame, E2eP01CheckState& state, M& out) {
   RxResult r;

@@ -104,6 +104,8 @@ TEST(Candump, ReportsWhatAndWhere) {  // CAN-22
   const Case cases[] = {
       {"1.000001) vcan0 123#00", CandumpError::kTimestamp, 0},
       {"(1.0001) vcan0 123#00", CandumpError::kTimestamp, 7},
+      {"(12345678901.000001) vcan0 123#00", CandumpError::kTimestamp, 11},  // > 10 digits
+      {"(9999999999.000001) vcan0 123#00", CandumpError::kTimestamp, 11},   // beyond int64 ns
       {"(1.000001)vcan0 123#00", CandumpError::kInterface, 10},
       {"(1.000001) vcan0", CandumpError::kInterface, 16},
       {"(1.000001) vcan0 12#00", CandumpError::kIdentifier, 17},
