@@ -19,7 +19,8 @@
 #   --prepare          only fetch the kernel and build the initramfs (cached), then exit
 # Exit status: the command's; 124 timeout; 125 the harness or VM failed; 2 bad usage.
 # Environment: SPINHOLD_VM_CACHE (default /var/cache/spinhold-vm, or ~/.cache/spinhold-vm
-# when that is not writable) holds the unpacked kernel and the initramfs between runs.
+# when that is not writable) holds the unpacked kernel and the initramfs between runs;
+# SPINHOLD_VM_APPEND adds guest kernel parameters (experiments, e.g. "mitigations=off").
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 me="run-in-vm"
@@ -259,7 +260,7 @@ printf '%s\n' "${shares[@]}" >"$run/shares"
 
 args=(-nodefaults -no-user-config -display none -no-reboot -accel tcg -cpu max
       -m "$mem" -smp "$smp" -kernel "$kernel" -initrd "$initrd"
-      -append "console=ttyS0 $([ "$verbose" = 1 ] || echo quiet) panic=-1 spinhold.job=$run"
+      -append "console=ttyS0 $([ "$verbose" = 1 ] || echo quiet) panic=-1 ${SPINHOLD_VM_APPEND:-} spinhold.job=$run"
       -serial "file:$run/console" -serial "file:$run/result"
       -device virtio-serial-pci
       -chardev "file,id=out,path=$run/out" -device virtserialport,chardev=out,name=spinhold.out
