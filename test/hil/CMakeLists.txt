@@ -12,4 +12,11 @@ add_test(NAME hil_cyclictest_baseline
                  ${SPINHOLD_HIL_CYCLICTEST_JSON} 10)
 set_tests_properties(hil_cyclictest_baseline PROPERTIES
   LABELS hil RUN_SERIAL TRUE SKIP_RETURN_CODE 77 FIXTURES_SETUP hil_rt_baseline)
+
+# HIL-03, HIL-08: what a command sees inside the VM (skipped outside it).
+add_test(NAME hil_vm_guest COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/test-guest.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(hil_vm_guest PROPERTIES LABELS hil SKIP_RETURN_CODE 77)
+# HIL-04: the harness's command line and prerequisite failure; boots no VM, so label unit.
+add_test(NAME hil_harness_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/test-harness-cli.sh)
+set_tests_properties(hil_harness_cli PROPERTIES LABELS unit)
 add_subdirectory(bsp)

@@ -17,7 +17,7 @@ command -v cyclictest >/dev/null || { echo "$me: FAILED: cyclictest missing (Deb
 # A fixed duration, not a loop count: a starved (TCG) guest wakes late and would stretch a
 # loop count far past its nominal time.
 interval_us=1000
-hist_us=100000
+hist_us=20000
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 cmd=(cyclictest -m -p 80 -i "$interval_us" -D "$seconds" -q -h "$hist_us")
