@@ -20,5 +20,6 @@ class InputError : public std::runtime_error {
 int run(CLI::App& app, int argc, const char* const* argv);
 
 void register_massprops(CLI::App& app);  // spinhold massprops SCENARIO [--dt S] [--format F]
+void register_synth(CLI::App& app);      // spinhold synth DESIGN.toml --out DIR
 
 }  // namespace spinhold::cli

@@ -6,5 +6,6 @@
 int main(int argc, char** argv) {
   CLI::App app{"spinhold: ground tools for the asteroid spin-hold controller"};
   spinhold::cli::register_massprops(app);
+  spinhold::cli::register_synth(app);
   return spinhold::cli::run(app, argc, argv);
 }

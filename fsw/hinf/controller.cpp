@@ -1,0 +1,118 @@
+#include "fsw/hinf/controller.hpp"
+
+#include <cmath>
+
+namespace spinhold::hinf {
+namespace {
+
+using MatN = Eigen::Matrix<double, kMaxOrder, kMaxOrder, Eigen::RowMajor>;
+using MatN3 = Eigen::Matrix<double, kMaxOrder, kAxes, Eigen::RowMajor>;
+using Mat3N = Eigen::Matrix<double, kAxes, kMaxOrder, Eigen::RowMajor>;
+using Mat33 = Eigen::Matrix<double, kAxes, kAxes, Eigen::RowMajor>;
+using VecN = Eigen::Matrix<double, kMaxOrder, 1>;
+
+template <typename M, std::size_t K>
+Eigen::Map<const M> view(const std::array<double, K>& a) {
+  static_assert(static_cast<std::size_t>(M::RowsAtCompileTime * M::ColsAtCompileTime) == K);
+  return Eigen::Map<const M>(a.data());
+}
+
+template <std::size_t K>
+bool all_finite(const std::array<double, K>& a) {
+  for (std::size_t i = 0; i < K; ++i) {
+    if (!std::isfinite(a[i])) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool finite3(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+}  // namespace
+
+Status check_design(const Design& d) {
+  if (d.order < 1 || d.order > kMaxOrder || !(d.sample_time_s > 0.0) ||
+      !std::isfinite(d.sample_time_s)) {
+    return Status::kBadDesign;
+  }
+  const bool finite = all_finite(d.obs_a) && all_finite(d.obs_b) && all_finite(d.obs_c) &&
+                      all_finite(d.obs_h) && all_finite(d.fb_f) && all_finite(d.fb_l) &&
+                      all_finite(d.w2) && all_finite(d.w1_c) && all_finite(d.w1_d) &&
+                      all_finite(d.w1_d_inv) && all_finite(d.hanus_a) && all_finite(d.hanus_b) &&
+                      all_finite(d.init_w1_from_torque) && all_finite(d.init_obs_from_w1);
+  return finite ? Status::kOk : Status::kBadDesign;
+}
+
+State reset() { return State{}; }
+
+Status bumpless_init(const Design& d, const Vec3& torque_Nm, State& state) {
+  const Status design_status = check_design(d);
+  if (design_status != Status::kOk) {
+    return design_status;
+  }
+  if (!finite3(torque_Nm)) {
+    return Status::kNonFiniteInput;
+  }
+  State s{};
+  s.w1 = view<Mat33>(d.init_w1_from_torque) * torque_Nm;
+  Eigen::Map<VecN>(s.observer.data()) = view<MatN3>(d.init_obs_from_w1) * s.w1;
+  state = s;
+  return Status::kOk;
+}
+
+Status step(const Design& d, const State& state, const Vec3& rate_error_radps,
+            const Vec3& torque_limit_Nm, State& next, Output& out) {
+  out = Output{};
+  next = state;
+  // The design is checked by the caller at start-up (check_design); the cheap structural
+  // part is repeated here so a corrupted order can never index past the arrays.
+  if (d.order < 1 || d.order > kMaxOrder) {
+    return Status::kBadDesign;
+  }
+  if (!finite3(rate_error_radps) || !finite3(state.w1) || !all_finite(state.observer)) {
+    return Status::kNonFiniteInput;
+  }
+  for (int i = 0; i < kAxes; ++i) {
+    if (!std::isfinite(torque_limit_Nm[i]) || torque_limit_Nm[i] < 0.0) {
+      return Status::kBadLimit;
+    }
+  }
+
+  const Eigen::Map<const VecN> xhat(state.observer.data());
+  const Vec3 y = view<Mat33>(d.w2) * rate_error_radps;
+  const Vec3 innovation = view<Mat3N>(d.obs_c) * xhat - y;
+  const Vec3 u_s = view<Mat3N>(d.fb_f) * xhat + view<Mat33>(d.fb_l) * innovation;
+  const Vec3 torque = view<Mat33>(d.w1_c) * state.w1 + view<Mat33>(d.w1_d) * u_s;
+
+  Vec3 torque_sat = torque;
+  std::uint8_t mask = 0;
+  for (int i = 0; i < kAxes; ++i) {
+    const double lim = torque_limit_Nm[i];
+    if (torque[i] > lim) {
+      torque_sat[i] = lim;
+      mask = static_cast<std::uint8_t>(mask | (1U << i));
+    } else if (torque[i] < -lim) {
+      torque_sat[i] = -lim;
+      mask = static_cast<std::uint8_t>(mask | (1U << i));
+    }
+  }
+
+  // Anti-windup: the observer and W1 see what was actually applied.
+  const Vec3 u_s_applied = view<Mat33>(d.w1_d_inv) * (torque_sat - view<Mat33>(d.w1_c) * state.w1);
+  State s{};
+  Eigen::Map<VecN>(s.observer.data()) = view<MatN>(d.obs_a) * xhat +
+                                        view<MatN3>(d.obs_b) * u_s_applied +
+                                        view<MatN3>(d.obs_h) * innovation;
+  s.w1 = view<Mat33>(d.hanus_a) * state.w1 + view<Mat33>(d.hanus_b) * torque_sat;
+
+  next = s;
+  out.torque_Nm = torque_sat;
+  out.unsaturated_torque_Nm = torque;
+  out.saturated_axes = mask;
+  return Status::kOk;
+}
+
+}  // namespace spinhold::hinf

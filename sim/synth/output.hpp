@@ -1,0 +1,38 @@
+#pragma once
+// What `spinhold synth` writes: the flight header (deterministic, %.17g) and the report.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/synth/design.hpp"
+
+namespace spinhold::synth {
+
+/// File name of the generated header for a design: "<name>_controller.hpp".
+std::string header_file_name(const SynthResult& r);
+/// The generated C++ header text. Byte-for-byte a function of the design (SYN-10).
+std::string generate_header(const SynthResult& r);
+
+/// Margins of one loop broken at the plant input or output.
+struct LoopMargins {
+  double gain_margin_db{0.0};      ///< +∞ if the phase never crosses −180°
+  double phase_margin_deg{0.0};
+  double crossover_radps{0.0};
+  double disk_alpha{0.0};          ///< symmetric (σ = 0) disk margin α
+  double disk_gain_margin_db{0.0};
+  double disk_phase_margin_deg{0.0};
+};
+struct MarginReport {
+  LoopMargins input[3], output[3];   ///< loop-at-a-time (other loops closed)
+  double multiloop_disk_alpha_input{0.0};   ///< 1/‖S − T‖∞·2, σ-based (conservative)
+  double multiloop_disk_alpha_output{0.0};
+};
+/// Margins of the physical loop (plant G with controller K, positive feedback u = K y).
+MarginReport margins(const StateSpace& g, const StateSpace& k);
+
+/// JSON report (machines).
+nlohmann::json report_json(const SynthResult& r);
+/// Writes <dir>/report.json, <dir>/report.md, the PNG plots and the header. Throws on I/O error.
+void write_outputs(const SynthResult& r, const std::string& dir);
+
+}  // namespace spinhold::synth
