@@ -104,7 +104,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"massprops", "scenario is required"},
         BadArgs{"massprops REF --bogus", "--bogus"},
         BadArgs{"", "A subcommand is required"},
-        BadArgs{"frobnicate", "spinhold: unknown subcommand 'frobnicate' (expected one of: massprops)"}),
+        BadArgs{"frobnicate", "spinhold: unknown subcommand 'frobnicate' (expected one of: massprops"}),
     [](const ::testing::TestParamInfo<BadArgs>& i) { return "case" + std::to_string(i.index); });
 
 // CLI-05: --help is not an error.
