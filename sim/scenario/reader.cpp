@@ -148,7 +148,8 @@ bool TableReader::check(bool ok, std::string_view key, std::string reason) {
   return ok;
 }
 
-std::optional<double> TableReader::to_number(const toml::node& n, const std::string& path) {
+std::optional<double> TableReader::to_number(const toml::node& n, const std::string& path,
+                                             const std::optional<Range>& range) {
   double v = 0.0;
   if (const auto* i = n.as_integer()) {
     v = static_cast<double>(i->get());
@@ -162,24 +163,40 @@ std::optional<double> TableReader::to_number(const toml::node& n, const std::str
     diagnostics_->add(path, n.source(), "must be a finite number (got " + format_number(v) + ")");
     return std::nullopt;
   }
+  const double mag = std::abs(v);
+  if (range && mag != 0.0 && (mag > range->max_abs || mag < range->min_abs)) {
+    // (Built with append: GCC 12 warns falsely on chains of string + at -O3.)
+    std::string reason = "magnitude outside the supported range ";
+    if (range->min_abs > 0.0) {
+      reason.append("[").append(format_number(range->min_abs)).append(", ");
+      reason.append(format_number(range->max_abs)).append("]");
+    } else {
+      reason.append("(up to ").append(format_number(range->max_abs)).append(")");
+    }
+    if (*range->unit != '\0') reason.append(" ").append(range->unit);
+    reason.append(" (got ").append(format_number(v)).append(")");
+    diagnostics_->add(path, n.source(), reason);
+    return std::nullopt;
+  }
   return v;
 }
 
-std::optional<double> TableReader::number(std::string_view key) {
+std::optional<double> TableReader::number(std::string_view key, std::optional<Range> range) {
   const toml::node* n = get(key);
   if (n == nullptr) {
     missing(key, "missing required key (a number)");
     return std::nullopt;
   }
-  return to_number(*n, key_path(key));
+  return to_number(*n, key_path(key), range);
 }
 
-std::optional<double> TableReader::number_or(std::string_view key, double fallback) {
+std::optional<double> TableReader::number_or(std::string_view key, double fallback,
+                                             std::optional<Range> range) {
   if (get(key) == nullptr) return fallback;
-  return number(key);
+  return number(key, range);
 }
 
-std::optional<Vec3> TableReader::vec3(std::string_view key) {
+std::optional<Vec3> TableReader::vec3(std::string_view key, std::optional<Range> range) {
   const toml::node* n = get(key);
   if (n == nullptr) {
     missing(key,
@@ -196,14 +213,14 @@ std::optional<Vec3> TableReader::vec3(std::string_view key) {
   Vec3 v;
   bool ok = true;
   for (std::size_t i = 0; i < 3; ++i) {
-    const auto x = to_number((*a)[i], key_path(key) + "[" + std::to_string(i) + "]");
+    const auto x = to_number((*a)[i], key_path(key) + "[" + std::to_string(i) + "]", range);
     ok = ok && x.has_value();
     if (x) v(static_cast<Eigen::Index>(i)) = *x;
   }
   return ok ? std::optional<Vec3>(v) : std::nullopt;
 }
 
-std::optional<Mat3> TableReader::mat3(std::string_view key) {
+std::optional<Mat3> TableReader::mat3(std::string_view key, std::optional<Range> range) {
   const toml::node* n = get(key);
   if (n == nullptr) {
     missing(key,
@@ -226,7 +243,7 @@ std::optional<Mat3> TableReader::mat3(std::string_view key) {
     const toml::array& row = *(*rows)[i].as_array();
     for (std::size_t j = 0; j < 3; ++j) {
       const auto x = to_number(
-          row[j], key_path(key) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]");
+          row[j], key_path(key) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]", range);
       ok = ok && x.has_value();
       if (x) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = *x;
     }

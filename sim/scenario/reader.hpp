@@ -40,6 +40,15 @@ class Diagnostics {
   std::map<std::string, toml::source_region, std::less<>> seen_;
 };
 
+/// Supported magnitudes of a number: 0 or min_abs <= |x| <= max_abs. The sign and zero are
+/// left to the physics checks; the range keeps the model's arithmetic far from overflow and
+/// underflow, so that absurd values are refused instead of producing inf or nan.
+struct Range {
+  double max_abs;
+  double min_abs{0.0};
+  const char* unit{""};
+};
+
 /// Reads keys of one TOML table whose dotted path is `path` ("" for the document root).
 class TableReader {
  public:
@@ -52,13 +61,15 @@ class TableReader {
   bool has(std::string_view key) const;
 
   /// A finite number (TOML integer or float). Missing: reports "missing required key".
-  std::optional<double> number(std::string_view key);
+  /// With `range`, a magnitude outside it is reported (every element, for arrays).
+  std::optional<double> number(std::string_view key, std::optional<Range> range = {});
   /// As number(), but a missing key gives `fallback` without complaint.
-  std::optional<double> number_or(std::string_view key, double fallback);
+  std::optional<double> number_or(std::string_view key, double fallback,
+                                  std::optional<Range> range = {});
   /// An array of exactly 3 finite numbers.
-  std::optional<Vec3> vec3(std::string_view key);
+  std::optional<Vec3> vec3(std::string_view key, std::optional<Range> range = {});
   /// An array of 3 arrays of 3 finite numbers, row by row.
-  std::optional<Mat3> mat3(std::string_view key);
+  std::optional<Mat3> mat3(std::string_view key, std::optional<Range> range = {});
   /// A string; a missing key gives `fallback` when given, else is reported.
   std::optional<std::string> string(std::string_view key,
                                     std::optional<std::string> fallback = std::nullopt);
@@ -79,7 +90,8 @@ class TableReader {
   const toml::node* get(std::string_view key);  // marks the key as known
   void missing(std::string_view key, std::string reason);  // reported at this table
   const toml::source_region& where_of(std::string_view key) const;
-  std::optional<double> to_number(const toml::node& n, const std::string& path);
+  std::optional<double> to_number(const toml::node& n, const std::string& path,
+                                  const std::optional<Range>& range);
 
   const toml::table* table_;
   std::string path_;

@@ -17,6 +17,18 @@ namespace {
 
 std::string positive_reason(double v) { return "must be positive (got " + format_number(v) + ")"; }
 
+// Supported magnitudes (docs/scenario.md, "Ranges"): far beyond any asteroid job, far inside
+// what the model's sums of products can hold without overflow.
+constexpr Range kLength{1e5, 0.0, "m"};
+constexpr Range kDensity{1e5, 0.0, "kg/m^3"};
+constexpr Range kMass{1e15, 0.0, "kg"};
+constexpr Range kInertia{1e25, 0.0, "kg m^2"};
+constexpr Range kTime{1e9, 0.0, "s"};
+constexpr Range kDuration{1e9, 1e-3, "s"};
+constexpr Range kSpeed{1e3, 0.0, "m/s"};
+constexpr Range kAccel{1e3, 0.0, "m/s^2"};
+constexpr Range kRate{10.0, 0.0, "rad/s"};
+
 void read_meta(TableReader& root, Scenario& s) {
   if (auto t = root.table("scenario", false)) {
     if (auto v = t->string("name", s.name)) s.name = *v;
@@ -35,9 +47,9 @@ void read_body(TableReader& root, massprops::Body& body) {
   }
   int n = 0;
   for (auto& b : boxes) {
-    const auto lo = b.vec3("min_m");
-    const auto hi = b.vec3("max_m");
-    const auto rho = b.number("density_kgpm3");
+    const auto lo = b.vec3("min_m", kLength);
+    const auto hi = b.vec3("max_m", kLength);
+    const auto rho = b.number("density_kgpm3", kDensity);
     b.finish();
     if (n < massprops::kMaxBoxes) {
       auto& box = body.boxes[static_cast<std::size_t>(n)];
@@ -54,26 +66,26 @@ void read_body(TableReader& root, massprops::Body& body) {
 void read_lander(TableReader& root, massprops::Lander& lander) {
   auto t = root.table("lander");
   if (!t) return;
-  if (auto m = t->number("mass_kg")) lander.mass_kg = *m;
-  if (auto c = t->vec3("center_m")) lander.center_m = *c;
-  if (auto j = t->mat3("inertia_kgm2")) lander.inertia_about_center_kgm2 = *j;
+  if (auto m = t->number("mass_kg", kMass)) lander.mass_kg = *m;
+  if (auto c = t->vec3("center_m", kLength)) lander.center_m = *c;
+  if (auto j = t->mat3("inertia_kgm2", kInertia)) lander.inertia_about_center_kgm2 = *j;
   t->finish();
 }
 
 void read_drill(TableReader& root, massprops::Drill& drill) {
   auto t = root.table("drill");
   if (!t) return;
-  if (auto r = t->number("radius_m")) drill.radius_m = *r;
-  if (auto z = t->number("bottom_z_m")) drill.bottom_z_m = *z;
+  if (auto r = t->number("radius_m", kLength)) drill.radius_m = *r;
+  if (auto z = t->number("bottom_z_m", kLength)) drill.bottom_z_m = *z;
   t->finish();
 }
 
 void read_transfer(TableReader& root, massprops::Transfer& tr) {
   auto t = root.table("transfer");
   if (!t) return;
-  if (auto p = t->vec3("store_m")) tr.store_m = *p;
-  if (auto p = t->vec3("discard_m")) tr.discard_m = *p;
-  if (auto tau = t->number_or("transit_time_s", kDefaultTransitTime_s)) tr.transit_time_s = *tau;
+  if (auto p = t->vec3("store_m", kLength)) tr.store_m = *p;
+  if (auto p = t->vec3("discard_m", kLength)) tr.discard_m = *p;
+  if (auto tau = t->number_or("transit_time_s", kDefaultTransitTime_s, kTime)) tr.transit_time_s = *tau;
   t->finish();
 }
 
@@ -81,13 +93,13 @@ void read_profiles(TableReader& root, massprops::ProfileParams& p, double& start
   auto t = root.table("profile");
   if (!t) return;
   if (auto c = t->table("core")) {
-    if (auto v = c->number_or("t_start_s", 0.0)) {
+    if (auto v = c->number_or("t_start_s", 0.0, kTime)) {
       c->check(*v >= 0.0, "t_start_s", "must not be negative (got " + format_number(*v) + ")");
       start_s = *v;
     }
-    if (auto v = c->number("duration_s")) p.duration_s = *v;
-    if (auto v = c->number_or("v0_mps", 0.0)) p.start_rate_mps = *v;
-    if (auto v = c->number_or("a0_mps2", 0.0)) p.start_accel_mps2 = *v;
+    if (auto v = c->number("duration_s", kDuration)) p.duration_s = *v;
+    if (auto v = c->number_or("v0_mps", 0.0, kSpeed)) p.start_rate_mps = *v;
+    if (auto v = c->number_or("a0_mps2", 0.0, kAccel)) p.start_accel_mps2 = *v;
     c->finish();
   }
   if (auto a = t->table("alpha")) {
@@ -112,7 +124,7 @@ void read_spin(TableReader& root, Spin& spin, SpinRequest& request) {
               "\"min\" with rate_radps");
   }
   if (explicit_form) {
-    if (auto w = t->vec3("omega0_radps")) spin.omega0_radps = *w;
+    if (auto w = t->vec3("omega0_radps", kRate)) spin.omega0_radps = *w;
   } else if (principal_form) {
     if (auto name = t->string("principal_axis")) {
       if (*name == "max") {
@@ -126,12 +138,12 @@ void read_spin(TableReader& root, Spin& spin, SpinRequest& request) {
                 "must be \"max\", \"intermediate\" or \"min\" (got \"" + *name + "\")");
       }
     }
-    if (auto w = t->number("rate_radps")) {
+    if (auto w = t->number("rate_radps", kRate)) {
       t->check(*w > 0.0, "rate_radps", positive_reason(*w));
       request.rate_radps = *w;
     }
     if (t->has("toward")) {
-      if (auto d = t->vec3("toward")) {
+      if (auto d = t->vec3("toward", kLength)) {
         if (t->check(d->norm() > 0.0, "toward", "must not be the zero vector")) {
           request.toward = *d;
         }
@@ -144,7 +156,7 @@ void read_spin(TableReader& root, Spin& spin, SpinRequest& request) {
 void read_run(TableReader& root, Run& run) {
   auto t = root.table("run");
   if (!t) return;
-  if (auto v = t->number("duration_s")) {
+  if (auto v = t->number("duration_s", kDuration)) {
     t->check(*v > 0.0, "duration_s", positive_reason(*v));
     run.duration_s = *v;
   }

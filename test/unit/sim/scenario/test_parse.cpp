@@ -359,5 +359,30 @@ TEST(ScenarioErrors, TooManyBoxes) {
   expect_error(edited("[lander]", extra + "[lander]"), {"body.box: at most 16 boxes, got 18"});
 }
 
+// SC-17: magnitudes outside the supported ranges are refused (not clamped), so the model
+// never computes with values that overflow.
+TEST(ScenarioErrors, SupportedRanges) {
+  expect_error(edited("store_m = [-2.0, -2.0, 1.0]", "store_m = [-2.0, 1e308, 1.0]"),
+               {"transfer.store_m[1]: magnitude outside the supported range (up to 1e+05) m "
+                "(got 1e+308)"});
+  expect_error(edited("density_kgpm3 = 7500.0", "density_kgpm3 = 7.5e300"),
+               {"body.box[0].density_kgpm3: magnitude outside the supported range"});
+  expect_error(edited("duration_s = 1200.0\nv0", "duration_s = 1e-9\nv0"),
+               {"profile.core.duration_s: magnitude outside the supported range [0.001, 1e+09] s "
+                "(got 1e-09)"});
+  expect_error(edited("v0_mps = 0.0", "v0_mps = -1e308"),
+               {"profile.core.v0_mps: magnitude outside the supported range (up to 1000) m/s"});
+  expect_error(edited("rate_radps = 8.726289532212416e-4", "rate_radps = 100.0"),
+               {"spin.rate_radps: magnitude outside the supported range (up to 10) rad/s"});
+}
+
+// SC-07: an empty file lists every required table.
+TEST(ScenarioErrors, EmptyFile) {
+  expect_error("", {"bad.toml: body: missing required table [body]",
+                    "bad.toml: lander: missing required table", "bad.toml: drill: missing",
+                    "bad.toml: transfer: missing", "bad.toml: profile: missing",
+                    "bad.toml: spin: missing", "bad.toml: run: missing"});
+}
+
 }  // namespace
 }  // namespace spinhold::scenario
