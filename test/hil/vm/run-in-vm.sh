@@ -122,6 +122,7 @@ resolve_kernel() {
 apt_update() {
   [ "$(id -u)" = 0 ] || return 1
   echo "$me: apt-get update (resolving linux-image-amd64)" >&2
+  rm -f "$cache/resolved"
   apt-get update -q >/dev/null 2>&1
 }
 # Downloads and unpacks the kernel package into $cache/kernel/PKG_VERSION (once).
