@@ -295,5 +295,5 @@ if [ -z "$rc" ]; then
   exit 125
 fi
 [ "$rc" != 125 ] || { echo "$me: the VM or the job failed; guest console:" >&2; tail -n 30 "$run/console" >&2; }
-say "VM cycle (boot, run, power off) $(elapsed "$start") s, exit status $rc"
+echo "$me: VM cycle (boot, run, power off) $(elapsed "$start") s, exit status $rc" >&2
 exit "$rc"
