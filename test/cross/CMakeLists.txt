@@ -3,7 +3,8 @@
 # qemu-user, with the one printed by the host build's tool.
 add_executable(spinhold_fsw_trace fsw_trace.cpp)
 target_include_directories(spinhold_fsw_trace PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(spinhold_fsw_trace PRIVATE spinhold_fsw_common)
+target_link_libraries(spinhold_fsw_trace PRIVATE spinhold_fsw_estimator spinhold_fsw_feedforward
+  spinhold_fsw_reference spinhold_fsw_massprops)
 spinhold_warnings(spinhold_fsw_trace)
 
 if(CMAKE_CROSSCOMPILING)

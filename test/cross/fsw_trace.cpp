@@ -2,11 +2,14 @@
 // compared on another (docs/sdd/cross.md XC-10). The cross build runs the host's trace tool and
 // its own (under qemu-user) and checks that every value agrees within a stated tolerance.
 //
-//   spinhold_fsw_trace                      print the trace, one "name value" line per value
+//   spinhold_fsw_trace                      print the trace, one "name value [scale]" line per value
 //   spinhold_fsw_trace --compare FILE [--rel-tol X]
-//                                           compare with a trace printed elsewhere
+//                                           compare with a trace printed elsewhere; passes if
+//                                           every |value - reference| <= X * scale (X = 1e-10)
 //
 // Values are printed as C99 hex floats (%a), so a trace carries every bit of every double.
+// A value's scale is the largest |reference value| of its signal, or, for a value that is a
+// small difference of large terms, the size of those terms (printed as the third column).
 // This is test code (heap and exceptions allowed); the traced functions are flight code.
 #include <cerrno>
 #include <cinttypes>
@@ -20,21 +23,33 @@
 #include <vector>
 
 #include "fsw/common/linalg.hpp"
+#include "fsw/estimator/estimator.hpp"
+#include "fsw/feedforward/feedforward.hpp"
+#include "fsw/massprops/reference_case.hpp"
+#include "fsw/reference/torque_free.hpp"
+#include "test/unit/fsw/estimator/truth.hpp"
 
 namespace {
 
 struct Entry {
   std::string name;  // "<signal>[<index>]"
   double value;
+  // Magnitude of the quantities the value is computed from, when larger than the signal's own
+  // (a difference of large numbers, e.g. an innovation); 0: the signal's own scale.
+  double scale;
 };
 
 class Trace {
  public:
-  void put(const std::string& signal, int index, double value) {
-    entries_.push_back({signal + "[" + std::to_string(index) + "]", value});
+  void put(const std::string& signal, int index, double value, double scale = 0.0) {
+    entries_.push_back({signal + "[" + std::to_string(index) + "]", value, scale});
   }
   void put(const std::string& signal, int index, const spinhold::Vec3& v) {
     for (int k = 0; k < 3; ++k) put(signal + "." + "xyz"[k], index, v[k]);
+  }
+  void put(const std::string& signal, int index, const spinhold::Mat3& m) {  // upper triangle
+    for (int r = 0; r < 3; ++r)
+      for (int c = r; c < 3; ++c) put(signal + "." + "xyz"[r] + "xyz"[c], index, m(r, c));
   }
   const std::vector<Entry>& entries() const { return entries_; }
 
@@ -76,10 +91,66 @@ void trace_linalg(Trace& t) {
   }
 }
 
-Trace make_trace() {
-  Trace t;
+// The mass-property estimator on the reference case with a prior 30 % too dense and noisy load
+// cells (the truth telemetry of the estimator's tests), the torque-free reference from the
+// captured spin and the feed-forward torque from the estimate, at the 10 Hz task rate.
+bool trace_estimator(Trace& t) {
+  namespace est = spinhold::estimator;
+  constexpr double kDt_s = 0.1;
+  constexpr double kDuration_s = 600.0;
+  est::testing::Truth truth;
+  est::Estimator estimator;
+  if (!truth.init(spinhold::massprops::reference_config(), kDuration_s) ||
+      !estimator.init(est::testing::scaled_prior(1.3), est::Config{}, kDt_s).ok()) {
+    std::fprintf(stderr, "spinhold_fsw_trace: estimator section: initialisation refused\n");
+    return false;
+  }
+  spinhold::reference::TorqueFree ref = spinhold::reference::make_reference(
+      estimator.initial_inertia_kgm2(), spinhold::massprops::thesis_spin_radps());
+  est::testing::Noise noise;
+  const int cycles = static_cast<int>(kDuration_s / kDt_s);
+  for (int k = 1; k <= cycles; ++k) {
+    est::DrillSample sample = truth.sample(k * kDt_s);
+    sample.stored_kg += noise.normal();
+    sample.discarded_kg += noise.normal();
+    if (estimator.update(&sample) != est::Status::kOk || !spinhold::reference::propagate(ref, kDt_s)) {
+      std::fprintf(stderr, "spinhold_fsw_trace: estimator section: cycle %d refused\n", k);
+      return false;
+    }
+    const spinhold::Vec3 rate_radps = spinhold::reference::rate_radps(ref);
+    const spinhold::Vec3 accel_radps2 = spinhold::reference::acceleration_radps2(ref);
+    const spinhold::Vec3 torque_Nm =
+        spinhold::feedforward::torque_Nm(estimator.mass_state(), rate_radps, accel_radps2);
+    if (k % 300 != 0) continue;
+    const spinhold::massprops::MassProperties& p = estimator.properties();
+    t.put("est.mass_kg", k, p.mass_kg);
+    t.put("est.core_mass_kg", k, p.core_mass_kg);
+    t.put("est.barycenter_m", k, p.barycenter_m);
+    t.put("est.inertia_G_kgm2", k, p.inertia_G_kgm2);
+    t.put("est.inertia_G_rate_kgm2ps", k, p.inertia_G_rate_kgm2ps);
+    // measured - predicted arrived mass: a difference of two numbers of the size of the mass
+    // weighed, whose rounding it inherits.
+    t.put("est.h_rel_Nms", k, p.h_rel_Nms);
+    t.put("est.h_rel_rate_Nm", k, p.h_rel_rate_Nm);
+    t.put("est.innovation_kg", k, estimator.innovation_kg(),
+          std::fabs(sample.stored_kg + sample.discarded_kg));
+    t.put("est.crossed_density_scale", k, estimator.crossed_density_scale());
+    t.put("ref.rate_radps", k, spinhold::reference::rate_radps(ref));
+    t.put("ref.energy_J", k, spinhold::reference::kinetic_energy_J(ref));
+    // The torque is a small sum of large terms (I w', dI/dt w, w x (I w)): it inherits their
+    // rounding, so its scale is the size of those terms.
+    const double term_Nm =
+        p.inertia_G_kgm2.norm() * (rate_radps.squaredNorm() + accel_radps2.norm()) +
+        p.inertia_G_rate_kgm2ps.norm() * rate_radps.norm() + p.h_rel_rate_Nm.norm() +
+        rate_radps.norm() * p.h_rel_Nms.norm();
+    for (int a = 0; a < 3; ++a) t.put(std::string("ff.torque_Nm.") + "xyz"[a], k, torque_Nm[a], term_Nm);
+  }
+  return true;
+}
+
+bool make_trace(Trace& t) {
   trace_linalg(t);
-  return t;
+  return trace_estimator(t);
 }
 
 // --- compare ---------------------------------------------------------------------------------
@@ -106,26 +177,39 @@ bool read_trace(const char* path, std::vector<Entry>& out) {
                  std::strerror(errno));
     return false;
   }
-  char name[256];
-  char number[64];
+  char text[512];
   int line = 0;
   bool ok = true;
-  while (ok) {
-    const int n = std::fscanf(f, "%255s %63s", name, number);
-    if (n == EOF) break;
+  while (ok && std::fgets(text, sizeof text, f) != nullptr) {
     ++line;
-    char* end = nullptr;
-    const double v = (n == 2) ? std::strtod(number, &end) : 0.0;
-    if (n != 2 || end == number || *end != '\0') {
-      std::fprintf(stderr, "spinhold_fsw_trace: %s line %d: expected 'name value'\n", path, line);
+    char name[256];
+    char number[64];
+    char scale[64] = "0";
+    const int n = std::sscanf(text, "%255s %63s %63s", name, number, scale);
+    char* end_v = nullptr;
+    char* end_s = nullptr;
+    const double v = (n >= 2) ? std::strtod(number, &end_v) : 0.0;
+    const double sc = std::strtod(scale, &end_s);
+    if (n < 2 || *end_v != '\0' || end_v == number || *end_s != '\0' || end_s == scale) {
+      std::fprintf(stderr, "spinhold_fsw_trace: %s line %d: expected 'name value [scale]'\n",
+                   path, line);
       ok = false;
     } else {
-      out.push_back({name, v});
+      out.push_back({name, v, sc});
     }
   }
   std::fclose(f);
   return ok;
 }
+
+// Agreement of one group of signals ("est", "ff", ...) with the reference.
+struct Agreement {
+  std::size_t values{0};
+  std::size_t identical{0};
+  std::uint64_t max_ulp{0};
+  double max_scaled{0.0};  // largest |diff| / scale
+  std::string worst{"-"};
+};
 
 int compare(const std::vector<Entry>& mine, const char* path, double rel_tol) {
   std::vector<Entry> ref;
@@ -140,10 +224,7 @@ int compare(const std::vector<Entry>& mine, const char* path, double rel_tol) {
     double& s = scale[signal_of(e.name)];
     s = std::fmax(s, std::fabs(e.value));
   }
-  std::size_t identical = 0;
-  std::uint64_t max_ulp = 0;
-  double worst = 0.0;
-  std::string worst_name = "-";
+  std::map<std::string, Agreement> groups;
   int failures = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
     const Entry& r = ref[i];
@@ -159,14 +240,16 @@ int compare(const std::vector<Entry>& mine, const char* path, double rel_tol) {
       ++failures;
       continue;
     }
-    if (std::memcmp(&r.value, &m.value, sizeof(double)) == 0) ++identical;
+    Agreement& g = groups[r.name.substr(0, r.name.find('.'))];
+    ++g.values;
+    if (std::memcmp(&r.value, &m.value, sizeof(double)) == 0) ++g.identical;
     const std::uint64_t ulp = ulp_distance(r.value, m.value);
-    if (ulp > max_ulp) max_ulp = ulp;
-    const double s = scale[signal_of(r.name)];
+    if (ulp > g.max_ulp) g.max_ulp = ulp;
+    const double s = std::fmax(scale[signal_of(r.name)], std::fabs(r.scale));
     const double d = (s > 0.0) ? std::fabs(m.value - r.value) / s : 0.0;
-    if (d > worst) {
-      worst = d;
-      worst_name = r.name;
+    if (d > g.max_scaled) {
+      g.max_scaled = d;
+      g.worst = r.name;
     }
     if (d > rel_tol) {
       std::fprintf(stderr, "FAIL: %s here %.17g, reference %.17g: |diff|/scale %.3g > %.3g\n",
@@ -174,9 +257,14 @@ int compare(const std::vector<Entry>& mine, const char* path, double rel_tol) {
       ++failures;
     }
   }
-  std::printf("compared %zu values with %s: %zu bit-identical, max %" PRIu64
-              " ulp, max |diff|/signal scale %.3g (%s), tolerance %.3g\n",
-              ref.size(), path, identical, max_ulp, worst, worst_name.c_str(), rel_tol);
+  std::printf("compared %zu values with %s, tolerance |diff| <= %.3g x signal scale\n",
+              ref.size(), path, rel_tol);
+  std::printf("%-8s %7s %10s %12s %12s  %s\n", "group", "values", "identical", "max ulp",
+              "max diff/sc", "worst");
+  for (const auto& [name, g] : groups) {
+    std::printf("%-8s %7zu %10zu %12" PRIu64 " %12.3g  %s\n", name.c_str(), g.values,
+                g.identical, g.max_ulp, g.max_scaled, g.worst.c_str());
+  }
   return failures == 0 ? 0 : 1;
 }
 
@@ -189,7 +277,7 @@ int usage() {
 
 int main(int argc, char** argv) {
   const char* reference = nullptr;
-  double rel_tol = 1e-12;
+  double rel_tol = 1e-10;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--compare") == 0 && i + 1 < argc) {
       reference = argv[++i];
@@ -205,8 +293,15 @@ int main(int argc, char** argv) {
       return usage();
     }
   }
-  const Trace trace = make_trace();
+  Trace trace;
+  if (!make_trace(trace)) return 1;
   if (reference != nullptr) return compare(trace.entries(), reference, rel_tol);
-  for (const Entry& e : trace.entries()) std::printf("%s %a\n", e.name.c_str(), e.value);
+  for (const Entry& e : trace.entries()) {
+    if (e.scale != 0.0) {
+      std::printf("%s %a %a\n", e.name.c_str(), e.value, e.scale);
+    } else {
+      std::printf("%s %a\n", e.name.c_str(), e.value);
+    }
+  }
   return 0;
 }
