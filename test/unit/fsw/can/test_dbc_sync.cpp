@@ -1,11 +1,12 @@
 // The C++ tables must say what docs/can/spinhold.dbc says (CAN-01). Ground-side test: it
-// parses the DBC with a small reader of the standard BO_/SG_/BA_ lines.
+// parses the DBC with a small reader of the standard BO_/SG_/BA_ lines (canmatrix is the
+// second, independent reader: check_dbc_canmatrix.py).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
+#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -31,49 +32,76 @@ struct DbcMessage {
   std::map<std::string, std::string> attrs;
 };
 
+// One SG_ line; false if malformed.
+bool parse_signal(const std::string& line, DbcSignal& s) {
+  // " SG_ NAME : START|LEN@ORDSIGN (FACTOR,OFFSET) [MIN|MAX] "UNIT" RECEIVERS"
+  char name[64] = {}, ord = 0, sign = 0;
+  int start = 0, length = 0, used = 0;
+  double factor = 0, offset = 0, mn = 0, mx = 0;
+  if (std::sscanf(line.c_str(), " SG_ %63s : %d|%d@%c%c (%lf,%lf) [%lf|%lf] %n", name, &start,
+                  &length, &ord, &sign, &factor, &offset, &mn, &mx, &used) != 9) {
+    return false;
+  }
+  const std::string rest = line.substr(static_cast<std::size_t>(used));
+  const std::size_t q1 = rest.find('"');
+  const std::size_t q2 = rest.find('"', q1 + 1);
+  if (q1 != 0 || q2 == std::string::npos) return false;
+  s.name = name;
+  s.start = start;
+  s.length = length;
+  s.intel = ord == '1';
+  s.is_signed = sign == '-';
+  s.factor = factor;
+  s.offset = offset;
+  s.min = mn;
+  s.max = mx;
+  s.unit = rest.substr(1, q2 - 1);
+  std::istringstream rx(rest.substr(q2 + 1));
+  rx >> s.receivers;
+  return !s.receivers.empty();
+}
+
 std::map<std::uint32_t, DbcMessage> read_dbc(const std::string& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in.good()) << "cannot open " << path;
-  const std::regex bo(R"re(^BO_ (\d+) (\w+): (\d+) (\w+)\s*$)re");
-  const std::regex sg(
-      R"re(^ SG_ (\w+) : (\d+)\|(\d+)@([01])([+-]) \(([^,]+),([^)]+)\) \[([^|]+)\|([^\]]+)\] "([^"]*)" (\S+)\s*$)re");
-  const std::regex ba(R"re(^BA_ "(\w+)" BO_ (\d+) (.+);\s*$)re");
   std::map<std::uint32_t, DbcMessage> out;
   DbcMessage* cur = nullptr;
   std::string line;
-  std::smatch m;
   while (std::getline(in, line)) {
-    if (std::regex_match(line, m, bo)) {
-      const auto id = static_cast<std::uint32_t>(std::stoul(m[1]));
+    if (line.rfind("BO_ ", 0) == 0) {
+      unsigned id = 0;
+      int dlc = 0;
+      char name[64] = {}, sender[64] = {};
+      if (std::sscanf(line.c_str(), "BO_ %u %63[^:]: %d %63s", &id, name, &dlc, sender) != 4) {
+        ADD_FAILURE() << "unparsed DBC line: " << line;
+        continue;
+      }
       cur = &out[id];
       cur->id = id;
-      cur->name = m[2];
-      cur->dlc = std::stoi(m[3]);
-      cur->sender = m[4];
-    } else if (std::regex_match(line, m, sg)) {
-      EXPECT_NE(cur, nullptr) << "signal outside a message: " << line;
-      if (cur == nullptr) continue;
+      cur->name = name;
+      cur->dlc = dlc;
+      cur->sender = sender;
+    } else if (line.rfind(" SG_ ", 0) == 0) {
       DbcSignal s;
-      s.name = m[1];
-      s.start = std::stoi(m[2]);
-      s.length = std::stoi(m[3]);
-      s.intel = m[4] == "1";
-      s.is_signed = m[5] == "-";
-      s.factor = std::stod(m[6]);
-      s.offset = std::stod(m[7]);
-      s.min = std::stod(m[8]);
-      s.max = std::stod(m[9]);
-      s.unit = m[10];
-      s.receivers = m[11];
+      if (!parse_signal(line, s) || cur == nullptr) {
+        ADD_FAILURE() << "unparsed DBC line or signal outside a message: " << line;
+        continue;
+      }
       cur->signals.push_back(s);
-    } else if (std::regex_match(line, m, ba)) {
-      std::string v = m[3];
+    } else if (line.rfind("BA_ \"", 0) == 0 && line.find("\" BO_ ") != std::string::npos) {
+      char attr[64] = {};
+      unsigned id = 0;
+      int used = 0;
+      if (std::sscanf(line.c_str(), "BA_ \"%63[^\"]\" BO_ %u %n", attr, &id, &used) != 2) {
+        ADD_FAILURE() << "unparsed DBC line: " << line;
+        continue;
+      }
+      std::string v = line.substr(static_cast<std::size_t>(used));
+      v = v.substr(0, v.find(';'));
       if (v.size() >= 2 && v.front() == '"') v = v.substr(1, v.size() - 2);
-      out[static_cast<std::uint32_t>(std::stoul(m[2]))].attrs[m[1]] = v;
-    } else if (line.rfind(" SG_", 0) == 0 || line.rfind("BO_ ", 0) == 0) {
-      ADD_FAILURE() << "unparsed DBC line: " << line;
-    } else if (line.empty() || line[0] != ' ') {
-      cur = line.rfind("BO_", 0) == 0 ? cur : nullptr;
+      out[id].attrs[attr] = v;
+    } else if (line.empty()) {
+      cur = nullptr;
     }
   }
   return out;
