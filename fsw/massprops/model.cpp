@@ -358,8 +358,8 @@ void Model::rebuild_tables() {
 
   ExtractionState s0{};
   s0.core_bottom_z_m = zeta_[0];
-  initialised_ = true;  // evaluate() below needs the tables; init() sets the final flag
-  (void)evaluate(s0, initial_);  // cannot fail: s0 is inside the domain
+  s0.mouth_segment = n_seg_ - 1;
+  compute(s0, initial_);
 }
 
 int Model::segment_at(const double zeta_m) const {
@@ -425,7 +425,6 @@ void Model::core_from_drill(const double drill_z_m, const double drill_rate_mps,
 Status Model::evaluate(const ExtractionState& st, MassProperties& out) const {
   if (!initialised_) return Status::kNotInitialised;
   const double zlow = zeta_[0];
-  const double tau = cfg_.transfer.transit_time_s;
   const std::array<const PathState*, 2> paths{&st.store, &st.discard};
   if (!finite(st.core_bottom_z_m) || !finite(st.core_bottom_rate_mps) ||
       !finite(st.core_bottom_accel_mps2) || !finite(st.stored_fraction) ||
@@ -444,6 +443,14 @@ Status Model::evaluate(const ExtractionState& st, MassProperties& out) const {
     return Status::kStateOutOfRange;
   }
   if (st.mouth_segment >= n_seg_ || st.mouth_segment < -1) return Status::kStateOutOfRange;
+  compute(st, out);
+  return Status::kOk;
+}
+
+void Model::compute(const ExtractionState& st, MassProperties& out) const {
+  const double zlow = zeta_[0];
+  const double tau = cfg_.transfer.transit_time_s;
+  const std::array<const PathState*, 2> paths{&st.store, &st.discard};
 
   // Core: original depths [zeta_low, zeta_top] lifted by s (thesis 1.60; note section 3).
   const double lift = st.core_bottom_z_m - zlow;
@@ -549,7 +556,6 @@ Status Model::evaluate(const ExtractionState& st, MassProperties& out) const {
   out.h_transit_Nms = h_tr;
   out.h_rel_Nms = h_core + h_tr;
   out.h_rel_rate_Nm = h_core_d + h_tr_d;
-  return Status::kOk;
 }
 
 const char* status_text(const Status s) {

@@ -153,6 +153,8 @@ class Model {
     double m0, m1, m2, x0, x1, y0, y1, jxx, jyy, jxy;
   };
   Cumulative cumulative_at(double zeta_top_m, int seg) const;
+  // evaluate() after its checks: the state is inside the domain.
+  void compute(const ExtractionState& state, MassProperties& out) const;
   Moments core_moments(const Cumulative& c, double lift_m) const;
   void rebuild_tables();
 

@@ -357,7 +357,8 @@ Status Profiles::state(const Model& model, const double t_s, const Side side,
   if (ta >= t_end) {
     arrived = cum_arrived_[static_cast<std::size_t>(n_flow_ - 1)];
   } else if (ta > 0.0) {
-    const int q = piece_at(ta, Side::kAfter);
+    const int q = piece_at(ta, Side::kAfter);  // always found: 0 < ta < T
+    if (q < 0) return Status::kStateOutOfRange;
     std::array<std::array<double, 3>, 2> acc{};
     integrate_piece(model, q, flow_t_[static_cast<std::size_t>(q)], ta, 0.0, 0.0, acc);
     arrived = {cum_arrived_[static_cast<std::size_t>(q)][0] + acc[0][0],

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "fsw/massprops/reference_case.hpp"
 #include "sim/plant/plant.hpp"
@@ -81,6 +82,58 @@ TEST(ReferenceScenario, OpenLoopSpinChange) {
       EXPECT_NEAR(th.e_peak_rel, t_end > 600.0 ? 0.074 : 0.071, 0.01);
     }
   }
+}
+
+
+// PL-08: FULL tends to QS as the extraction slows down (note section 11: at T = 12 h the peak
+// |w - w0|/|w0| is 0.141 for FULL against 0.145 for QS; at 2 min 1.29 against 0.137).
+TEST(ReferenceScenario, FullTendsToQuasiStaticForSlowExtraction) {
+  const double t_end = 12.0 * 3600.0;
+  const SpinChange full = spin_change(Variant::kFull, 0.0, t_end);
+  const SpinChange qs = spin_change(Variant::kQuasiStatic, 0.0, t_end);
+  std::printf("VALIDATION slow_extraction T=12h peak_e_rel FULL=%.4f QS=%.4f\n", full.e_peak_rel,
+              qs.e_peak_rel);
+  EXPECT_NEAR(full.e_peak_rel, 0.141, 0.002);
+  EXPECT_NEAR(qs.e_peak_rel, 0.145, 0.002);
+}
+
+// PL-09: the thesis's (non-principal) spin on the undrilled reference body is a long-axis-mode
+// nutation with a 5.21 h polhode period and |w| between 8.63e-4 and 9.00e-4 rad/s (note
+// section 9), integrated by the plant with constant mass properties.
+TEST(ReferenceScenario, ThesisSpinIsLongAxisModeNutation) {
+  Model m;
+  ASSERT_TRUE(m.init(massprops::reference_config(1.5, -22.0, 0.0)).ok());
+  const Mat3 ig = m.initial().inertia_G_kgm2;
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(ig);
+  const Vec3 w0 = massprops::thesis_spin_radps();
+  const double energy2 = w0.dot(ig * w0);             // 2T
+  const double dyn = (ig * w0).squaredNorm() / energy2;  // H^2 / 2T
+  EXPECT_LT(dyn, es.eigenvalues()(1)) << "long-axis mode";
+  PlantOptions o;
+  o.variant = Variant::kQuasiStatic;
+  Plant p(o, constant_source(m.initial()), 0.0, w0);
+  double wmin = 1e9, wmax = 0.0;
+  std::vector<double> crossings;  // zero crossings of the intermediate-axis component
+  double prev = es.eigenvectors().col(1).dot(p.omega_radps());
+  for (int k = 0; k < 24 * 3600 / 5; ++k) {
+    p.step(5.0, Vec3::Zero());
+    const Vec3 w = p.omega_radps();
+    wmin = std::fmin(wmin, w.norm());
+    wmax = std::fmax(wmax, w.norm());
+    const double c = es.eigenvectors().col(1).dot(w);
+    if ((c < 0.0) != (prev < 0.0)) {
+      crossings.push_back(p.t_s() - 5.0 * c / (c - prev));  // linear interpolation
+    }
+    prev = c;
+  }
+  ASSERT_GE(crossings.size(), 5u);
+  const double period_h =
+      2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1) / 3600.0;
+  std::printf("VALIDATION thesis_spin polhode_period=%.3f h |w| in [%.4e, %.4e] rad/s\n", period_h,
+              wmin, wmax);
+  EXPECT_NEAR(period_h, 5.21, 0.01);
+  EXPECT_NEAR(wmin, 8.63e-4, 0.005e-4);
+  EXPECT_NEAR(wmax, 9.00e-4, 0.005e-4);
 }
 
 }  // namespace
