@@ -60,7 +60,8 @@ struct PathState {
   double transit_u1_kg{0.0};       // integral of mdot(s) u ds
   double transit_u2_kg{0.0};       // integral of mdot(s) u^2 ds
   double arrival_kgps{0.0};        // mdot(t - tau): rate of arrival at the end point
-  double arrival_rate_kgps2{0.0};  // its time derivative
+  double arrival_rate_kgps2{0.0};  // its time derivative (informational; evaluate() needs only
+                                   // the rate itself, the arrivals' second-order terms cancel)
 };
 
 /// Everything that changes during extraction, at one instant.

@@ -56,8 +56,8 @@ class Profiles {
  public:
   /// Validates the profile parameters against the model (duration > 0, alpha in [0, 1], the
   /// drill bottom never above the surface and never moving down) and builds the flow
-  /// breakpoints and cumulative arrived masses. The model must outlive nothing: it is passed
-  /// again to state(), and must be the same model (same densities) as given here.
+  /// breakpoints and cumulative arrived masses. No reference to the model is kept: pass the
+  /// same model (same densities) to state(); re-initialise after Model::set_density_scale.
   InitResult init(const Model& model, const ProfileParams& params);
 
   bool initialised() const { return initialised_; }
