@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "fsw/common/quadrature.hpp"
+#include "fsw/common/small_sort.hpp"
 
 namespace spinhold::massprops {
 namespace {
@@ -18,20 +19,6 @@ bool finite(const Vec3& v) { return v.allFinite(); }
 bool finite(const Mat3& m) { return m.allFinite(); }
 
 double clamp1(const double v) { return v > 1.0 ? 1.0 : (v < -1.0 ? -1.0 : v); }
-
-// Sorts a short array in place (insertion sort; n is bounded by the caller's array size).
-template <std::size_t N>
-void sort_prefix(std::array<double, N>& v, const int n) {
-  for (int i = 1; i < n; ++i) {
-    const double key = v[static_cast<std::size_t>(i)];
-    int j = i - 1;
-    while (j >= 0 && v[static_cast<std::size_t>(j)] > key) {
-      v[static_cast<std::size_t>(j + 1)] = v[static_cast<std::size_t>(j)];
-      --j;
-    }
-    v[static_cast<std::size_t>(j + 1)] = key;
-  }
-}
 
 Moments box_moments_unit_density(const Box& b) {
   const Vec3 lo = b.min_m;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "fsw/common/quadrature.hpp"
+#include "fsw/common/small_sort.hpp"
 
 namespace spinhold::massprops {
 namespace {
@@ -97,19 +98,6 @@ double time_at(const Quintic& q, const double target) {
     }
   }
   return 0.5 * (a + b);
-}
-
-template <std::size_t N>
-void sort_prefix(std::array<double, N>& v, const int n) {
-  for (int i = 1; i < n; ++i) {
-    const double key = v[static_cast<std::size_t>(i)];
-    int j = i - 1;
-    while (j >= 0 && v[static_cast<std::size_t>(j)] > key) {
-      v[static_cast<std::size_t>(j + 1)] = v[static_cast<std::size_t>(j)];
-      --j;
-    }
-    v[static_cast<std::size_t>(j + 1)] = key;
-  }
 }
 
 InitResult fail(const Status s) {
