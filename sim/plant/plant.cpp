@@ -110,6 +110,11 @@ void Plant::substep(const double t_end, const TorqueFn& torque) {
   t_s_ = t_end;
 }
 
+void Plant::apply_impulse(const Vec3& impulse_Nms) {
+  if (!impulse_Nms.allFinite()) throw std::invalid_argument("plant: impulse must be finite");
+  h_body_ += impulse_Nms;
+}
+
 void Plant::step(const double dt_s, const Vec3& torque_Nm) {
   if (!torque_Nm.allFinite()) throw std::invalid_argument("plant: torque must be finite");
   const Vec3 tau = torque_Nm;

@@ -80,6 +80,11 @@ class Plant {
   /// Advances by dt_s > 0 with the torque evaluated at every RK stage.
   void step_with(double dt_s, const TorqueFn& torque);
 
+  /// Adds an angular impulse (N m s, body frame) to H at the current time: the limit of a
+  /// torque pulse that no finite torque can replace (e.g. the jump of h at a density interface
+  /// with instantaneous transfer). Throws std::invalid_argument if not finite.
+  void apply_impulse(const Vec3& impulse_Nms);
+
   double t_s() const { return t_s_; }
   Variant variant() const { return opt_.variant; }
   /// Body-frame angular momentum state (about G; about D for kThesis).

@@ -166,5 +166,39 @@ TEST(Plant, ExactFeedForwardTracksReference) {
   EXPECT_LT(worst, 1e-8);
 }
 
+
+// PL-10: with instantaneous transfer (tau = 0) h jumps at the density interface; the exact
+// feed-forward then needs the impulse dh there. With it FULL still holds the principal spin to
+// ~1e-8; without it the spin is off by about |dh| / |H| for the rest of the run.
+TEST(Plant, TeleportNeedsTheInterfaceImpulse) {
+  const Case c(1.5, -22.0, 0.0, 1200.0, true);
+  const Vec3 wr = principal_spin(c.model);
+  const auto src = profile_source(c.model, c.profiles);
+  const TorqueFn ff = [&](const Stage& s) {
+    const MassProperties& mp = s.mass_properties;
+    return Vec3(mp.inertia_G_rate_kgm2ps * wr + mp.h_rel_rate_Nm +
+                wr.cross(mp.inertia_G_kgm2 * wr + mp.h_rel_Nms));
+  };
+  const double ti = c.profiles.interface_time_s(0);
+  double worst[2] = {0.0, 0.0};
+  for (int with_impulse = 0; with_impulse < 2; ++with_impulse) {
+    Plant p = c.plant(Variant::kFull, wr);
+    p.step_with(ti, ff);  // lands exactly on the interface
+    if (with_impulse == 1) {
+      p.apply_impulse(src(ti, Side::kAfter).h_rel_Nms - src(ti, Side::kBefore).h_rel_Nms);
+    }
+    while (p.t_s() < 1500.0) {
+      p.step_with(1.0, ff);
+      worst[with_impulse] = std::fmax(worst[with_impulse], (p.omega_radps() - wr).norm() / wr.norm());
+    }
+  }
+  std::printf("VALIDATION teleport_feedforward worst_rel without_impulse=%.2e with_impulse=%.2e\n",
+              worst[0], worst[1]);
+  EXPECT_LT(worst[1], 1e-8);
+  EXPECT_GT(worst[0], 1e-3);
+  EXPECT_THROW(Plant(c.plant(Variant::kFull, wr)).apply_impulse(Vec3(0, std::nan(""), 0)),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace spinhold::plant
