@@ -19,6 +19,12 @@ const char* to_string(CodecError e) {
 // Intel layout: bit k of the raw value sits at frame bit start_bit + k, frame bit b being
 // bit (b % 8) of byte b / 8. Work a byte chunk at a time (at most 9 iterations).
 void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length, std::uint64_t raw) {
+  if (((start_bit | length) & 7u) == 0) {  // whole bytes (most of the dictionary): no masking
+    for (unsigned i = 0; i < length / 8u; ++i) {
+      data[start_bit / 8u + i] = static_cast<std::uint8_t>(raw >> (8u * i));
+    }
+    return;
+  }
   unsigned done = 0;
   unsigned pos = start_bit;
   while (done < length) {
@@ -34,6 +40,12 @@ void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length, s
 
 std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length) {
   std::uint64_t raw = 0;
+  if (((start_bit | length) & 7u) == 0) {
+    for (unsigned i = 0; i < length / 8u; ++i) {
+      raw |= static_cast<std::uint64_t>(data[start_bit / 8u + i]) << (8u * i);
+    }
+    return raw;
+  }
   unsigned done = 0;
   unsigned pos = start_bit;
   while (done < length) {

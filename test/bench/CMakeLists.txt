@@ -23,3 +23,6 @@ if(SPINHOLD_GROUND)
   target_compile_definitions(bench_massprops_history PRIVATE
     SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Frame codec with E2E and candump lines, per frame (docs/sdd/can.md).
+spinhold_benchmark(bench_can SOURCES bench_can.cpp LIBS spinhold_fsw_can)
