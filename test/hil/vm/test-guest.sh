@@ -17,12 +17,13 @@ check "SPINHOLD_HIL_REQUIRE_CAN=1" test "${SPINHOLD_HIL_REQUIRE_CAN:-}" = 1
 # HIL-08: host root read-only under a tmpfs overlay; the build directory shared read-write.
 # (Bash built-ins where possible: every program started in the guest is read over 9p.)
 mapfile -t mounts </proc/mounts
-on_share=0
+on_share=0 root_overlay=0
 for m in "${mounts[@]}"; do
   read -r dev dir type _ <<<"$m"
   [[ "$dev" == share* && "$type" == 9p && "$build/" == "$dir/"* ]] && on_share=1
+  [[ "$dir" == / && "$type" == overlay ]] && root_overlay=1
 done
-check "root is an overlay" test "$(printf '%s\n' "${mounts[@]}" | sed -n 's|^overlay / overlay .*|yes|p')" = yes
+check "root is an overlay" test "$root_overlay" = 1
 check "the build directory is on a 9p share" test "$on_share" = 1
 probe="/usr/.spinhold-hil-probe.$$"
 check "the overlay takes writes outside the shares" eval "echo x >'$probe' && rm '$probe'"
