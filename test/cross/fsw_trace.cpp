@@ -25,6 +25,8 @@
 #include "fsw/common/linalg.hpp"
 #include "fsw/estimator/estimator.hpp"
 #include "fsw/feedforward/feedforward.hpp"
+#include "fsw/hinf/controller.hpp"
+#include "fsw/hinf/generated/reference_controller.hpp"
 #include "fsw/massprops/reference_case.hpp"
 #include "fsw/reference/torque_free.hpp"
 #include "test/unit/fsw/estimator/truth.hpp"
@@ -148,9 +150,71 @@ bool trace_estimator(Trace& t) {
   return true;
 }
 
+// The generated H-infinity controller closing the loop on a rigid body (the reference case's
+// initial inertia): initial rate error 1e-4 rad/s per axis and a constant 20 N m disturbance,
+// torque limited to +-300 N m (saturates for the first minutes: exercises the anti-windup path).
+bool trace_controller(Trace& t) {
+  namespace hinf = spinhold::hinf;
+  using spinhold::Mat3;
+  using spinhold::Vec3;
+  const hinf::Design& design = hinf::generated::kReference;
+  spinhold::massprops::Model model;
+  if (hinf::check_design(design) != hinf::Status::kOk ||
+      !model.init(spinhold::massprops::reference_config()).ok()) {
+    std::fprintf(stderr, "spinhold_fsw_trace: controller section: initialisation refused\n");
+    return false;
+  }
+  const Mat3 inertia_kgm2 = model.initial().inertia_G_kgm2;
+  const Mat3 inverse = inertia_kgm2.inverse();
+  const double dt_s = design.sample_time_s;
+  spinhold::reference::TorqueFree ref =
+      spinhold::reference::make_reference(inertia_kgm2, spinhold::massprops::thesis_spin_radps());
+  Vec3 w_radps = spinhold::massprops::thesis_spin_radps() + Vec3::Constant(1e-4);
+  const Vec3 disturbance_Nm{20.0, -20.0, 10.0};
+  const Vec3 limit_Nm = Vec3::Constant(300.0);
+  hinf::State state = hinf::reset();
+  for (int k = 0; k <= 3000; ++k) {
+    const Vec3 error_radps = w_radps - spinhold::reference::rate_radps(ref);
+    hinf::State next;
+    hinf::Output out;
+    if (hinf::step(design, state, error_radps, limit_Nm, next, out) != hinf::Status::kOk) {
+      std::fprintf(stderr, "spinhold_fsw_trace: controller section: step %d refused\n", k);
+      return false;
+    }
+    state = next;
+    if (k % 100 == 0) {
+      // omega - omega_ref: a difference of rates of the size of the spin, whose rounding it
+      // inherits.
+      for (int a = 0; a < 3; ++a)
+        t.put(std::string("ctl.rate_error_radps.") + "xyz"[a], k, error_radps[a], w_radps.norm());
+      t.put("ctl.torque_Nm", k, out.torque_Nm);
+      t.put("ctl.unsaturated_torque_Nm", k, out.unsaturated_torque_Nm);
+      t.put("ctl.saturated_axes", k, static_cast<double>(out.saturated_axes));
+    }
+    // Plant over one period with the torque held (zero-order hold), RK4 in four sub-steps.
+    const Vec3 torque_Nm = out.torque_Nm + disturbance_Nm;
+    const auto w_dot = [&](const Vec3& w) {
+      return Vec3{inverse * (torque_Nm - w.cross(inertia_kgm2 * w))};
+    };
+    const double h_s = dt_s / 4.0;
+    for (int sub = 0; sub < 4; ++sub) {
+      const Vec3 k1 = w_dot(w_radps);
+      const Vec3 k2 = w_dot(w_radps + 0.5 * h_s * k1);
+      const Vec3 k3 = w_dot(w_radps + 0.5 * h_s * k2);
+      const Vec3 k4 = w_dot(w_radps + h_s * k3);
+      w_radps += h_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    if (!spinhold::reference::propagate(ref, dt_s)) {
+      std::fprintf(stderr, "spinhold_fsw_trace: controller section: reference refused\n");
+      return false;
+    }
+  }
+  return true;
+}
+
 bool make_trace(Trace& t) {
   trace_linalg(t);
-  return trace_estimator(t);
+  return trace_estimator(t) && trace_controller(t);
 }
 
 // --- compare ---------------------------------------------------------------------------------
