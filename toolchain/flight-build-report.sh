@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates the figures of docs/flight-build.md from the real cross-build artifacts and prints
 # them as Markdown on stdout (progress on stderr).
-# Usage: toolchain/flight-build-report.sh [preset...]      default: cross-aarch64 cross-armhf
+# Usage: toolchain/flight-build-report.sh [--write] [preset...]   default: cross-aarch64 cross-armhf
+#   --write: also replace the generated block of docs/flight-build.md (between its
+#            "flight-build-report:begin/end" markers) with the output.
 # For each preset it configures and builds the flight task spinhold-fsw (dynamic, and static in
 # build/<preset>-static with SPINHOLD_STATIC_FSW=ON), or, while the task does not exist yet, the
 # flight and board-support libraries; then reports sizes, static memory, flags and the shared
@@ -9,8 +11,26 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+write=0
+if [ "${1:-}" = "--write" ]; then write=1; shift; fi
 presets=("$@")
 [ ${#presets[@]} -gt 0 ] || presets=(cross-aarch64 cross-armhf)
+if [ $write -eq 1 ]; then
+  out=$(mktemp)
+  "$0" "${presets[@]}" > "$out"
+  python3 - docs/flight-build.md "$out" <<'PY'
+import re, sys
+doc, new = open(sys.argv[1]).read(), open(sys.argv[2]).read()
+begin, end = "<!-- flight-build-report:begin -->\n", "<!-- flight-build-report:end -->"
+if begin not in doc or end not in doc:
+    sys.exit(f"flight-build-report: {sys.argv[1]} has no {begin.strip()} ... {end} block")
+head, rest = doc.split(begin, 1)
+open(sys.argv[1], "w").write(head + begin + new + rest[rest.index(end):])
+PY
+  rm -f "$out"
+  echo "flight-build-report: docs/flight-build.md updated" >&2
+  exit 0
+fi
 
 triple_of() {
   case "$1" in
@@ -27,6 +47,9 @@ probe_types=(
   "fsw/common/linalg.hpp|spinhold::Vec3"
   "fsw/common/linalg.hpp|spinhold::Mat3"
   "fsw/massprops/config.hpp|spinhold::massprops::Config"
+  "fsw/estimator/estimator.hpp|spinhold::estimator::Estimator"
+  "fsw/hinf/controller.hpp|spinhold::hinf::State"
+  "fsw/hinf/design.hpp|spinhold::hinf::Design"
   "cstddef|std::size_t"
   "cstddef|long"
   "cstddef|double"
@@ -55,6 +78,8 @@ probe_sizes() {
   echo "EIGEN_MAX_STATIC_ALIGN_BYTES|$(($(symbol_size "$tmp/p.o" probe_size) - 1))|"
   rm -rf "$tmp"
 }
+
+flight_libs() { find "$1" \( -name 'libspinhold_fsw_*.a' -o -name 'libspinhold_bsp*.a' \) | sort; }
 
 has_target() { ninja -C "$1" -t targets all 2>/dev/null | grep -q "^$2:"; }
 
@@ -132,11 +157,11 @@ for preset in "${presets[@]}"; do
     echo
     echo "| library | text B | data B | bss B |"
     echo "|---|---:|---:|---:|"
-    find "$dir" -name 'libspinhold_*.a' | sort | while read -r lib; do
+    flight_libs "$dir" | while read -r lib; do
       "$triple-size" -t "$lib" | awk -v l="$(basename "$lib")" \
         'END {printf "| `%s` | %d | %d | %d |\n", l, $1, $2, $3}'
     done
-    [ -n "$(find "$dir" -name 'libspinhold_*.a' | head -1)" ] ||
+    [ -n "$(flight_libs "$dir")" ] ||
       echo "| (none: the flight code in this tree is header-only) | | | |"
   fi
   echo
