@@ -690,11 +690,20 @@ SynthResult synthesize(const DesignSpec& spec) {
   if (spec.computation_delay) {
     pd = append_input_delay(pd);
   }
-  const Eigen::VectorXcd true_loop = eig(closed_loop_a(pd, r.k_disc));
-  const double dist = pole_set_distance(r.disc.cl_poles, true_loop);
-  if (!(dist < 1e-6)) {
+  // Loop gains: W2·G_d·K_flight (held torque) must equal Gs_d·Ks_d·W2 as transfer functions.
+  StateSpace w2d = w2s;
+  w2d.ts = spec.sample_time_s;
+  const StateSpace l_true = series(series(r.k_disc, pd), w2d);
+  const StateSpace l_design = series(series(w2d, r.disc.ks), r.disc.gs);
+  double worst = 0.0;
+  for (const double wv : log_grid(1e-3 * spec.integral_corner_radps, 0.999 * M_PI / spec.sample_time_s, 200)) {
+    const Eigen::MatrixXcd a1 = freq(l_true, wv);
+    worst = std::max(worst, (a1 - freq(l_design, wv)).norm() / a1.norm());
+  }
+  r.flight_loop_difference = worst;
+  if (!(worst < 1e-8)) {
     throw SynthError("internal check failed: the flight controller data on the sampled plant does "
-                     "not reproduce the discrete design loop (pole distance " + fmt(dist) + ")");
+                     "not reproduce the discrete design loop (relative loop-gain difference " + fmt(worst) + ")");
   }
   return r;
 }

@@ -82,6 +82,8 @@ struct SynthResult {
   StateSpace k_cont;             ///< physical controller δω → τ, W1·Ks·W2 (continuous)
   StateSpace k_disc;             ///< the flight controller as an LTI system (from `runtime`)
   hinf::Design runtime;
+  /// max relative difference of W2·G_d·K_flight and Gs_d·Ks_d·W2 on a frequency grid
+  double flight_loop_difference{0.0};
 };
 
 /// Runs the whole synthesis and its self-checks. Throws SynthError on any failure.

@@ -281,7 +281,8 @@ nlohmann::json report_json(const SynthResult& r) {
       {"continuous_observer_vs_closed_form", tf_difference(r.cont.ks, r.cont.ks_closed_form, wc)},
       {"continuous_observer_vs_slicot_sb10id", tf_difference(r.cont.ks, r.cont.ks_slicot, wc)},
       {"discrete_observer_vs_walker", tf_difference(r.disc.ks, r.disc.ks_closed_form, wd)},
-      {"discrete_observer_vs_slicot_sb10zd", tf_difference(r.disc.ks, r.disc.ks_slicot, wd)}};
+      {"discrete_observer_vs_slicot_sb10zd", tf_difference(r.disc.ks, r.disc.ks_slicot, wd)},
+      {"flight_data_loop_vs_design_loop", r.flight_loop_difference}};
 
   const StateSpace pd = sampled_plant(r);
   const MarginReport mc = margins(r.plant, r.k_cont);

@@ -1,2 +1,3 @@
 add_subdirectory(massprops)
 add_subdirectory(cli)
+add_subdirectory(synth)
