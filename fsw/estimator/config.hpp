@@ -16,7 +16,7 @@ struct Config {
   double consistency_sigmas{6.0};     ///< innovation beyond this: estimate inconsistent
   double stored_fraction0{0.1};       ///< diverter split assumed before material arrives
   int accel_baseline_cycles{5};       ///< core acceleration from the rate over this many cycles
-  int split_baseline_cycles{20};      ///< stored fraction from load-cell increments, cycles
+  int split_baseline_cycles{50};      ///< stored fraction from load-cell increments, cycles
   double capture_gain{0.05};          ///< spin-capture correction gain per cycle, (0, 1]
   int capture_cycles{100};            ///< capture cycles before the reference may start
   Vec3 gyro_bias_radps{Vec3::Zero()}; ///< ground-calibrated gyro bias, subtracted

@@ -61,11 +61,13 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
 
   core_z_m_ = model_.core_bottom_min_z_m();
   rate_mps_ = accel_mps2_ = stored_kg_ = discarded_kg_ = 0.0;
-  alpha_ = cfg.stored_fraction0;
+  alpha_arrived_ = cfg.stored_fraction0;
+  alpha_rate_ps_ = 0.0;
+  alpha_seen_ = 0;
   innovation_kg_ = innovation_sigma_kg_ = 0.0;
   inconsistent_ = false;
   revision_ = 0;
-  const Entry start{core_z_m_, 0.0, 0.0, 0.0, 0.0};
+  const Entry start{core_z_m_, 0.0, 0.0, 0.0, 0.0, -1.0};
   history_.fill(start);
   head_ = 0;
   count_ = 1;
@@ -129,14 +131,32 @@ void Estimator::measurement_update(const DrillSample& s) {
 }
 
 void Estimator::split_update() {
-  // Stored fraction from the load-cell increments over the baseline (it is the split of
-  // one transit time ago; assumed to hold across the transit window).
+  // Stored fraction from the load-cell increments over the baseline: the split of the
+  // material that left the mouth one transit time and half a baseline ago. Its rate comes
+  // from two consecutive baselines, smoothed, so the split can be carried forward over the
+  // transit window to the mouth.
+  const int w = cfg_.split_baseline_cycles;
   const Entry& now = back(0);
-  const Entry& then = back(cfg_.split_baseline_cycles);
+  const Entry& then = back(w);
   const double ds = now.stored_kg - then.stored_kg;
   const double dd = now.discarded_kg - then.discarded_kg;
   const double noise = 20.0 * cfg_.load_cell_sigma_kg;  // increments well above the noise only
-  if (ds + dd > noise) alpha_ = std::min(std::max(ds / (ds + dd), 0.0), 1.0);
+  if (!(ds + dd > noise)) return;
+  const double measured = ds / (ds + dd);
+  history_[static_cast<std::size_t>(head_)].alpha_arrived = measured;
+  const Entry& prev = back(w);
+  if (alpha_seen_ > w && prev.alpha_arrived >= 0.0) {
+    const double rate = (measured - prev.alpha_arrived) / (w * dt_s_);
+    alpha_rate_ps_ += kSplitRateGain * (rate - alpha_rate_ps_);
+  }
+  alpha_arrived_ = measured;
+  if (alpha_seen_ < 0x7FFFFFFF) ++alpha_seen_;
+}
+
+double Estimator::split_at_age(double age_s) const {
+  if (alpha_seen_ == 0) return cfg_.stored_fraction0;
+  const double lead_s = transit_cycles_ * dt_s_ + 0.5 * cfg_.split_baseline_cycles * dt_s_;
+  return std::min(std::max(alpha_arrived_ + alpha_rate_ps_ * (lead_s - age_s), 0.0), 1.0);
 }
 
 void Estimator::apply_correction() {
@@ -179,7 +199,7 @@ Status Estimator::update(const DrillSample* sample) {
   accel_mps2_ = nb > 0 ? (rate - back(nb - 1).rate_mps) / (nb * dt_s_) : 0.0;
   head_ = (head_ + 1) % kMaxHistory;
   count_ = std::min(count_ + 1, kMaxHistory);
-  history_[static_cast<std::size_t>(head_)] = Entry{z, rate, out_kg, stored_kg_, discarded_kg_};
+  history_[static_cast<std::size_t>(head_)] = Entry{z, rate, out_kg, stored_kg_, discarded_kg_, -1.0};
   core_z_m_ = z;
   rate_mps_ = rate;
 
@@ -190,32 +210,44 @@ Status Estimator::update(const DrillSample* sample) {
   }
 
   // Material on the conveyors: entries younger than the transit time, at the path fraction
-  // u of their mid-cycle age.
-  double m0 = 0.0, m1 = 0.0, m2 = 0.0;
+  // u of their mid-cycle age, split by the stored fraction of their time.
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, d0 = 0.0, d1 = 0.0, d2 = 0.0;
   const int window = std::min(transit_cycles_, count_ - 1);
   for (int j = 0; j < window; ++j) {  // bounded by kMaxHistory
     const double u = (j + 0.5) / transit_cycles_;
     const double m = back(j).out_kg;
-    m0 += m;
-    m1 += m * u;
-    m2 += m * u * u;
+    const double a = split_at_age((j + 0.5) * dt_s_);
+    s0 += a * m;
+    s1 += a * m * u;
+    s2 += a * m * u * u;
+    d0 += (1.0 - a) * m;
+    d1 += (1.0 - a) * m * u;
+    d2 += (1.0 - a) * m * u * u;
   }
-  const double arriving_kgps = transit_cycles_ > 0 ? back(transit_cycles_).out_kg / dt_s_ : 0.0;
   massprops::ExtractionState st;
   model_.core_from_drill(z, rate, accel_mps2_, st);
   st.core_bottom_z_m = z;
-  st.stored_fraction = alpha_;
-  st.stored_fraction_rate_ps = 0.0;
-  auto path = [&](double share, double arrived, massprops::PathState& p) {
+  st.stored_fraction = split_at_age(0.0);
+  st.stored_fraction_rate_ps = alpha_seen_ > 0 ? alpha_rate_ps_ : 0.0;
+  const double tau_s = transit_cycles_ * dt_s_;
+  const double a_arr = split_at_age(tau_s);
+  // Flow arriving now and its rate, from the entries one transit time old.
+  const double arr_kgps = transit_cycles_ > 0 ? back(transit_cycles_).out_kg / dt_s_ : 0.0;
+  const double arr_rate_kgps2 =
+      transit_cycles_ > 0 ? (back(transit_cycles_ - 1).out_kg - back(transit_cycles_).out_kg) /
+                                (dt_s_ * dt_s_)
+                          : 0.0;
+  auto path = [&](double share, double share_rate, double arrived, double m0, double m1,
+                  double m2, massprops::PathState& p) {
     p.arrived_kg = std::max(arrived, 0.0);
-    p.transit_kg = share * m0;
-    p.transit_u1_kg = share * m1;
-    p.transit_u2_kg = share * m2;
-    p.arrival_kgps = share * arriving_kgps;
-    p.arrival_rate_kgps2 = 0.0;
+    p.transit_kg = m0;
+    p.transit_u1_kg = m1;
+    p.transit_u2_kg = m2;
+    p.arrival_kgps = share * arr_kgps;
+    p.arrival_rate_kgps2 = share * arr_rate_kgps2 + share_rate * arr_kgps;
   };
-  path(alpha_, stored_kg_, st.store);
-  path(1.0 - alpha_, discarded_kg_, st.discard);
+  path(a_arr, st.stored_fraction_rate_ps, stored_kg_, s0, s1, s2, st.store);
+  path(1.0 - a_arr, -st.stored_fraction_rate_ps, discarded_kg_, d0, d1, d2, st.discard);
   massprops::MassProperties next;
   if (model_.evaluate(st, next) != massprops::Status::kOk || !next.inertia_G_kgm2.allFinite())
     return Status::kModelError;

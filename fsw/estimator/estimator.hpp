@@ -72,7 +72,7 @@ class Estimator {
   /// Core mass before extraction according to the prior densities.
   double prior_core_mass_kg() const { return prior_core_mass_kg_; }
   /// Current estimate of the stored fraction alpha.
-  double stored_fraction() const { return alpha_; }
+  double stored_fraction() const { return split_at_age(0.0); }
 
   /// Unit-scale (prior-density) mass of each zone that has left the hole when the core
   /// bottom is at core_z_m.
@@ -85,10 +85,13 @@ class Estimator {
     double out_kg;       // mass that left the mouth during the cycle
     double stored_kg;    // load cells (last valid)
     double discarded_kg;
+    double alpha_arrived;  // stored fraction measured from the arrivals (-1: none)
   };
   const Entry& back(int age) const;  // age 0: newest; clamped to the oldest kept
   void measurement_update(const DrillSample& s);
   void split_update();
+  double split_at_age(double age_s) const;  // stored fraction at the mouth age_s ago
+  static constexpr double kSplitRateGain = 0.02;
   void apply_correction();
 
   massprops::Model model_{};
@@ -109,7 +112,9 @@ class Estimator {
   double accel_mps2_{0.0};
   double stored_kg_{0.0};
   double discarded_kg_{0.0};
-  double alpha_{0.0};
+  double alpha_arrived_{0.0};
+  double alpha_rate_ps_{0.0};
+  int alpha_seen_{0};
   double prior_core_mass_kg_{0.0};
   double innovation_kg_{0.0};
   double innovation_sigma_kg_{0.0};

@@ -74,7 +74,7 @@ TEST(Estimator, CorrectPriorTracksTruth) {
   const RunResult r = run(1.0, 1.0);
   EXPECT_FALSE(r.inconsistent);
   EXPECT_LT(r.after_peak, 1e-3);
-  EXPECT_LT(r.h_peak, 0.05);
+  EXPECT_LT(r.h_peak, 5e-3);
   EXPECT_NEAR(r.scale, 1.0, 1e-3);
 }
 
