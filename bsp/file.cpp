@@ -1,0 +1,65 @@
+#include "bsp/file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+namespace spinhold::bsp {
+namespace {
+
+void write_all(int fd, const char* text) {
+  std::size_t n = std::strlen(text);
+  while (n > 0) {
+    const ssize_t w = ::write(fd, text, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return;
+    text += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+
+}  // namespace
+
+FileResult read_file(const char* path, char* buf, std::size_t cap, std::size_t& length) {
+  FileResult r;
+  length = 0;
+  const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    r.err = errno;
+    std::snprintf(r.message, sizeof r.message, "cannot open %s: %s", path, std::strerror(r.err));
+    return r;
+  }
+  for (;;) {
+    if (length == cap) {  // full: one more byte would mean the file is too large
+      char extra = 0;
+      const ssize_t n = ::read(fd, &extra, 1);
+      if (n > 0) {
+        std::snprintf(r.message, sizeof r.message, "%s is larger than %zu bytes", path, cap);
+        ::close(fd);
+        return r;
+      }
+      break;
+    }
+    const ssize_t n = ::read(fd, buf + length, cap - length);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      r.err = errno;
+      std::snprintf(r.message, sizeof r.message, "cannot read %s: %s", path, std::strerror(r.err));
+      ::close(fd);
+      return r;
+    }
+    if (n == 0) break;
+    length += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  r.ok = true;
+  return r;
+}
+
+void write_stderr(const char* text) { write_all(STDERR_FILENO, text); }
+void write_stdout(const char* text) { write_all(STDOUT_FILENO, text); }
+
+}  // namespace spinhold::bsp

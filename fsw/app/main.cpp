@@ -1,0 +1,218 @@
+// spinhold-fsw: the flight task on a CAN interface. Thin wiring of fsw/ (configuration, task,
+// rate group) and bsp/ (file, CAN port, clock, real-time setup); docs/fsw.md describes the
+// cycle, the modes and the lockstep protocol.
+//
+//   spinhold-fsw --can IFACE --config FILE [--lockstep] [--rt-priority N]
+//
+// Exit status: 2 for bad arguments or configuration, 1 if the CAN interface or the required
+// real-time setup fails; otherwise it runs until killed.
+#include <array>
+#include <charconv>
+#include <cstdint>
+#include <cstring>
+
+#include "bsp/clock.hpp"
+#include "bsp/file.hpp"
+#include "bsp/realtime.hpp"
+#include "bsp/socketcan.hpp"
+#include "fsw/can/dictionary.hpp"
+#include "fsw/hinf/generated/reference_controller.hpp"
+#include "fsw/rategroup/rategroup.hpp"
+#include "fsw/task/config_parser.hpp"
+#include "fsw/task/task.hpp"
+
+namespace {
+
+using namespace spinhold;
+
+// A message assembled in a fixed buffer (no heap, no iostream).
+struct Msg {
+  char text[512]{};
+  std::size_t n{0};
+  Msg& add(const char* s) {
+    while (*s != '\0' && n + 1 < sizeof text) text[n++] = *s++;
+    text[n] = '\0';
+    return *this;
+  }
+  Msg& add(long v) {
+    char buf[24];
+    const auto r = std::to_chars(buf, buf + sizeof buf - 1, v);
+    *r.ptr = '\0';
+    return add(buf);
+  }
+};
+
+constexpr const char* kUsage =
+    "usage: spinhold-fsw --can IFACE --config FILE [--lockstep] [--rt-priority N]\n"
+    "  --can IFACE        SocketCAN interface (CAN FD), e.g. vcan0\n"
+    "  --config FILE      flight configuration (key = value lines, docs/fsw.md)\n"
+    "  --lockstep         run one cycle per lockstep tick frame from the simulator\n"
+    "  --rt-priority N    SCHED_FIFO priority 1..99 and locked memory (0: none, default)\n";
+
+int usage_error(const char* what) {
+  bsp::write_stderr(Msg().add("spinhold-fsw: ").add(what).add("\n").text);
+  bsp::write_stderr(kUsage);
+  return 2;
+}
+
+struct Args {
+  const char* iface{nullptr};
+  const char* config{nullptr};
+  bool lockstep{false};
+  int rt_priority{0};
+};
+
+int parse_args(int argc, char** argv, Args& a) {
+  for (int i = 1; i < argc; ++i) {
+    const char* s = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (std::strcmp(s, "--can") == 0 && has_value) {
+      a.iface = argv[++i];
+    } else if (std::strcmp(s, "--config") == 0 && has_value) {
+      a.config = argv[++i];
+    } else if (std::strcmp(s, "--lockstep") == 0) {
+      a.lockstep = true;
+    } else if (std::strcmp(s, "--rt-priority") == 0 && has_value) {
+      const char* v = argv[++i];
+      const char* end = v + std::strlen(v);
+      const auto r = std::from_chars(v, end, a.rt_priority);
+      if (r.ec != std::errc{} || r.ptr != end || a.rt_priority < 0 || a.rt_priority > 99)
+        return usage_error("--rt-priority: expected an integer in [0, 99]");
+    } else if (std::strcmp(s, "--help") == 0 || std::strcmp(s, "-h") == 0) {
+      bsp::write_stdout(kUsage);
+      return 0;
+    } else {
+      return usage_error(Msg().add("unknown or incomplete argument '").add(s).add("'").text);
+    }
+  }
+  if (a.iface == nullptr) return usage_error("--can IFACE is required");
+  if (a.config == nullptr) return usage_error("--config FILE is required");
+  return -1;  // go on
+}
+
+// Large objects in static storage, built once before the loop.
+task::State g_state;
+char g_config_text[task::kMaxConfigBytes];
+std::array<can::CanFrame, task::kMaxRxFrames> g_rx;
+
+int load(const Args& a) {
+  std::size_t len = 0;
+  const bsp::FileResult f = bsp::read_file(a.config, g_config_text, sizeof g_config_text, len);
+  if (!f.ok) return usage_error(Msg().add("--config: ").add(f.message).text);
+  task::FswConfig cfg;
+  task::ConfigError err;
+  if (!task::parse_config(g_config_text, len, cfg, err)) {
+    Msg m;
+    m.add("spinhold-fsw: ").add(a.config);
+    if (err.line > 0) m.add(":").add(static_cast<long>(err.line));
+    if (err.key[0] != '\0') m.add(": ").add(err.key);
+    m.add(": ").add(err.reason).add("\n");
+    bsp::write_stderr(m.text);
+    return 2;
+  }
+  const task::InitResult r = task::init(g_state, cfg, hinf::generated::kReferenceController);
+  if (r.status != task::InitStatus::kOk) {
+    Msg m;
+    m.add("spinhold-fsw: ").add(a.config).add(": ");
+    if (r.status == task::InitStatus::kBadPrior) {
+      m.add("on-board prior rejected: ").add(massprops::status_text(r.prior.status));
+      if (r.prior.box >= 0) m.add(" (body.box.").add(static_cast<long>(r.prior.box)).add(")");
+    } else if (r.status == task::InitStatus::kPeriodMismatch) {
+      m.add("sample_time_s differs from the controller design's sample time");
+    } else {
+      m.add("the compiled-in controller design is inconsistent");
+    }
+    bsp::write_stderr(m.add("\n").text);
+    return 2;
+  }
+  return -1;
+}
+
+void send_all(bsp::CanPort& port, const std::array<can::CanFrame, task::kTxFrames>& tx, int n) {
+  for (int i = 0; i < n; ++i) (void)port.send(tx[static_cast<std::size_t>(i)]);  // counted by the port
+}
+
+// Lockstep: collect frames until a tick arrives, run the cycle numbered by the tick, reply.
+[[noreturn]] void run_lockstep(bsp::CanPort& port) {
+  can::E2eP01CheckState tick_e2e{};
+  std::array<can::CanFrame, task::kTxFrames> tx{};
+  int n = 0;
+  for (;;) {
+    if (port.wait_readable(1'000'000'000) != bsp::WaitStatus::kReadable) continue;
+    can::CanFrame f;
+    while (port.receive(f) == bsp::RxStatus::kFrame) {
+      if (f.id != can::kIdLockstepTick) {
+        if (n < task::kMaxRxFrames) g_rx[static_cast<std::size_t>(n++)] = f;
+        continue;
+      }
+      can::LockstepTick tick;
+      const can::RxResult r = can::receive(&f, tick_e2e, tick);
+      // The tick only schedules: any frame whose CRC and content are right counts (its first
+      // frame is INITIAL, a lost tick makes the next one OK-SOME-LOST or a re-sync).
+      if (r.e2e == can::E2eStatus::kWrongCrc || !r.codec.ok()) continue;
+      int ntx = 0;
+      (void)task::cycle(g_state, g_rx.data(), n, tick.step, 0, port.bus_state().bus_off, tx, ntx);
+      send_all(port, tx, ntx);
+      n = 0;
+    }
+  }
+}
+
+// Free-running: absolute releases on the monotonic clock; skipped releases are reported to
+// the task as missed cycles.
+[[noreturn]] void run_free(bsp::CanPort& port, double period_s) {
+  bsp::MonotonicClock clock;
+  rategroup::Config rc;
+  rc.period_ns = static_cast<std::int64_t>(period_s * 1e9 + 0.5);
+  rategroup::RateGroup rg(rc, clock.now_ns() + rc.period_ns);
+  std::array<can::CanFrame, task::kTxFrames> tx{};
+  std::uint64_t skipped_seen = 0;
+  for (;;) {
+    (void)clock.sleep_until_ns(rg.next_release_ns());
+    const rategroup::CycleInfo info = rg.begin_cycle(clock.now_ns());
+    int n = 0;
+    can::CanFrame f;
+    while (n < task::kMaxRxFrames && port.receive(f) == bsp::RxStatus::kFrame)
+      g_rx[static_cast<std::size_t>(n++)] = f;
+    const auto missed = static_cast<std::uint32_t>(rg.skipped() - skipped_seen);
+    skipped_seen = rg.skipped();
+    int ntx = 0;
+    (void)task::cycle(g_state, g_rx.data(), n, static_cast<std::uint32_t>(info.release_index),
+                      missed, port.bus_state().bus_off, tx, ntx);
+    send_all(port, tx, ntx);
+    (void)rg.end_cycle(clock.now_ns());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  if (const int rc = parse_args(argc, argv, args); rc >= 0) return rc;
+  if (const int rc = load(args); rc >= 0) return rc;
+
+  static const std::array<std::uint32_t, 4> kRxIds = {
+      can::kIdLockstepTick, can::kIdRateTelemetry, can::kIdDrillTelemetry, can::kIdGroundCommand};
+  bsp::SocketCanConfig cc;
+  cc.iface = args.iface;
+  cc.ids = kRxIds.data();
+  cc.id_count = kRxIds.size();
+  static bsp::SocketCanPort port;
+  const bsp::OpenResult o = port.open(cc);
+  if (!o.ok()) {
+    bsp::write_stderr(Msg().add("spinhold-fsw: --can ").add(args.iface).add(": ").add(o.message).add("\n").text);
+    return 1;
+  }
+  bsp::RtConfig rt;
+  rt.priority = args.rt_priority;
+#ifdef SPINHOLD_RT_REQUIRED
+  rt.required = args.rt_priority > 0;  // on the target a requested priority is mandatory
+#endif
+  const bsp::RtResult r = bsp::setup_realtime(rt);
+  if (r.status == bsp::RtStatus::kFailed) {
+    bsp::write_stderr(Msg().add("spinhold-fsw: real-time setup: ").add(r.message).add("\n").text);
+    return 1;
+  }
+  if (args.lockstep) run_lockstep(port);
+  run_free(port, g_state.config.sample_time_s);
+}

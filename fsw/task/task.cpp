@@ -1,0 +1,330 @@
+#include "fsw/task/task.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fsw/feedforward/feedforward.hpp"
+
+namespace spinhold::task {
+namespace {
+
+template <class M>
+void take(const can::CanFrame& f, can::E2eP01CheckState& e2e, Received<M>& r) {
+  M msg{};
+  const can::RxResult res = can::receive(&f, e2e, msg);
+  r.present = true;
+  if (res.e2e == can::E2eStatus::kWrongCrc || res.e2e == can::E2eStatus::kWrongSequence ||
+      res.codec.error == can::CodecError::kWrongLength ||
+      res.codec.error == can::CodecError::kWrongFormat)
+    r.e2e_error = true;
+  if (res.codec.error == can::CodecError::kOutOfRange) r.range_error = true;
+  if (res.usable()) {
+    r.msg = msg;
+    r.rx = res;
+  } else if (!r.rx.usable()) {
+    r.rx = res;
+  }
+}
+
+template <class M>
+void nothing_new(can::E2eP01CheckState& e2e, Received<M>& r) {
+  M msg{};
+  r.rx = can::receive<M>(nullptr, e2e, msg);
+}
+
+modes::Command to_command(const Received<can::GroundCommand>& g) {
+  if (!g.rx.usable()) return modes::Command::kNone;
+  switch (g.msg.command) {
+    case can::GroundCommandCode::kArm: return modes::Command::kArm;
+    case can::GroundCommandCode::kDisarm: return modes::Command::kDisarm;
+    case can::GroundCommandCode::kResetFaults: return modes::Command::kResetFaults;
+    case can::GroundCommandCode::kNone: break;
+  }
+  return modes::Command::kNone;
+}
+
+bool drill_in_range(const State& s, const can::DrillTelemetry& d) {
+  const FswConfig& c = s.config;
+  const double z_lo = c.prior.drill.bottom_z_m - c.limits.core_position_margin_m;
+  const double z_hi = c.limits.core_position_margin_m;
+  const double m_hi = (1.0 + c.limits.mass_margin_fraction) * s.estimator.prior_core_mass_kg();
+  const double m_lo = -10.0 * c.estimator.load_cell_sigma_kg;
+  const bool finite = std::isfinite(d.core_bottom_pos_m) && std::isfinite(d.core_bottom_rate_mps) &&
+                      std::isfinite(d.stored_mass_kg) && std::isfinite(d.discarded_mass_kg);
+  return finite && d.state != can::DrillState::kFault && d.core_bottom_pos_m >= z_lo &&
+         d.core_bottom_pos_m <= z_hi && std::abs(d.core_bottom_rate_mps) <= c.limits.core_rate_max_mps &&
+         d.stored_mass_kg >= m_lo && d.discarded_mass_kg >= m_lo &&
+         d.stored_mass_kg + d.discarded_mass_kg <= m_hi;
+}
+
+// Per-axis clamp; returns the bits of the axes that were clipped.
+std::uint8_t clamp_axes(Vec3& v, const Vec3& limit) {
+  std::uint8_t bits = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (v(i) > limit(i)) {
+      v(i) = limit(i);
+      bits = static_cast<std::uint8_t>(bits | (1u << i));
+    } else if (v(i) < -limit(i)) {
+      v(i) = -limit(i);
+      bits = static_cast<std::uint8_t>(bits | (1u << i));
+    }
+  }
+  return bits;
+}
+
+bool engaged(modes::Mode m) { return m == modes::Mode::kActive || m == modes::Mode::kSafe; }
+
+}  // namespace
+
+InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
+  InitResult r;
+  s = State{};
+  if (hinf::check_design(design) != hinf::Status::kOk) {
+    r.status = InitStatus::kBadDesign;
+    return r;
+  }
+  if (!(std::abs(design.sample_time_s - config.sample_time_s) <= 1e-9 * config.sample_time_s)) {
+    r.status = InitStatus::kPeriodMismatch;
+    return r;
+  }
+  r.prior = s.estimator.init(config.prior, config.estimator, config.sample_time_s);
+  if (!r.prior.ok()) {
+    r.status = InitStatus::kBadPrior;
+    return r;
+  }
+  s.config = config;
+  s.design = &design;
+  s.controller = hinf::reset();
+  s.initialised = true;
+  return r;
+}
+
+Inputs receive(State& s, const can::CanFrame* frames, int count, std::uint32_t cycle,
+               std::uint32_t missed_cycles, bool bus_off) {
+  Inputs in;
+  in.cycle = cycle;
+  in.missed_cycles = missed_cycles;
+  in.bus_off = bus_off;
+  const int n = frames == nullptr ? 0 : std::min(std::max(count, 0), kMaxRxFrames);
+  if (count > kMaxRxFrames) s.rx.dropped_frames += static_cast<std::uint32_t>(count - kMaxRxFrames);
+  for (int i = 0; i < n; ++i) {
+    const can::CanFrame& f = frames[i];
+    switch (f.id) {
+      case can::kIdRateTelemetry: take(f, s.rx.rate, in.rate); break;
+      case can::kIdDrillTelemetry: take(f, s.rx.drill, in.drill); break;
+      case can::kIdGroundCommand: take(f, s.rx.ground, in.ground); break;
+      case can::kIdLockstepTick: break;  // consumed by the scheduler (lockstep)
+      default: ++s.rx.foreign_frames; break;
+    }
+  }
+  if (!in.rate.present) nothing_new(s.rx.rate, in.rate);
+  if (!in.drill.present) nothing_new(s.rx.drill, in.drill);
+  if (!in.ground.present) nothing_new(s.rx.ground, in.ground);
+  return in;
+}
+
+Outputs step(State& s, const Inputs& in) {
+  Outputs out;
+  out.cycle = in.cycle;
+  if (!s.initialised) return out;  // zero torque, standby
+  const FswConfig& c = s.config;
+  const double elapsed_s = c.sample_time_s * (1.0 + static_cast<double>(in.missed_cycles));
+
+  // ---- Observations ----------------------------------------------------------------------
+  modes::Observations obs;
+  Vec3 rate = Vec3::Zero();
+  if (in.rate.rx.usable()) {
+    const can::RateTelemetry& m = in.rate.msg;
+    if (m.sensor_ok && m.rate_radps.allFinite() &&
+        m.rate_radps.cwiseAbs().maxCoeff() <= c.limits.rate_max_radps) {
+      obs.rate_valid = true;
+      rate = m.rate_radps - c.estimator.gyro_bias_radps;
+    } else {
+      obs.rate_range_error = true;
+    }
+  }
+  obs.rate_e2e_error = in.rate.e2e_error;
+  obs.rate_range_error = obs.rate_range_error || in.rate.range_error;
+
+  estimator::DrillSample sample;
+  if (in.drill.rx.usable()) {
+    const can::DrillTelemetry& d = in.drill.msg;
+    if (drill_in_range(s, d)) {
+      obs.drill_valid = true;
+      sample = {d.core_bottom_pos_m, d.core_bottom_rate_mps, d.stored_mass_kg, d.discarded_mass_kg};
+    } else {
+      obs.drill_range_error = true;
+    }
+  }
+  obs.drill_e2e_error = in.drill.e2e_error;
+  obs.drill_range_error = obs.drill_range_error || in.drill.range_error;
+
+  const estimator::Status est = s.estimator.update(obs.drill_valid ? &sample : nullptr);
+  obs.estimate_inconsistent = est != estimator::Status::kOk || s.estimator.inconsistent();
+  obs.bus_off = in.bus_off;
+  obs.overrun = in.missed_cycles > 0;
+  obs.command_invalid = s.command_invalid_pending;
+  obs.ground_e2e_error = in.ground.e2e_error || in.ground.range_error;
+  if (obs.overrun && s.overruns < 0xFFFFFFFFu) ++s.overruns;
+
+  const modes::Command command = to_command(in.ground);
+  if (command == modes::Command::kResetFaults) modes::reset_latched(s.faults);
+  const std::uint32_t faults = modes::update(s.faults, c.faults, obs);
+
+  // ---- Spin capture (standby only: no torque acts) ---------------------------------------
+  const modes::Mode before = s.mode.mode;
+  if (before == modes::Mode::kStandby &&
+      !estimator::capture_update(s.capture, s.estimator.initial_inertia_kgm2(),
+                                 obs.rate_valid ? &rate : nullptr, c.estimator.capture_gain,
+                                 elapsed_s))
+    estimator::capture_reset(s.capture);
+
+  // ---- Modes -----------------------------------------------------------------------------
+  modes::ModeInputs mi;
+  mi.untrustworthy = (faults & modes::kUntrustworthyMask) != 0;
+  mi.extraction_started =
+      obs.drill_valid && (in.drill.msg.state == can::DrillState::kExtracting ||
+                          s.estimator.lift_m() > c.limits.extraction_start_m);
+  mi.capture_ready = s.capture.cycles >= static_cast<std::uint32_t>(c.estimator.capture_cycles);
+  mi.command = command;
+  const modes::ModeEvents ev = modes::update(s.mode, c.modes, mi);
+
+  if (ev.disarmed) {
+    estimator::capture_reset(s.capture);
+    s.reference = reference::TorqueFree{};
+    s.controller = hinf::reset();
+    s.torque_fb_Nm.setZero();
+  }
+  if (ev.engaged) {
+    s.reference = reference::make_reference(s.estimator.initial_inertia_kgm2(),
+                                            estimator::captured_rate_radps(s.capture));
+    s.reference_revision = s.estimator.correction_revision();
+    s.controller = hinf::reset();
+    s.torque_fb_Nm.setZero();
+  } else if (engaged(before) && engaged(s.mode.mode)) {
+    if (!reference::propagate(s.reference, elapsed_s)) s.reference.valid = false;
+  }
+  // A better density estimate gives a better initial inertia: re-base the reference on it,
+  // keeping the reference rate continuous.
+  if (s.reference.valid && s.reference_revision != s.estimator.correction_revision()) {
+    s.reference = reference::make_reference(s.estimator.initial_inertia_kgm2(),
+                                            reference::rate_radps(s.reference));
+    s.reference_revision = s.estimator.correction_revision();
+  }
+
+  // ---- Command ---------------------------------------------------------------------------
+  Vec3 torque = Vec3::Zero();
+  Vec3 ff = Vec3::Zero();
+  std::uint8_t saturated = 0;
+  bool invalid = false;
+  Vec3 rate_ref = Vec3::Zero();
+  if (engaged(s.mode.mode)) {
+    if (!s.reference.valid) {
+      invalid = true;
+    } else {
+      rate_ref = reference::rate_radps(s.reference);
+      ff = feedforward::torque_Nm(s.estimator.mass_state(), rate_ref,
+                                  reference::acceleration_radps2(s.reference));
+      const Vec3& limit = c.limits.torque_limit_Nm;
+      // Room left for feedback so that ff + fb stays within the actuator limit.
+      const Vec3 fb_limit = (limit - ff.cwiseAbs()).cwiseMax(0.0);
+      const bool active = s.mode.mode == modes::Mode::kActive;
+      if (obs.rate_valid) {
+        // In safe mode the controller keeps running with a zero limit: its observer and W1
+        // are conditioned on the zero torque actually applied, so the return is bumpless.
+        hinf::State next;
+        hinf::Output o;
+        const Vec3 lim = active ? fb_limit : Vec3::Zero();
+        if (hinf::step(*s.design, s.controller, rate - rate_ref, lim, next, o) == hinf::Status::kOk) {
+          s.controller = next;
+          s.torque_fb_Nm = o.torque_Nm;
+          saturated = o.saturated_axes;
+        } else {
+          invalid = true;
+        }
+      } else {
+        s.torque_fb_Nm = s.torque_fb_Nm.cwiseMin(fb_limit).cwiseMax(-fb_limit);  // hold
+      }
+      if (active) {
+        torque = ff + s.torque_fb_Nm;
+        saturated = static_cast<std::uint8_t>(saturated | clamp_axes(torque, limit));
+      }
+    }
+  }
+  if (!torque.allFinite() || invalid) {
+    torque.setZero();
+    saturated = 0;
+    invalid = true;
+  }
+  if (s.mode.mode != modes::Mode::kActive) torque.setZero();
+  s.command_invalid_pending = invalid;
+  if (s.cycles < 0xFFFFFFFFu) ++s.cycles;
+
+  // ---- Outputs ---------------------------------------------------------------------------
+  out.mode = s.mode.mode;
+  out.torque_Nm = torque;
+  out.saturated_axes = saturated;
+  out.faults_active = faults;
+  out.faults_latched = s.faults.latched;
+  out.overruns = s.overruns;
+  Telemetry& t = out.telemetry;
+  const massprops::MassProperties& p = s.estimator.properties();
+  t.rate_meas_radps = rate;
+  t.rate_ref_radps = rate_ref;
+  t.torque_ff_Nm = ff;
+  t.torque_fb_Nm = s.torque_fb_Nm;
+  t.mass_kg = p.mass_kg;
+  t.barycenter_m = p.barycenter_m;
+  t.inertia_G_kgm2 = p.inertia_G_kgm2;
+  t.density_scale = s.estimator.crossed_density_scale();
+  t.innovation_kg = s.estimator.innovation_kg();
+  t.stored_fraction = s.estimator.stored_fraction();
+  return out;
+}
+
+int transmit(State& s, const Outputs& out, std::array<can::CanFrame, kTxFrames>& tx) {
+  const auto mode = static_cast<can::FswMode>(static_cast<std::uint8_t>(out.mode));
+  int n = 0;
+  auto put = [&](can::CodecResult r) {
+    if (r.ok()) {
+      ++n;
+    } else if (s.tx.encode_errors < 0xFFFFFFFFu) {
+      ++s.tx.encode_errors;
+    }
+  };
+  can::TorqueCommand cmd;
+  cmd.cycle = out.cycle;
+  cmd.mode = mode;
+  cmd.torque_Nm = out.torque_Nm;
+  cmd.saturated_axes = out.saturated_axes;
+  put(can::encode_protected(cmd, s.tx.torque, tx[static_cast<std::size_t>(n)]));
+  can::FswStatus st;
+  st.cycle = out.cycle;
+  st.mode = mode;
+  st.overruns = out.overruns;
+  st.faults = (out.faults_active & 0xFFFFu) | ((out.faults_latched & 0xFFFFu) << 16);
+  put(can::encode_protected(st, s.tx.status, tx[static_cast<std::size_t>(n)]));
+  can::MassPropsEstimate e;
+  e.cycle = out.cycle;
+  e.mass_kg = out.telemetry.mass_kg;
+  e.cg_m = out.telemetry.barycenter_m;
+  e.density_scale = out.telemetry.density_scale;
+  e.inertia_kgm2 = out.telemetry.inertia_G_kgm2;
+  can::MassPropsA a;
+  can::MassPropsB b;
+  can::split(e, a, b);
+  put(can::encode_protected(a, s.tx.mass_a, tx[static_cast<std::size_t>(n)]));
+  put(can::encode_protected(b, s.tx.mass_b, tx[static_cast<std::size_t>(n)]));
+  return n;
+}
+
+Outputs cycle(State& s, const can::CanFrame* frames, int count, std::uint32_t cycle_number,
+              std::uint32_t missed_cycles, bool bus_off, std::array<can::CanFrame, kTxFrames>& tx,
+              int& tx_count) {
+  const Inputs in = receive(s, frames, count, cycle_number, missed_cycles, bus_off);
+  const Outputs out = step(s, in);
+  tx_count = transmit(s, out, tx);
+  return out;
+}
+
+}  // namespace spinhold::task

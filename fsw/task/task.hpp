@@ -1,0 +1,135 @@
+#pragma once
+// The flight task: one deterministic cycle from decoded, E2E-checked inputs to the torque
+// command and telemetry. Requirements TSK-xx in docs/sdd/task.md; overview in docs/fsw.md.
+//
+//   init(state, config, design)            once, before the first cycle
+//   receive(state, frames, n) -> Inputs    E2E check + decode of this cycle's frames
+//   step(state, inputs) -> Outputs         the algorithm (pure in (state, inputs))
+//   transmit(state, outputs, tx)           encode + E2E-protect the outgoing frames
+//   cycle(...)                             the three in order (what the binary runs)
+//
+// Bit-identical: the same (state, inputs) always give the same outputs and next state; no
+// clock, no OS, no heap, no hidden globals.
+#include <array>
+#include <cstdint>
+
+#include "fsw/can/dictionary.hpp"
+#include "fsw/estimator/capture.hpp"
+#include "fsw/estimator/estimator.hpp"
+#include "fsw/hinf/controller.hpp"
+#include "fsw/modes/faults.hpp"
+#include "fsw/modes/modes.hpp"
+#include "fsw/reference/torque_free.hpp"
+#include "fsw/task/config.hpp"
+
+namespace spinhold::task {
+
+/// Most frames one cycle consumes (more are dropped and counted).
+inline constexpr int kMaxRxFrames = 32;
+/// Frames one cycle sends: torque command, status, mass properties A and B.
+inline constexpr int kTxFrames = 4;
+
+/// One message's reception this cycle.
+template <class M>
+struct Received {
+  can::RxResult rx{};  ///< E2E status and codec result of the last frame of this identifier
+  bool present{false}; ///< at least one frame of this identifier arrived this cycle
+  bool e2e_error{false};  ///< a frame failed E2E (CRC, sequence) or had a wrong length
+  bool range_error{false};  ///< a frame passed E2E but carried a value beyond its range
+  M msg{};             ///< content of the last usable frame (valid if rx.usable())
+};
+
+/// Everything a cycle consumes, already decoded.
+struct Inputs {
+  std::uint32_t cycle{0};          ///< cycle number (lockstep: the tick's step)
+  std::uint32_t missed_cycles{0};  ///< rate-group releases skipped before this cycle
+  bool bus_off{false};             ///< CAN controller reports bus-off
+  Received<can::RateTelemetry> rate{};
+  Received<can::DrillTelemetry> drill{};
+  Received<can::GroundCommand> ground{};
+};
+
+struct Telemetry {
+  Vec3 rate_meas_radps{Vec3::Zero()};  ///< bias-corrected gyro rate used this cycle
+  Vec3 rate_ref_radps{Vec3::Zero()};   ///< reference rate (zero before engagement)
+  Vec3 torque_ff_Nm{Vec3::Zero()};
+  Vec3 torque_fb_Nm{Vec3::Zero()};
+  double mass_kg{0.0};
+  Vec3 barycenter_m{Vec3::Zero()};
+  Mat3 inertia_G_kgm2{Mat3::Zero()};
+  double density_scale{1.0};           ///< crossed zones, estimated / prior
+  double innovation_kg{0.0};
+  double stored_fraction{0.0};
+};
+
+struct Outputs {
+  std::uint32_t cycle{0};
+  modes::Mode mode{modes::Mode::kStandby};
+  Vec3 torque_Nm{Vec3::Zero()};        ///< command: finite, |axis| <= limit, zero unless active
+  std::uint8_t saturated_axes{0};
+  std::uint32_t faults_active{0};
+  std::uint32_t faults_latched{0};
+  std::uint32_t overruns{0};           ///< cycles with skipped releases, since start
+  Telemetry telemetry{};
+};
+
+struct RxState {
+  can::E2eP01CheckState rate{}, drill{}, ground{};
+  std::uint32_t dropped_frames{0};  ///< beyond kMaxRxFrames in a cycle
+  std::uint32_t foreign_frames{0};  ///< identifiers the task does not consume
+};
+
+struct TxState {
+  can::E2eP01ProtectState torque{}, status{}, mass_a{}, mass_b{};
+  std::uint32_t encode_errors{0};
+};
+
+struct State {
+  FswConfig config{};
+  const hinf::Design* design{nullptr};
+  bool initialised{false};
+  estimator::Estimator estimator{};
+  estimator::SpinCapture capture{};
+  reference::TorqueFree reference{};
+  std::uint32_t reference_revision{0};  ///< estimator correction the reference was built on
+  hinf::State controller{};
+  Vec3 torque_fb_Nm{Vec3::Zero()};      ///< last feedback torque (held over a missing sample)
+  modes::FaultState faults{};
+  modes::ModeState mode{};
+  bool command_invalid_pending{false};  ///< last cycle's command was non-finite
+  std::uint32_t cycles{0};              ///< cycles run
+  std::uint32_t overruns{0};
+  RxState rx{};
+  TxState tx{};
+};
+
+enum class InitStatus : std::uint8_t { kOk = 0, kBadDesign, kBadPrior, kPeriodMismatch };
+
+struct InitResult {
+  InitStatus status{InitStatus::kOk};
+  massprops::InitResult prior{};  ///< details when kBadPrior
+};
+
+/// Prepares a state from a parsed configuration and a controller design (which must outlive
+/// the state). The design's sample time must equal config.sample_time_s.
+InitResult init(State& state, const FswConfig& config, const hinf::Design& design);
+
+/// E2E-checks and decodes this cycle's frames (in arrival order). Frames of identifiers the
+/// task does not consume are counted and ignored; for each consumed identifier every frame
+/// goes through its E2E check and the last usable one is kept.
+Inputs receive(State& state, const can::CanFrame* frames, int count, std::uint32_t cycle,
+               std::uint32_t missed_cycles, bool bus_off);
+
+/// One cycle of the algorithm: faults, modes, estimator, reference, feed-forward, controller.
+Outputs step(State& state, const Inputs& in);
+
+/// Encodes and protects the cycle's outgoing frames: torque command, FSW status, mass
+/// properties A and B (same cycle number). Returns how many frames were written to tx.
+int transmit(State& state, const Outputs& out, std::array<can::CanFrame, kTxFrames>& tx);
+
+/// receive + step + transmit.
+Outputs cycle(State& state, const can::CanFrame* frames, int count, std::uint32_t cycle,
+              std::uint32_t missed_cycles, bool bus_off, std::array<can::CanFrame, kTxFrames>& tx,
+              int& tx_count);
+
+}  // namespace spinhold::task
