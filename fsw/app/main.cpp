@@ -110,7 +110,7 @@ int load(const Args& a) {
     bsp::write_stderr(m.text);
     return 2;
   }
-  const task::InitResult r = task::init(g_state, cfg, hinf::generated::kReferenceController);
+  const task::InitResult r = task::init(g_state, cfg, hinf::generated::kReference);
   if (r.status != task::InitStatus::kOk) {
     Msg m;
     m.add("spinhold-fsw: ").add(a.config).add(": ");

@@ -240,7 +240,9 @@ Outputs step(State& s, const Inputs& in) {
           s.torque_fb_Nm = o.torque_Nm;
           saturated = o.saturated_axes;
         } else {
-          invalid = true;
+          invalid = true;  // and start the controller afresh: its state cannot be trusted
+          s.controller = hinf::reset();
+          s.torque_fb_Nm.setZero();
         }
       } else {
         s.torque_fb_Nm = s.torque_fb_Nm.cwiseMin(fb_limit).cwiseMax(-fb_limit);  // hold

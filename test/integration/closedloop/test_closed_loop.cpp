@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "test/integration/closedloop/harness.hpp"
-#include "test/integration/closedloop/pi_design.hpp"
+#include "fsw/hinf/generated/reference_controller.hpp"
 
 namespace spinhold::testing {
 namespace {
@@ -14,10 +14,7 @@ namespace {
 // extraction and 5 min after, with every torque axis within +-1000 N m.
 TEST(ClosedLoop, ReferenceScenarioMeetsTrackingTarget) {
   const task::FswConfig cfg = reference_fsw_config();
-  massprops::Model m;
-  ASSERT_TRUE(m.init(massprops::reference_config()).ok());
-  const hinf::Design d = pi_design(m.initial().inertia_G_kgm2, 0.02, 0.002, cfg.sample_time_s);
-  ClosedLoop loop(LoopOptions{}, cfg, d);
+  ClosedLoop loop(LoopOptions{}, cfg, hinf::generated::kReference);
   loop.run_until(0.0);
   EXPECT_EQ(loop.last().mode, modes::Mode::kStandby);
   loop.run_until(1500.0);
