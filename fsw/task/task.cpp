@@ -78,7 +78,21 @@ bool engaged(modes::Mode m) { return m == modes::Mode::kActive || m == modes::Mo
 
 InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   InitResult r;
-  s = State{};
+  // Reset member by member: the state is large (estimator history), so no temporary copy.
+  s.initialised = false;
+  s.design = nullptr;
+  estimator::capture_reset(s.capture);
+  s.reference = reference::TorqueFree{};
+  s.reference_revision = 0;
+  s.controller = hinf::reset();
+  s.torque_fb_Nm.setZero();
+  s.faults = modes::FaultState{};
+  s.mode = modes::ModeState{};
+  s.command_invalid_pending = false;
+  s.cycles = 0;
+  s.overruns = 0;
+  s.rx = RxState{};
+  s.tx = TxState{};
   if (hinf::check_design(design) != hinf::Status::kOk) {
     r.status = InitStatus::kBadDesign;
     return r;
