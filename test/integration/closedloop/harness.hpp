@@ -102,6 +102,7 @@ class ClosedLoop {
       CycleTamper t{frames, bus_off, missed};
       hook(k_, t_, t);
     }
+    if (record_) recorded_.push_back(Recorded{frames, bus_off, missed});
     std::array<can::CanFrame, task::kTxFrames> tx{};
     int ntx = 0;
     last_ = task::cycle(*state_, frames.data(), static_cast<int>(frames.size()),
@@ -130,6 +131,15 @@ class ClosedLoop {
   void run_until(double t_end_s, const Hook& hook = nullptr) {
     while (t_ < t_end_s - 0.5 * dt_) cycle(hook);
   }
+
+  /// The inputs of every cycle from now on are kept (for replays: benchmarks, heap test).
+  struct Recorded {
+    std::vector<can::CanFrame> frames;
+    bool bus_off;
+    std::uint32_t missed;
+  };
+  void record(bool on) { record_ = on; }
+  const std::vector<Recorded>& recorded() const { return recorded_; }
 
   double t_s() const { return t_; }
   double dt_s() const { return dt_; }
@@ -203,6 +213,8 @@ class ClosedLoop {
   double peak_rel_error_{0.0};
   double peak_torque_{0.0};
   int commands_{0};
+  bool record_{false};
+  std::vector<Recorded> recorded_;
 };
 
 }  // namespace spinhold::testing

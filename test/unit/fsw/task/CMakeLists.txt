@@ -6,3 +6,9 @@ if(SPINHOLD_GROUND)
     LIBS spinhold_fsw_task spinhold_plant)
   target_compile_definitions(test_fsw_task PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+if(SPINHOLD_GROUND)
+  # Counting global allocator: its own executable (it replaces operator new and malloc).
+  spinhold_gtest(test_fsw_task_no_heap LABELS unit SOURCES test_no_heap.cpp
+    LIBS spinhold_fsw_task spinhold_plant)
+  target_compile_definitions(test_fsw_task_no_heap PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
