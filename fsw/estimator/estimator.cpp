@@ -68,6 +68,7 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
   inconsistent_ = false;
   revision_ = 0;
   const Entry start{core_z_m_, 0.0, 0.0, 0.0, 0.0, -1.0};
+  moments_.fill(0.0);
   history_.fill(start);
   head_ = 0;
   count_ = 1;
@@ -115,19 +116,27 @@ void Estimator::measurement_update(const DrillSample& s) {
   // Mass on the load cells now left the mouth one transit time ago.
   const ZoneVector a = extracted_prior_mass_kg(back(transit_cycles_).core_z_m);
   const double measured = s.stored_kg + s.discarded_kg;
-  const double predicted = k_.dot(a);
+  const int n = zones_;  // only the zones in use (<= kMaxBoxes): plain bounded loops
+  double predicted = 0.0;
+  ZoneVector pa = ZoneVector::Zero();
+  for (int i = 0; i < n; ++i) {
+    predicted += k_(i) * a(i);
+    for (int j = 0; j < n; ++j) pa(i) += p_(i, j) * a(j);
+  }
+  double apa = 0.0;
+  for (int i = 0; i < n; ++i) apa += a(i) * pa(i);
   const double lc = cfg_.load_cell_sigma_kg, mf = cfg_.model_sigma_fraction * predicted;
-  const ZoneVector pa = p_ * a;
-  const double spread2 = a.dot(pa) + 2.0 * lc * lc + mf * mf;
+  const double spread2 = apa + 2.0 * lc * lc + mf * mf;
   innovation_kg_ = measured - predicted;
   innovation_sigma_kg_ = std::sqrt(spread2);
   const double limit = cfg_.consistency_sigmas * innovation_sigma_kg_;
   inconsistent_ = !(std::abs(innovation_kg_) <= limit);
   if (inconsistent_) return;  // never let an outlier move the densities
-  const ZoneVector gain = pa / spread2;
-  k_ += gain * innovation_kg_;
-  p_ -= gain * pa.transpose();
-  p_ = 0.5 * (p_ + p_.transpose());
+  // Kalman update with the symmetric form P - (P a)(P a)^T / S.
+  for (int i = 0; i < n; ++i) {
+    k_(i) += pa(i) / spread2 * innovation_kg_;
+    for (int j = 0; j < n; ++j) p_(i, j) -= pa(i) * pa(j) / spread2;
+  }
 }
 
 void Estimator::split_update() {
@@ -153,10 +162,72 @@ void Estimator::split_update() {
   if (alpha_seen_ < 0x7FFFFFFF) ++alpha_seen_;
 }
 
-double Estimator::split_at_age(double age_s) const {
+void Estimator::shift_moments(double new_kg) {
+  if (transit_cycles_ <= 0) return;
+  // Every entry ages by one cycle, u -> u + d: binomial shift of M_p = sum m u^p; then the
+  // new entry enters at u = d/2 and the one now a full transit time old leaves. O(1) per cycle
+  // instead of a pass over the window; the sums stay exact up to rounding (a few 1e-16 per
+  // cycle, relative).
+  const double d = 1.0 / transit_cycles_;
+  double* m = moments_.data();
+  m[3] += 3.0 * d * m[2] + 3.0 * d * d * m[1] + d * d * d * m[0];
+  m[2] += 2.0 * d * m[1] + d * d * m[0];
+  m[1] += d * m[0];
+  const double u_in = 0.5 * d;
+  const double u_out = (transit_cycles_ + 0.5) * d;
+  const double out_kg = back(transit_cycles_).out_kg;  // zero while the history is young
+  double pin = new_kg, pout = out_kg;
+  for (int p = 0; p < 4; ++p) {
+    m[p] += pin - pout;
+    pin *= u_in;
+    pout *= u_out;
+  }
+}
+
+void Estimator::transit_sums(double& s0, double& s1, double& s2, double& d0, double& d1,
+                             double& d2) const {
+  const int window = std::min(transit_cycles_, count_ - 1);
+  if (window <= 0) return;
+  const double* m = moments_.data();
+  const double du = 1.0 / transit_cycles_;
+  double u = 0.5 * du;
+  int idx = head_;
+  // The split is linear in age, a(age) = a0 - r age with age = u tau, unless clipped at 0 or 1
+  // somewhere in the window: then sum entry by entry.
+  const double tau_s = transit_cycles_ * dt_s_;
+  const double a_new = split_at_age(0.0), a_old = split_at_age(tau_s);
+  const double a0 = split_at_age_unclipped(0.0);
+  const double r_tau = a0 - split_at_age_unclipped(tau_s);
+  if (a_new == split_at_age_unclipped(0.0) && a_old == split_at_age_unclipped(tau_s)) {
+    s0 = a0 * m[0] - r_tau * m[1];
+    s1 = a0 * m[1] - r_tau * m[2];
+    s2 = a0 * m[2] - r_tau * m[3];
+  } else {
+    u = 0.5 * du;
+    idx = head_;
+    for (int j = 0; j < window; ++j) {  // bounded by kMaxHistory
+      const double mj = history_[static_cast<std::size_t>(idx)].out_kg;
+      const double a = split_at_age(u * tau_s);
+      s0 += a * mj;
+      s1 += a * mj * u;
+      s2 += a * mj * u * u;
+      u += du;
+      idx = idx == 0 ? kMaxHistory - 1 : idx - 1;
+    }
+  }
+  d0 = m[0] - s0;
+  d1 = m[1] - s1;
+  d2 = m[2] - s2;
+}
+
+double Estimator::split_at_age_unclipped(double age_s) const {
   if (alpha_seen_ == 0) return cfg_.stored_fraction0;
   const double lead_s = transit_cycles_ * dt_s_ + 0.5 * cfg_.split_baseline_cycles * dt_s_;
-  return std::min(std::max(alpha_arrived_ + alpha_rate_ps_ * (lead_s - age_s), 0.0), 1.0);
+  return alpha_arrived_ + alpha_rate_ps_ * (lead_s - age_s);
+}
+
+double Estimator::split_at_age(double age_s) const {
+  return std::min(std::max(split_at_age_unclipped(age_s), 0.0), 1.0);
 }
 
 void Estimator::apply_correction() {
@@ -200,6 +271,7 @@ Status Estimator::update(const DrillSample* sample) {
   head_ = (head_ + 1) % kMaxHistory;
   count_ = std::min(count_ + 1, kMaxHistory);
   history_[static_cast<std::size_t>(head_)] = Entry{z, rate, out_kg, stored_kg_, discarded_kg_, -1.0};
+  shift_moments(out_kg);
   core_z_m_ = z;
   rate_mps_ = rate;
 
@@ -212,18 +284,7 @@ Status Estimator::update(const DrillSample* sample) {
   // Material on the conveyors: entries younger than the transit time, at the path fraction
   // u of their mid-cycle age, split by the stored fraction of their time.
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, d0 = 0.0, d1 = 0.0, d2 = 0.0;
-  const int window = std::min(transit_cycles_, count_ - 1);
-  for (int j = 0; j < window; ++j) {  // bounded by kMaxHistory
-    const double u = (j + 0.5) / transit_cycles_;
-    const double m = back(j).out_kg;
-    const double a = split_at_age((j + 0.5) * dt_s_);
-    s0 += a * m;
-    s1 += a * m * u;
-    s2 += a * m * u * u;
-    d0 += (1.0 - a) * m;
-    d1 += (1.0 - a) * m * u;
-    d2 += (1.0 - a) * m * u * u;
-  }
+  transit_sums(s0, s1, s2, d0, d1, d2);
   massprops::ExtractionState st;
   model_.core_from_drill(z, rate, accel_mps2_, st);
   st.core_bottom_z_m = z;

@@ -91,6 +91,9 @@ class Estimator {
   void measurement_update(const DrillSample& s);
   void split_update();
   double split_at_age(double age_s) const;  // stored fraction at the mouth age_s ago
+  double split_at_age_unclipped(double age_s) const;
+  void shift_moments(double new_kg);
+  void transit_sums(double& s0, double& s1, double& s2, double& d0, double& d1, double& d2) const;
   static constexpr double kSplitRateGain = 0.02;
   void apply_correction();
 
@@ -105,6 +108,7 @@ class Estimator {
   ZoneVector k_applied_{ZoneVector::Ones()};
   ZoneMatrix p_{ZoneMatrix::Zero()};
   std::array<Entry, kMaxHistory> history_{};
+  std::array<double, 4> moments_{};  // sum over the transit window of m u^p, p = 0..3
   int head_{0};        // index of the newest entry
   int count_{0};       // entries filled (<= kMaxHistory)
   double core_z_m_{0.0};
