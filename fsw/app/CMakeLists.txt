@@ -1,4 +1,7 @@
 # The flight binary: thin wiring of the task (fsw/) and the board support (bsp/).
+if(NOT TARGET spinhold_fsw_task)
+  return()
+endif()
 add_executable(spinhold-fsw main.cpp)
 target_include_directories(spinhold-fsw PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(spinhold-fsw PRIVATE spinhold_fsw_task spinhold_fsw_rategroup spinhold_bsp)

@@ -27,7 +27,7 @@ endif()
 # Frame codec with E2E and candump lines, per frame (docs/sdd/can.md).
 spinhold_benchmark(bench_can SOURCES bench_can.cpp LIBS spinhold_fsw_can)
 # One full flight-task cycle (docs/performance.md); the driver is for callgrind.
-if(SPINHOLD_GROUND)
+if(SPINHOLD_GROUND AND TARGET spinhold_fsw_task)
   spinhold_benchmark(bench_cycle SOURCES bench_cycle.cpp LIBS spinhold_fsw_task spinhold_plant)
   target_compile_definitions(bench_cycle PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_executable(bench_cycle_driver bench_cycle.cpp)

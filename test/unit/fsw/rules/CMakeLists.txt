@@ -7,10 +7,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CROSSCOMPILING)
   # Every flight source compiled at -O0 with GCC's call-graph output; the checker refuses
   # any cycle. Built with the flight rules, like the real libraries.
   file(GLOB_RECURSE _fsw_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fsw/*.cpp)
+  if(NOT TARGET spinhold_fsw_task)  # the task and the binary need fsw/hinf
+    list(FILTER _fsw_sources EXCLUDE REGEX "fsw/(task/task|app/main)\\.cpp$")
+  endif()
   add_library(spinhold_fsw_callgraph OBJECT ${_fsw_sources})
   target_include_directories(spinhold_fsw_callgraph PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(spinhold_fsw_callgraph PRIVATE Eigen3::Eigen)
   target_compile_options(spinhold_fsw_callgraph PRIVATE -O0 -fcallgraph-info=su -fno-exceptions -fno-rtti)
+  # ccache does not reproduce the .ci side outputs on a cache hit: compile these directly.
+  set_target_properties(spinhold_fsw_callgraph PROPERTIES CXX_COMPILER_LAUNCHER "")
   add_executable(fsw_callgraph_check check_callgraph.cpp)
   add_dependencies(fsw_callgraph_check spinhold_fsw_callgraph)
   add_test(NAME fsw_rules_no_recursion
@@ -22,6 +27,7 @@ if(TARGET fsw_callgraph_check)
   # Self-test: the checker must report a known mutual and a self recursion.
   add_library(spinhold_callgraph_selftest OBJECT selftest/recursive.cpp)
   target_compile_options(spinhold_callgraph_selftest PRIVATE -O0 -fcallgraph-info=su)
+  set_target_properties(spinhold_callgraph_selftest PROPERTIES CXX_COMPILER_LAUNCHER "")
   add_dependencies(fsw_callgraph_check spinhold_callgraph_selftest)
   add_test(NAME fsw_rules_callgraph_selftest
     COMMAND fsw_callgraph_check ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/spinhold_callgraph_selftest.dir)
