@@ -116,7 +116,11 @@ int load(const Args& a) {
     m.add("spinhold-fsw: ").add(a.config).add(": ");
     if (r.status == task::InitStatus::kBadPrior) {
       m.add("on-board prior rejected: ").add(massprops::status_text(r.prior.status));
-      if (r.prior.box >= 0) m.add(" (body.box.").add(static_cast<long>(r.prior.box)).add(")");
+      if (r.prior.box >= 0) {
+        m.add(" (body.box.").add(static_cast<long>(r.prior.box));
+        if (r.prior.other_box >= 0) m.add(" and body.box.").add(static_cast<long>(r.prior.other_box));
+        m.add(")");
+      }
     } else if (r.status == task::InitStatus::kPeriodMismatch) {
       m.add("sample_time_s differs from the controller design's sample time");
     } else {
@@ -136,13 +140,18 @@ void send_all(bsp::CanPort& port, const std::array<can::CanFrame, task::kTxFrame
 [[noreturn]] void run_lockstep(bsp::CanPort& port) {
   can::E2eP01CheckState tick_e2e{};
   std::array<can::CanFrame, task::kTxFrames> tx{};
-  int n = 0;
+  bsp::MonotonicClock clock;
+  int n = 0;  // frames seen since the last tick; the first kMaxRxFrames are kept, the rest
+              // are counted as dropped by task::receive
   for (;;) {
-    if (port.wait_readable(1'000'000'000) != bsp::WaitStatus::kReadable) continue;
+    const bsp::WaitStatus w = port.wait_readable(1'000'000'000);
+    if (w == bsp::WaitStatus::kError) (void)clock.sleep_until_ns(clock.now_ns() + 10'000'000);
+    if (w != bsp::WaitStatus::kReadable) continue;
     can::CanFrame f;
     while (port.receive(f) == bsp::RxStatus::kFrame) {
       if (f.id != can::kIdLockstepTick) {
-        if (n < task::kMaxRxFrames) g_rx[static_cast<std::size_t>(n++)] = f;
+        if (n < task::kMaxRxFrames) g_rx[static_cast<std::size_t>(n)] = f;
+        if (n < 0x7FFFFFFF) ++n;
         continue;
       }
       can::LockstepTick tick;
