@@ -121,6 +121,8 @@ int load(const Args& a) {
         if (r.prior.other_box >= 0) m.add(" and body.box.").add(static_cast<long>(r.prior.other_box));
         m.add(")");
       }
+    } else if (r.status == task::InitStatus::kBadTuning) {
+      m.add("estimator, fault or mode tuning out of range");
     } else if (r.status == task::InitStatus::kPeriodMismatch) {
       m.add("sample_time_s differs from the controller design's sample time");
     } else {

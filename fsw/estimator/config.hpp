@@ -22,4 +22,16 @@ struct Config {
   Vec3 gyro_bias_radps{Vec3::Zero()}; ///< ground-calibrated gyro bias, subtracted
 };
 
+/// True if every tuning value is in its documented range (the configuration parser reports
+/// which key is not; this is the check for programmatic callers).
+inline bool valid(const Config& c) {
+  return c.density_common_sigma >= 0.0 && c.density_zone_sigma > 0.0 &&
+         c.load_cell_sigma_kg > 0.0 && c.model_sigma_fraction >= 0.0 &&
+         c.consistency_sigmas > 0.0 && c.stored_fraction0 >= 0.0 && c.stored_fraction0 <= 1.0 &&
+         c.accel_baseline_cycles >= 1 && c.accel_baseline_cycles < kMaxHistory / 2 &&
+         c.split_baseline_cycles >= 1 && c.split_baseline_cycles < kMaxHistory / 2 &&
+         c.capture_gain > 0.0 && c.capture_gain <= 1.0 && c.capture_cycles >= 1 &&
+         c.gyro_bias_radps.allFinite();
+}
+
 }  // namespace spinhold::estimator

@@ -8,16 +8,6 @@ namespace {
 
 constexpr int kBoxes = massprops::kMaxBoxes;
 
-bool config_valid(const Config& c) {
-  return c.density_common_sigma >= 0.0 && c.density_zone_sigma > 0.0 &&
-         c.load_cell_sigma_kg > 0.0 && c.model_sigma_fraction >= 0.0 &&
-         c.consistency_sigmas > 0.0 && c.stored_fraction0 >= 0.0 && c.stored_fraction0 <= 1.0 &&
-         c.accel_baseline_cycles >= 1 && c.accel_baseline_cycles < kMaxHistory / 2 &&
-         c.split_baseline_cycles >= 1 && c.split_baseline_cycles < kMaxHistory / 2 &&
-         c.capture_gain > 0.0 && c.capture_gain <= 1.0 && c.capture_cycles >= 1 &&
-         c.gyro_bias_radps.allFinite();
-}
-
 }  // namespace
 
 massprops::InitResult Estimator::init(const massprops::Config& prior, const Config& cfg,
@@ -25,7 +15,7 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
   massprops::InitResult r = model_.init(prior);
   if (!r.ok()) return r;
   const double transit_cycles = prior.transfer.transit_time_s / dt_s;
-  if (!config_valid(cfg) || !(dt_s > 0.0) || !(transit_cycles <= kMaxHistory - 2)) {
+  if (!valid(cfg) || !(dt_s > 0.0) || !(transit_cycles <= kMaxHistory - 2)) {
     r.status = massprops::Status::kBadTransitTime;
     model_ = massprops::Model{};
     return r;

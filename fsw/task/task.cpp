@@ -101,6 +101,12 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
     r.status = InitStatus::kPeriodMismatch;
     return r;
   }
+  if (!estimator::valid(config.estimator) || !modes::valid(config.faults) ||
+      !modes::valid(config.modes) || !(config.sample_time_s > 0.0) ||
+      !(config.prior.transfer.transit_time_s / config.sample_time_s <= estimator::kMaxHistory - 2)) {
+    r.status = InitStatus::kBadTuning;
+    return r;
+  }
   r.prior = s.estimator.init(config.prior, config.estimator, config.sample_time_s);
   if (!r.prior.ok()) {
     r.status = InitStatus::kBadPrior;

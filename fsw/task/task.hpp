@@ -103,7 +103,7 @@ struct State {
   TxState tx{};
 };
 
-enum class InitStatus : std::uint8_t { kOk = 0, kBadDesign, kBadPrior, kPeriodMismatch };
+enum class InitStatus : std::uint8_t { kOk = 0, kBadDesign, kBadPrior, kPeriodMismatch, kBadTuning };
 
 struct InitResult {
   InitStatus status{InitStatus::kOk};
