@@ -2,12 +2,16 @@
 
 #include <cmath>
 #include <complex>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
 
 #include <toml++/toml.h>
+
+#include "fsw/massprops/model.hpp"
+#include "sim/scenario/scenario.hpp"
 
 #include "sim/synth/slicot.hpp"
 
@@ -186,6 +190,25 @@ void finish(LoopShaping& ls, const std::string& kind) {
   }
 }
 
+// Inertia about G and body rate at t = 0 of a scenario (before any extraction).
+void plant_from_scenario(const std::string& path, DesignSpec& s) {
+  scenario::Scenario sc;
+  try {
+    sc = scenario::load_scenario(path);
+  } catch (const std::exception& e) {
+    throw SynthError(s.source + ": plant.scenario: " + e.what());
+  }
+  massprops::Model model;
+  const massprops::InitResult init = model.init(sc.config);
+  if (!init.ok()) {
+    throw SynthError(s.source + ": plant.scenario: " + path + ": mass-property model rejects the "
+                     "configuration (box " + std::to_string(init.box) + ")");
+  }
+  s.inertia_kgm2 = model.initial().inertia_G_kgm2;
+  s.omega0_radps = sc.spin.omega0_radps;
+  s.scenario = path;
+}
+
 }  // namespace
 
 // ---- input ----------------------------------------------------------------------------------
@@ -212,7 +235,18 @@ DesignSpec parse_design_text(const std::string& text, const std::string& source)
   }
 
   const toml::table& plant = get_table(root, "plant", source);
-  check_keys(plant, "plant", {"inertia_kgm2", "omega0_radps"}, source);
+  check_keys(plant, "plant", {"inertia_kgm2", "omega0_radps", "scenario"}, source);
+  if (auto sc = plant["scenario"]; sc) {
+    if (!sc.is_string()) {
+      bad(source, "plant.scenario", "must be a string (path of a scenario file)");
+    }
+    if (plant["inertia_kgm2"] || plant["omega0_radps"]) {
+      bad(source, "plant.scenario", "give either a scenario or inertia_kgm2 + omega0_radps, not both");
+    }
+    const std::filesystem::path rel(*sc.value<std::string>());
+    const std::filesystem::path path = rel.is_absolute() ? rel : std::filesystem::path(source).parent_path() / rel;
+    plant_from_scenario(path.string(), s);
+  } else {
   if (!plant["inertia_kgm2"]) {
     bad(source, "plant.inertia_kgm2", "missing (3x3 inertia about G, kg m^2)");
   }
@@ -221,6 +255,7 @@ DesignSpec parse_design_text(const std::string& text, const std::string& source)
   }
   s.inertia_kgm2 = get_mat3(plant["inertia_kgm2"], "plant.inertia_kgm2", source);
   s.omega0_radps = get_vec3(plant["omega0_radps"], "plant.omega0_radps", source);
+  }
 
   const toml::table& w = get_table(root, "weights", source);
   check_keys(w, "weights",

@@ -17,6 +17,7 @@ enum class Diagonalizer { kInertia, kSvd };
 struct DesignSpec {
   std::string name{"design"};          ///< C++ identifier stem of the generated data
   std::string source{"<memory>"};      ///< where it came from, for messages
+  std::string scenario;                ///< scenario file the plant came from, or empty
   Eigen::Matrix3d inertia_kgm2{Eigen::Matrix3d::Identity()};  ///< about G, body axes
   Eigen::Vector3d omega0_radps{Eigen::Vector3d::Zero()};      ///< reference spin at t = 0
   Diagonalizer diagonalizer{Diagonalizer::kInertia};

@@ -60,6 +60,28 @@ NormResult bs_continuous(const StateSpace& g, double tol) {
     }
   }
 
+  // A coarse logarithmic sweep over the span of the pole magnitudes seeds the lower bound
+  // near the global peak, so the Hamiltonian iteration starts in the right region even when
+  // several local peaks are close in height.
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = 0.0;
+  for (Index i = 0; i < lam.size(); ++i) {
+    const double mag = std::abs(lam(i));
+    if (mag > 0.0) {
+      lo = std::min(lo, mag);
+      hi = std::max(hi, mag);
+    }
+  }
+  if (hi > 0.0) {
+    for (const double w : log_grid(lo * 1e-2, hi * 1e2, 400)) {
+      const double sw = sig(w);
+      if (sw > gl) {
+        gl = sw;
+        r.peak_radps = w;
+      }
+    }
+  }
+
   const MatrixXd dd = g.d.transpose() * g.d;
   for (int it = 0; it < 60; ++it) {
     r.iterations = it + 1;

@@ -267,7 +267,8 @@ nlohmann::json report_json(const SynthResult& r) {
   for (int i = 0; i < 3; ++i) {
     inertia.push_back({s.inertia_kgm2(i, 0), s.inertia_kgm2(i, 1), s.inertia_kgm2(i, 2)});
   }
-  j["plant"] = {{"inertia_kgm2", inertia},
+  j["plant"] = {{"scenario", s.scenario},
+                {"inertia_kgm2", inertia},
                 {"omega0_radps", {s.omega0_radps(0), s.omega0_radps(1), s.omega0_radps(2)}},
                 {"open_loop_poles", poles_json(poles(r.plant), 0.0)}};
   j["continuous"] = design_json(r.cont);

@@ -37,3 +37,9 @@ if(SPINHOLD_GROUND AND TARGET spinhold_fsw_task)
     SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   spinhold_warnings(bench_cycle_driver)
 endif()
+
+# H∞ loop-shaping synthesis and verification of the reference design (SYN-15, docs/sdd/synth.md).
+if(SPINHOLD_GROUND)
+  spinhold_benchmark(bench_synth SOURCES bench_synth.cpp LIBS spinhold_synth)
+  target_compile_definitions(bench_synth PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

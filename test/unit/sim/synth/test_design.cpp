@@ -113,6 +113,23 @@ TEST(SynthPlant, MomentumAndRateFormsAgree) {
   EXPECT_NEAR(maxim, nu, 1e-12 * nu);
 }
 
+// SYN-02: the reference design takes its plant from the reference scenario through the
+// mass-property model: I_G0 principal moments 1.496e8, 5.518e8, 5.757e8 kg m² (physics note §9),
+// principal-axis spin, hence open-loop poles {0, ±iν} with ν ≈ 3.07e-4 rad/s.
+TEST(SynthPlant, ReferenceScenarioPlant) {
+  const DesignSpec s = reference();
+  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(s.inertia_kgm2).eigenvalues();
+  EXPECT_NEAR(ev(0), 1.496e8, 0.001e8);
+  EXPECT_NEAR(ev(1), 5.518e8, 0.004e8);
+  EXPECT_NEAR(ev(2), 5.757e8, 0.001e8);
+  const Eigen::VectorXcd p = poles(plant_momentum_form(s.inertia_kgm2, s.omega0_radps));
+  double nu = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    nu = std::max(nu, std::abs(p(i).imag()));
+  }
+  EXPECT_NEAR(nu, 3.07e-4, 0.01e-4);
+}
+
 // SYN-03: the inertia diagonaliser puts every singular value of Gs(jωc) at about 1; the SVD
 // diagonaliser does too.
 TEST(SynthWeights, ShapedPlantCrossesOverAtOmegaC) {
