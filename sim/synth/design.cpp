@@ -247,14 +247,14 @@ DesignSpec parse_design_text(const std::string& text, const std::string& source)
     const std::filesystem::path path = rel.is_absolute() ? rel : std::filesystem::path(source).parent_path() / rel;
     plant_from_scenario(path.string(), s);
   } else {
-  if (!plant["inertia_kgm2"]) {
-    bad(source, "plant.inertia_kgm2", "missing (3x3 inertia about G, kg m^2)");
-  }
-  if (!plant["omega0_radps"]) {
-    bad(source, "plant.omega0_radps", "missing (body rate at t = 0, rad/s)");
-  }
-  s.inertia_kgm2 = get_mat3(plant["inertia_kgm2"], "plant.inertia_kgm2", source);
-  s.omega0_radps = get_vec3(plant["omega0_radps"], "plant.omega0_radps", source);
+    if (!plant["inertia_kgm2"]) {
+      bad(source, "plant.inertia_kgm2", "missing (3x3 inertia about G, kg m^2)");
+    }
+    if (!plant["omega0_radps"]) {
+      bad(source, "plant.omega0_radps", "missing (body rate at t = 0, rad/s)");
+    }
+    s.inertia_kgm2 = get_mat3(plant["inertia_kgm2"], "plant.inertia_kgm2", source);
+    s.omega0_radps = get_vec3(plant["omega0_radps"], "plant.omega0_radps", source);
   }
 
   const toml::table& w = get_table(root, "weights", source);

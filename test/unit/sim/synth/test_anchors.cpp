@@ -176,3 +176,35 @@ TEST(SynthSlicotExamples, Sb10zd) {
 
 }  // namespace
 }  // namespace spinhold::synth
+
+namespace spinhold::synth {
+namespace {
+
+// SYN-14: a shaped plant with an unstable mode the input cannot move, or one the output cannot
+// see, is refused with a message saying which (PBH test), before any Riccati solve.
+TEST(SynthBadPlant, UnstabilisableAndUndetectableAreRefused) {
+  StateSpace g;
+  g.a = m(2, 2, {1.0, 0.0, 0.0, -1.0});
+  g.b = m(2, 1, {0.0, 1.0});
+  g.c = m(1, 2, {1.0, 1.0});
+  g.d = MatrixXd::Zero(1, 1);
+  try {
+    (void)design_continuous(g, 1.1);
+    ADD_FAILURE() << "accepted an unstabilisable plant";
+  } catch (const SynthError& e) {
+    EXPECT_NE(std::string(e.what()).find("not stabilisable"), std::string::npos) << e.what();
+  }
+  g.b = m(2, 1, {1.0, 1.0});
+  g.c = m(1, 2, {0.0, 1.0});
+  g.ts = 0.1;
+  g.a = m(2, 2, {1.5, 0.0, 0.0, 0.5});
+  try {
+    (void)design_discrete(g, 1.1);
+    ADD_FAILURE() << "accepted an undetectable plant";
+  } catch (const SynthError& e) {
+    EXPECT_NE(std::string(e.what()).find("not detectable"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace spinhold::synth
