@@ -28,4 +28,3 @@ static void BM_SimInprocReferenceExtraction(benchmark::State& state) {
 }
 BENCHMARK(BM_SimInprocReferenceExtraction)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-BENCHMARK_MAIN();
