@@ -5,6 +5,8 @@ target_include_directories(spinhold_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spinhold_cli PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json
                       spinhold_scenario)
 spinhold_warnings(spinhold_cli)
+target_sources(spinhold_cli PRIVATE cmd_sim.cpp cmd_replay.cpp)  # sim, replay (docs/sim.md)
+target_link_libraries(spinhold_cli PUBLIC spinhold_simulator)
 
 add_executable(spinhold main.cpp)
 target_link_libraries(spinhold PRIVATE spinhold_cli)

@@ -4,7 +4,7 @@
 #include <iostream>
 #include <memory>
 
-#include "fsw/hinf/reference_design.hpp"
+#include "fsw/hinf/generated/reference_controller.hpp"
 #include "sim/cli/commands.hpp"
 #include "sim/simulator/replay.hpp"
 #include "sim/simulator/session.hpp"
@@ -27,7 +27,7 @@ int run_replay(const ReplayCliOptions& o) {
   } catch (const std::exception& e) {
     throw InputError(e.what());
   }
-  const simulator::ReplayResult r = simulator::replay(log, cfg, hinf::reference_design());
+  const simulator::ReplayResult r = simulator::replay(log, cfg, hinf::generated::kReference);
   std::cout << "spinhold replay: " << o.log << ": " << log.size() << " frames, " << r.cycles
             << (r.lockstep ? " cycles (tick frames)" : " cycles (from the torque commands)")
             << ", " << r.compared << " FSW frames compared (" << r.torque_commands

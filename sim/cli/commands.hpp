@@ -21,5 +21,7 @@ int run(CLI::App& app, int argc, const char* const* argv);
 
 void register_massprops(CLI::App& app);  // spinhold massprops SCENARIO [--dt S] [--format F]
 void register_synth(CLI::App& app);      // spinhold synth DESIGN.toml --out DIR
+void register_sim(CLI::App& app);        // spinhold sim SCENARIO [--can IFACE] ... (docs/sim.md)
+void register_replay(CLI::App& app);     // spinhold replay LOG [--fsw-config FILE]
 
 }  // namespace spinhold::cli

@@ -7,5 +7,7 @@ int main(int argc, char** argv) {
   CLI::App app{"spinhold: ground tools for the asteroid spin-hold controller"};
   spinhold::cli::register_massprops(app);
   spinhold::cli::register_synth(app);
+  spinhold::cli::register_sim(app);
+  spinhold::cli::register_replay(app);
   return spinhold::cli::run(app, argc, argv);
 }

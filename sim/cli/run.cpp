@@ -33,6 +33,8 @@ int run(CLI::App& app, int argc, const char* const* argv) {
   }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {  // a subcommand's own result, e.g. replay: a difference
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);  // prints help, or the error with a usage hint
     return rc == 0 ? 0 : 2;

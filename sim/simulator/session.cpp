@@ -6,7 +6,7 @@
 
 #include "bsp/socketcan.hpp"
 #include "fsw/can/dictionary.hpp"
-#include "fsw/hinf/reference_design.hpp"
+#include "fsw/hinf/generated/reference_controller.hpp"
 #include "fsw/task/config_parser.hpp"
 #include "sim/simulator/record.hpp"
 
@@ -52,7 +52,7 @@ nlohmann::json run_session(const SessionOptions& o) {
 
   nlohmann::json summary;
   if (o.inproc) {
-    InprocLink link(cfg, hinf::reference_design());
+    InprocLink link(cfg, hinf::generated::kReference);
     summary = run_closed_loop(s, s.sim.params, link, run, sinks);
   } else {
     const auto ids = can::message_ids();

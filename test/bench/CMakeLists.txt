@@ -43,3 +43,8 @@ if(SPINHOLD_GROUND)
   spinhold_benchmark(bench_synth SOURCES bench_synth.cpp LIBS spinhold_synth)
   target_compile_definitions(bench_synth PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# The in-process closed loop of the reference extraction (docs/performance.md, simulator).
+if(SPINHOLD_GROUND AND TARGET spinhold_simulator)
+  spinhold_benchmark(bench_sim_inproc SOURCES bench_sim_inproc.cpp LIBS spinhold_simulator)
+  target_compile_definitions(bench_sim_inproc PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

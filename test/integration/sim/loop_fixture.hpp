@@ -24,7 +24,7 @@ inline task::FswConfig reference_fsw_config() {
   return load_fsw_config(SPINHOLD_SOURCE_DIR "/sim/fsw-config/reference.cfg");
 }
 
-inline const hinf::Design& reference_design() { return hinf::generated::kReferenceController; }
+inline const hinf::Design& reference_design() { return hinf::generated::kReference; }
 
 /// The flight task on a port of the in-memory bus, answering lockstep ticks from its own
 /// thread: frames until a tick are the cycle's inputs (at most task::kMaxRxFrames), the tick
