@@ -27,7 +27,11 @@ InprocLink::InprocLink(const task::FswConfig& config, const hinf::Design& design
 
 bool InprocLink::send(const can::CanFrame& frame) {
   if (frame.id != can::kIdLockstepTick) {
-    pending_.push_back(frame);
+    // As spinhold-fsw: at most task::kMaxRxFrames inputs per cycle, the rest dropped.
+    if (pending_.size() < static_cast<std::size_t>(task::kMaxRxFrames))
+      pending_.push_back(frame);
+    else
+      ++dropped_;
     return true;
   }
   can::LockstepTick tick;
@@ -39,7 +43,7 @@ bool InprocLink::send(const can::CanFrame& frame) {
 void InprocLink::run_cycle(std::uint32_t cycle, std::uint32_t missed_cycles) {
   std::array<can::CanFrame, task::kTxFrames> tx{};
   int n = 0;
-  task::cycle(*state_, pending_.data(), static_cast<int>(pending_.size()), cycle, missed_cycles,
+  (void)task::cycle(*state_, pending_.data(), static_cast<int>(pending_.size()), cycle, missed_cycles,
               false, tx, n);
   pending_.clear();
   for (int i = 0; i < n; ++i) out_.push_back(tx[static_cast<std::size_t>(i)]);

@@ -93,7 +93,11 @@ class FswReceiver {
     }
     M msg{};
     const can::RxResult r = can::receive(&f, st, msg);
-    if (!r.usable()) {
+    // The ground uses every frame whose CRC and content are right: the first one (INITIAL),
+    // one after a re-synchronisation, or after a gap (lost frames are counted above).
+    const bool crc_ok = r.e2e != can::E2eStatus::kWrongCrc && r.e2e != can::E2eStatus::kRepeated &&
+                        r.e2e != can::E2eStatus::kNoNewData && r.e2e != can::E2eStatus::kBadArgument;
+    if (!crc_ok || !r.codec.ok()) {
       ++e2e_errors_;
       return false;
     }
@@ -237,7 +241,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   rtt_us.reserve(lockstep ? static_cast<std::size_t>(cycles) : 0);
   std::uint64_t late_events = 0, tx_refused = 0;
   double max_lateness_s = 0.0;
-  std::int64_t first_arrival_ns = -1;
+  std::int64_t first_arrival_ns = -1;  // real time: arrival of the first torque command
   std::uint32_t first_arrival_cycle = 0, last_arrival_cycle = 0;
   std::uint64_t commands_received = 0;
   bool have_first_status = false;
@@ -304,7 +308,8 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
 
   std::int64_t t_ns = 0;
   can::E2eP01ProtectState tick_tx{};
-  sensors.sample(0, truth.sample(), outbox);
+  TruthSample now = truth.sample();  // the truth at t_ns, computed once per instant
+  sensors.sample(0, now, outbox);
   for (std::int64_t k = 0; k < cycles; ++k) {
     if (!lockstep) wait_until(t_ns);
     send_all(t_ns);
@@ -340,7 +345,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     }
 
     // Row of t_k.
-    const TruthSample ts = truth.sample();
+    const TruthSample& ts = now;
     const Vec3 command = rx.have_torque() ? rx.torque().torque_Nm : Vec3::Zero();
     const Vec3 applied = thrusters.step(command);
     CycleRecord r;
@@ -371,8 +376,10 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
       const std::int64_t t_event = std::min(sensors.next_event_after(t_ns), t_next);
       truth.advance_to(t0 + seconds(t_event), applied);
       t_ns = t_event;
-      if (!sensors.is_sample_time(t_ns)) continue;
-      sensors.sample(t_ns, truth.sample(), outbox);
+      const bool sampling = sensors.is_sample_time(t_ns);
+      if (sampling || t_ns == t_next) now = truth.sample();
+      if (!sampling) continue;
+      sensors.sample(t_ns, now, outbox);
       if (!lockstep && t_ns < t_next) {
         wait_until(t_ns);
         send_all(t_ns);
@@ -401,9 +408,13 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     extra["speed"] = opt.speed;
     extra["late_events"] = static_cast<long long>(late_events);
     extra["max_lateness_s"] = max_lateness_s;
-    std::vector<double> abs_jitter;
-    for (double j : arrival_jitter_us) abs_jitter.push_back(std::abs(j));
-    extra["command_arrival_jitter_us"] = to_json(percentiles(abs_jitter));
+    // Offsets from the FSW's cycle grid, counted from the earliest arrival (the best case:
+    // release on time, quickest bus transfer).
+    double earliest = 0.0;
+    for (double j : arrival_jitter_us) earliest = std::min(earliest, j);
+    std::vector<double> jitter;
+    for (double j : arrival_jitter_us) jitter.push_back(j - earliest);
+    extra["command_arrival_jitter_us"] = to_json(percentiles(jitter));
     extra["fsw_commands_received"] = static_cast<long long>(commands_received);
     extra["fsw_cycle_span"] =
         commands_received == 0 ? 0LL

@@ -50,7 +50,15 @@ void Truth::advance_to(double t_end_s, const Vec3& torque_Nm) {
 TruthSample Truth::sample() const {
   TruthSample s;
   s.t_s = plant_->t_s();
-  const MassProperties mp = timeline_.at(s.t_s);
+  // One extraction state serves the mass properties and the drill sensors.
+  const double tp = s.t_s - timeline_.profile_start_s();
+  massprops::ExtractionState st;
+  MassProperties mp;
+  if (timeline_.profiles().state(timeline_.model(), tp, massprops::Side::kAfter, st) !=
+          massprops::Status::kOk ||
+      timeline_.model().evaluate(st, mp) != massprops::Status::kOk)
+    throw std::runtime_error("truth: mass properties unavailable at t = " +
+                             std::to_string(s.t_s));
   const Vec3 h_body = plant_->h_body_Nms();
   const Mat3& inertia = plant_->variant_inertia(mp);
   const Vec3 h_rel = plant_->variant_h(mp);
@@ -72,12 +80,6 @@ TruthSample Truth::sample() const {
   s.feedforward_ideal_Nm =
       inertia_rate * wr + inertia * wr_dot + h_rate + wr.cross(inertia * wr + h_rel);
 
-  const double tp = s.t_s - timeline_.profile_start_s();
-  massprops::ExtractionState st;
-  if (timeline_.profiles().state(timeline_.model(), tp, massprops::Side::kAfter, st) !=
-      massprops::Status::kOk)
-    throw std::runtime_error("truth: extraction state unavailable at t = " +
-                             std::to_string(s.t_s));
   s.drill.bottom_z_m = st.core_bottom_z_m;
   s.drill.bottom_rate_mps = st.core_bottom_rate_mps;
   s.drill.stored_kg = mp.stored_mass_kg;

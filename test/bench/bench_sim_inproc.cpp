@@ -24,7 +24,6 @@ static void BM_SimInprocReferenceExtraction(benchmark::State& state) {
   state.counters["sim_s"] = s.run.duration_s;
   state.counters["realtime_factor"] = benchmark::Counter(
       s.run.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["peak_rel_error"] = peak;
 }
 BENCHMARK(BM_SimInprocReferenceExtraction)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

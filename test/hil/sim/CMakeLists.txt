@@ -6,10 +6,10 @@ if(SPINHOLD_GROUND AND TARGET spinhold-fsw)
       ${PROJECT_SOURCE_DIR}/sim/fsw-config/reference.cfg)
   add_test(NAME hil_sim_lockstep_closed_loop
            COMMAND ${_sim_hil} ${CMAKE_CURRENT_BINARY_DIR}/lockstep
-                   ${CMAKE_BINARY_DIR}/test/hil/can_echo_rtt/can_echo_rtt_fd.json)
+                   ${CMAKE_BINARY_DIR}/test/hil/can_echo_rtt/can_echo_rtt_fd.json)  # FD, like ours
   set_tests_properties(hil_sim_lockstep_closed_loop PROPERTIES
     LABELS hil RUN_SERIAL TRUE SKIP_RETURN_CODE 77 TIMEOUT 900
-    DEPENDS "CanEchoRtt.FdFramesComeBackIntactInOrder")
+    FIXTURES_REQUIRED hil_echo_baseline)
   add_test(NAME hil_sim_realtime_60s
            COMMAND ${_sim_hil} ${CMAKE_CURRENT_BINARY_DIR}/realtime ${SPINHOLD_HIL_CYCLICTEST_JSON})
   set_tests_properties(hil_sim_realtime_60s PROPERTIES

@@ -9,7 +9,7 @@
 #             <= 1e-3, equal the --inproc run bit for bit (CSV and bus log), replay bit for bit,
 #             and its log must play back through canplayer; tick-to-command round trip beside
 #             the bare echo round trip of ECHO_JSON (when present)
-#   realtime  60 s simulated at --speed 1 with spinhold-fsw free-running; must complete with
+#   realtime  60 s simulated (15 s standby + 45 s extraction) at --speed 1 with spinhold-fsw free-running; must complete with
 #             every FSW release accounted for (a command received, or a reported overrun);
 #             command-arrival jitter beside the cyclictest baseline of CYCLICTEST_JSON
 # Exit: 0 pass; 1 fail; 77 skipped (no CAN here and SPINHOLD_HIL_REQUIRE_CAN not set); 2 usage.
@@ -100,7 +100,7 @@ lockstep)
 realtime)
   start_fsw
   "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --realtime --speed 1 \
-    --duration 60 --out "$out/rt" --no-plots || fail "spinhold sim --realtime exited with $?"
+    --duration 45 --out "$out/rt" --no-plots || fail "spinhold sim --realtime exited with $?"
   stop_fsw
   s="$out/rt/summary.json"
   cycles=$(json_num "$s" cycles)

@@ -17,24 +17,29 @@ using spinhold::Vec3;
 
 namespace {
 
-struct Run {
+struct LoopRun {
   nlohmann::json summary;
   std::string csv;
   std::string log;
 };
 
-Run run_inproc(const spinhold::scenario::Scenario& s, double duration_s) {
+LoopRun run_inproc(const spinhold::scenario::Scenario& s, double duration_s) {
   const auto cfg = st::reference_fsw_config();
   sim::InprocLink link(cfg, st::reference_design());
   sim::RunOptions o;
   o.cycle_s = cfg.sample_time_s;
   o.duration_s = duration_s;
   std::ostringstream csv, log;
-  Run r;
+  LoopRun r;
   r.summary = sim::run_closed_loop(s, s.sim.params, link, o, {&csv, &log});
   r.csv = csv.str();
   r.log = log.str();
   return r;
+}
+
+// Cycles of a run to t_end_s: it starts standby_s before t = 0, one cycle per 0.1 s.
+int cycles_of(const spinhold::scenario::Scenario& s, double t_end_s) {
+  return static_cast<int>(std::llround((t_end_s + s.sim.params.standby_s) / 0.1));
 }
 
 }  // namespace
@@ -43,7 +48,7 @@ Run run_inproc(const spinhold::scenario::Scenario& s, double duration_s) {
 // target with the thrusters limited to 1000 N m per axis.
 TEST(SimLoop, ReferenceExtractionInProcessMeetsControlTarget) {
   const auto s = st::reference_scenario();
-  const Run r = run_inproc(s, 0.0);
+  const LoopRun r = run_inproc(s, 0.0);
   const auto& e = r.summary["rate_error"];
   std::printf("reference in process: peak |w - w_ref|/|w0| = %.3g, rms %.3g, peak torque %.4g N m, "
               "impulse %.4g N m s (ideal ff %.4g), %.3g s wall\n",
@@ -56,8 +61,7 @@ TEST(SimLoop, ReferenceExtractionInProcessMeetsControlTarget) {
   EXPECT_LE(r.summary["peak_applied_torque_Nm"].get<double>(), 1000.0);
   EXPECT_EQ(r.summary["frames_lost"].get<long long>(), 0);
   EXPECT_EQ(r.summary["e2e_errors"].get<long long>(), 0);
-  EXPECT_EQ(r.summary["cycles"].get<int>(),
-            static_cast<int>(std::llround(s.run.duration_s / 0.1)));
+  EXPECT_EQ(r.summary["cycles"].get<int>(), cycles_of(s, s.run.duration_s));
   // The FSW engaged (standby -> active) and never fell into safe mode.
   bool active = false;
   for (const auto& t : r.summary["mode_transitions"]) {
@@ -70,13 +74,14 @@ TEST(SimLoop, ReferenceExtractionInProcessMeetsControlTarget) {
 // SIM-03, SIM-05: two runs with the same seed are identical bit for bit; another seed differs.
 TEST(SimLoop, SameSeedSameRunOtherSeedOtherNoise) {
   auto s = st::reference_scenario();
-  const Run a = run_inproc(s, 30.0);
-  const Run b = run_inproc(s, 30.0);
+  const LoopRun a = run_inproc(s, 30.0);
+  const LoopRun b = run_inproc(s, 30.0);
   EXPECT_EQ(a.csv, b.csv);
   EXPECT_EQ(a.log, b.log);
   s.sim.params.seed += 1;
-  const Run c = run_inproc(s, 30.0);
-  if (s.sim.params.gyro.noise_sigma_radps > 0.0) EXPECT_NE(a.csv, c.csv);
+  const LoopRun c = run_inproc(s, 30.0);
+  ASSERT_GT(s.sim.params.gyro.noise_sigma_radps, 0.0);
+  EXPECT_NE(a.csv, c.csv);
 }
 
 // SIM-03, SIM-04: lockstep over a bus (the in-memory one, with the flight task in its own
@@ -102,17 +107,17 @@ TEST(SimLoop, LockstepOverMemoryBusEqualsInProcess) {
     o.duration_s = 60.0;
     summary = sim::run_closed_loop(s, s.sim.params, link, o, {&csv, &log});
   }
-  const Run inproc = run_inproc(s, 60.0);
+  const LoopRun inproc = run_inproc(s, 60.0);
   EXPECT_EQ(csv.str(), inproc.csv);
   EXPECT_EQ(log.str(), inproc.log);
-  EXPECT_EQ(summary["round_trip_us"]["count"].get<std::size_t>(), 600u);
+  EXPECT_EQ(summary["round_trip_us"]["count"].get<int>(), cycles_of(s, 60.0));
 }
 
 // SIM-13: the bus log of a run replays through the flight task bit for bit, and a changed
 // logged command is found.
 TEST(SimLoop, ReplayReproducesLoggedCommandsAndFindsAChange) {
   const auto s = st::reference_scenario();
-  const Run r = run_inproc(s, 60.0);
+  const LoopRun r = run_inproc(s, 60.0);
   const auto dir = std::filesystem::temp_directory_path() / "spinhold_sim_replay_test";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "bus.log").string();
@@ -121,9 +126,10 @@ TEST(SimLoop, ReplayReproducesLoggedCommandsAndFindsAChange) {
   const auto cfg = st::reference_fsw_config();
   const sim::ReplayResult ok = sim::replay(log, cfg, st::reference_design());
   EXPECT_TRUE(ok.lockstep);
-  EXPECT_EQ(ok.cycles, 600u);
-  EXPECT_EQ(ok.compared, 4u * 600u);
-  EXPECT_EQ(ok.torque_commands, 600u);
+  const auto n = static_cast<std::uint64_t>(cycles_of(s, 60.0));
+  EXPECT_EQ(ok.cycles, n);
+  EXPECT_EQ(ok.compared, 4u * n);
+  EXPECT_EQ(ok.torque_commands, n);
   EXPECT_EQ(ok.mismatches, 0u) << ok.first_mismatch;
 
   // Change one payload byte of the 300th torque command (its CRC no longer matches either).
