@@ -149,7 +149,9 @@ class SensorSide {
       m.sample = gyro_samples_++;
       m.sensor_ok = true;
       m.rate_radps = gyro_.sample(truth.omega_radps, dt);
+      last_rate_ = m;
       push(m, rate_tx_, out);
+      rate_in_cycle_ = true;
     }
     if (t_ns % drill_period_ns_ == 0) {
       const DrillTruth d = drill_.sample(truth.drill);
@@ -160,8 +162,18 @@ class SensorSide {
       m.core_bottom_rate_mps = d.bottom_rate_mps;
       m.stored_mass_kg = d.stored_kg;
       m.discarded_mass_kg = d.discarded_kg;
+      last_drill_ = m;
       push(m, drill_tx_, out);
+      drill_in_cycle_ = true;
     }
+  }
+
+  /// At a cycle boundary: a sensor slower than the FSW repeats its last sample (same sample
+  /// number, new E2E counter), so that every periodic frame is sent every cycle (docs/icd.md).
+  void complete_cycle(std::vector<can::CanFrame>& out) {
+    if (!rate_in_cycle_ && gyro_samples_ > 0) push(last_rate_, rate_tx_, out);
+    if (!drill_in_cycle_ && drill_samples_ > 0) push(last_drill_, drill_tx_, out);
+    rate_in_cycle_ = drill_in_cycle_ = false;
   }
 
   std::uint64_t encode_errors() const { return encode_errors_; }
@@ -182,6 +194,9 @@ class SensorSide {
   DrillSensors drill_;
   std::int64_t gyro_period_ns_, drill_period_ns_;
   std::uint32_t gyro_samples_{0}, drill_samples_{0};
+  can::RateTelemetry last_rate_{};
+  can::DrillTelemetry last_drill_{};
+  bool rate_in_cycle_{false}, drill_in_cycle_{false};
   can::E2eP01ProtectState rate_tx_{}, drill_tx_{};
   std::uint64_t encode_errors_{0};
 };
@@ -311,6 +326,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   TruthSample now = truth.sample();  // the truth at t_ns, computed once per instant
   sensors.sample(0, now, outbox);
   for (std::int64_t k = 0; k < cycles; ++k) {
+    sensors.complete_cycle(outbox);
     if (!lockstep) wait_until(t_ns);
     send_all(t_ns);
     if (lockstep) {

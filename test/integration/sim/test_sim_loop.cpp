@@ -162,3 +162,24 @@ TEST(SimLoop, MalformedLogIsReportedWithItsLine) {
   }
   std::filesystem::remove_all(dir);
 }
+
+// SIM-06, SIM-09: a gyro slower than the FSW still has a rate frame in every cycle (its last
+// sample repeated, docs/icd.md), so the FSW never sees stale rate data; a faster one sends all
+// its samples.
+TEST(SimLoop, GyroAtItsOwnRateKeepsEveryCycleFed) {
+  for (const double rate_hz : {5.0, 20.0}) {
+    auto s = st::reference_scenario();
+    s.sim.params.gyro.rate_hz = rate_hz;
+    const LoopRun r = run_inproc(s, 20.0);
+    const int cycles = cycles_of(s, 20.0);
+    std::istringstream log(r.log);
+    std::string line;
+    int rate_frames = 0;
+    while (std::getline(log, line))
+      if (line.find(" 110##") != std::string::npos) ++rate_frames;
+    EXPECT_EQ(rate_frames, rate_hz < 10.0 ? cycles : 2 * cycles - 1) << rate_hz << " Hz";
+    for (const auto& t : r.summary["mode_transitions"])
+      EXPECT_NE(t["to"].get<int>(), 2) << rate_hz << " Hz: safe mode at t = " << t["t_s"];
+    EXPECT_EQ(r.summary["e2e_errors"].get<long long>(), 0);
+  }
+}
