@@ -6,6 +6,11 @@ target_include_directories(spinhold_fsw_trace PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(spinhold_fsw_trace PRIVATE spinhold_fsw_estimator spinhold_fsw_feedforward
   spinhold_fsw_reference spinhold_fsw_massprops spinhold_fsw_hinf)
 spinhold_warnings(spinhold_fsw_trace)
+if(TARGET spinhold_fsw_task)  # the flight task exists only once fsw/hinf is present
+  target_link_libraries(spinhold_fsw_trace PRIVATE spinhold_fsw_task)
+  target_compile_definitions(spinhold_fsw_trace PRIVATE SPINHOLD_TRACE_TASK
+    SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 if(CMAKE_CROSSCOMPILING)
   set(SPINHOLD_HOST_TRACE_TOOL

@@ -11,6 +11,8 @@
 // A value's scale is the largest |reference value| of its signal, or, for a value that is a
 // small difference of large terms, the size of those terms (printed as the third column).
 // This is test code (heap and exceptions allowed); the traced functions are flight code.
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
@@ -19,6 +21,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -30,6 +33,11 @@
 #include "fsw/massprops/reference_case.hpp"
 #include "fsw/reference/torque_free.hpp"
 #include "test/unit/fsw/estimator/truth.hpp"
+#if defined(SPINHOLD_TRACE_TASK)
+#include "fsw/can/dictionary.hpp"
+#include "fsw/task/config_parser.hpp"
+#include "fsw/task/task.hpp"
+#endif
 
 namespace {
 
@@ -212,9 +220,132 @@ bool trace_controller(Trace& t) {
   return true;
 }
 
+#if defined(SPINHOLD_TRACE_TASK)
+// The flight task itself, cycle by cycle through its CAN frames (codec, E2E, faults, modes,
+// estimator, reference, feed-forward, controller): the reference scenario's FSW configuration
+// with a prior 30 % too dense, a 15 s standby (spin capture), then a 600 s extraction. The
+// plant is the exact variable-mass rigid body d/dt(I w + h) = tau - w x (I w + h) with the
+// truth mass properties, driven by the torque decoded from the task's command frame.
+bool trace_task(Trace& t) {
+  namespace est = spinhold::estimator;
+  namespace can = spinhold::can;
+  using spinhold::Mat3;
+  using spinhold::Vec3;
+  constexpr double kDt_s = 0.1;
+  constexpr double kDuration_s = 600.0;
+  constexpr int kStandbyCycles = 150;
+  const std::string path = std::string(SPINHOLD_SOURCE_DIR) + "/sim/fsw-config/reference.cfg";
+  std::vector<char> text;
+  if (FILE* f = std::fopen(path.c_str(), "rb")) {
+    char buf[4096];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.insert(text.end(), buf, buf + n);
+    std::fclose(f);
+  }
+  spinhold::task::FswConfig cfg;
+  spinhold::task::ConfigError err;
+  if (text.empty() || !spinhold::task::parse_config(text.data(), text.size(), cfg, err)) {
+    std::fprintf(stderr, "spinhold_fsw_trace: task section: %s: line %d %s: %s\n", path.c_str(),
+                 err.line, err.key, err.reason);
+    return false;
+  }
+  for (int b = 0; b < cfg.prior.body.box_count; ++b)
+    cfg.prior.body.boxes[static_cast<std::size_t>(b)].density_kgpm3 *= 1.3;
+  auto state = std::make_unique<spinhold::task::State>();
+  est::testing::Truth truth;
+  if (spinhold::task::init(*state, cfg, spinhold::hinf::generated::kReference).status !=
+          spinhold::task::InitStatus::kOk ||
+      !truth.init(spinhold::massprops::reference_config(), kDuration_s)) {
+    std::fprintf(stderr, "spinhold_fsw_trace: task section: initialisation refused\n");
+    return false;
+  }
+  // Plant: angular velocity from the truth mass properties at time te of the extraction.
+  const auto w_dot = [&](double te_s, const Vec3& w, const Vec3& torque_Nm) {
+    const spinhold::massprops::MassProperties p = truth.props(std::max(te_s, 0.0));
+    const Mat3& inertia = p.inertia_G_kgm2;
+    const Vec3 h_total = inertia * w + p.h_rel_Nms;
+    const Vec3 rhs = torque_Nm - p.inertia_G_rate_kgm2ps * w - p.h_rel_rate_Nm - w.cross(h_total);
+    return Vec3{inertia.ldlt().solve(rhs)};
+  };
+  Vec3 w_radps = spinhold::massprops::thesis_spin_radps();
+  Vec3 torque_Nm = Vec3::Zero();
+  can::E2eP01ProtectState rate_tx, drill_tx, ground_tx;
+  est::testing::Noise noise;
+  const int cycles = kStandbyCycles + static_cast<int>(kDuration_s / kDt_s);
+  for (int k = 0; k < cycles; ++k) {
+    const double te_s = (k - kStandbyCycles) * kDt_s;  // extraction time, < 0 in standby
+    can::RateTelemetry rate;
+    rate.sample = static_cast<std::uint32_t>(k);
+    // One statement per draw: the order in which function arguments are evaluated is
+    // unspecified (GCC evaluates them in a different order on x86-64 and ARM).
+    Vec3 gyro_noise_radps;
+    for (int a = 0; a < 3; ++a) gyro_noise_radps[a] = 1e-8 * noise.normal();
+    rate.rate_radps = w_radps + gyro_noise_radps;
+    can::DrillTelemetry drill;
+    drill.sample = static_cast<std::uint32_t>(k);
+    const est::DrillSample d = truth.sample(std::max(te_s, 0.0));
+    drill.state = te_s < 0.0 ? can::DrillState::kIdle : can::DrillState::kExtracting;
+    drill.core_bottom_pos_m = d.core_bottom_z_m;
+    drill.core_bottom_rate_mps = d.core_bottom_rate_mps;
+    drill.stored_mass_kg = std::max(d.stored_kg + 0.5 * noise.normal(), 0.0);
+    drill.discarded_mass_kg = std::max(d.discarded_kg + 0.5 * noise.normal(), 0.0);
+    can::GroundCommand ground;
+    ground.sequence = static_cast<std::uint32_t>(k);
+    std::array<can::CanFrame, 3> rx{};
+    std::array<can::CanFrame, spinhold::task::kTxFrames> tx{};
+    int tx_count = 0;
+    can::TorqueCommand command;
+    if (!can::encode_protected(rate, rate_tx, rx[0]).ok() ||
+        !can::encode_protected(drill, drill_tx, rx[1]).ok() ||
+        !can::encode_protected(ground, ground_tx, rx[2]).ok()) {
+      std::fprintf(stderr, "spinhold_fsw_trace: task section: cycle %d: encode refused\n", k);
+      return false;
+    }
+    const spinhold::task::Outputs out = spinhold::task::cycle(
+        *state, rx.data(), static_cast<int>(rx.size()), static_cast<std::uint32_t>(k), 0, false,
+        tx, tx_count);
+    if (tx_count < 1 || !can::decode(tx[0], command).ok()) {
+      std::fprintf(stderr, "spinhold_fsw_trace: task section: cycle %d: no torque command\n", k);
+      return false;
+    }
+    torque_Nm = command.torque_Nm;
+    if (k % 50 == 0) {
+      const spinhold::task::Telemetry& tm = out.telemetry;
+      t.put("task.mode", k, static_cast<double>(out.mode));
+      t.put("task.faults_active", k, static_cast<double>(out.faults_active));
+      t.put("task.command_Nm", k, torque_Nm);
+      t.put("task.torque_ff_Nm", k, tm.torque_ff_Nm);
+      t.put("task.torque_fb_Nm", k, tm.torque_fb_Nm);
+      t.put("task.rate_ref_radps", k, tm.rate_ref_radps);
+      t.put("task.mass_kg", k, tm.mass_kg);
+      t.put("task.inertia_G_kgm2", k, tm.inertia_G_kgm2);
+      t.put("task.density_scale", k, tm.density_scale);
+      for (int a = 0; a < 3; ++a)  // omega - omega_ref: scale is the spin
+        t.put(std::string("task.rate_error_radps.") + "xyz"[a], k,
+              w_radps[a] - tm.rate_ref_radps[a], w_radps.norm());
+    }
+    // Plant over one period, torque held, RK4 in four sub-steps.
+    const double h_s = kDt_s / 4.0;
+    for (int sub = 0; sub < 4; ++sub) {
+      const double ts = te_s + sub * h_s;
+      const Vec3 k1 = w_dot(ts, w_radps, torque_Nm);
+      const Vec3 k2 = w_dot(ts + 0.5 * h_s, w_radps + 0.5 * h_s * k1, torque_Nm);
+      const Vec3 k3 = w_dot(ts + 0.5 * h_s, w_radps + 0.5 * h_s * k2, torque_Nm);
+      const Vec3 k4 = w_dot(ts + h_s, w_radps + h_s * k3, torque_Nm);
+      w_radps += h_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+  }
+  return true;
+}
+#endif
+
 bool make_trace(Trace& t) {
   trace_linalg(t);
-  return trace_estimator(t) && trace_controller(t);
+  if (!trace_estimator(t) || !trace_controller(t)) return false;
+#if defined(SPINHOLD_TRACE_TASK)
+  if (!trace_task(t)) return false;
+#endif
+  return true;
 }
 
 // --- compare ---------------------------------------------------------------------------------
