@@ -401,7 +401,7 @@ bool read_trace(const char* path, std::vector<Entry>& out) {
 struct Agreement {
   std::size_t values{0};
   std::size_t identical{0};
-  std::uint64_t max_ulp{0};
+  std::uint64_t max_ulp{0};  // over values of the same sign
   double max_scaled{0.0};  // largest |diff| / scale
   std::string worst{"-"};
 };
@@ -438,8 +438,8 @@ int compare(const std::vector<Entry>& mine, const char* path, double rel_tol) {
     Agreement& g = groups[r.name.substr(0, r.name.find('.'))];
     ++g.values;
     if (std::memcmp(&r.value, &m.value, sizeof(double)) == 0) ++g.identical;
-    const std::uint64_t ulp = ulp_distance(r.value, m.value);
-    if (ulp > g.max_ulp) g.max_ulp = ulp;
+    // ulp only where it means something: both values non-zero with the same sign.
+    if (r.value * m.value > 0.0) g.max_ulp = std::max(g.max_ulp, ulp_distance(r.value, m.value));
     const double s = std::fmax(scale[signal_of(r.name)], std::fabs(r.scale));
     const double d = (s > 0.0) ? std::fabs(m.value - r.value) / s : 0.0;
     if (d > g.max_scaled) {
