@@ -106,6 +106,9 @@ NormResult bs_continuous(const StateSpace& g, double tol) {
     if (ws.empty()) {
       break;
     }
+    // ω = 0 bounds the first interval: a low-frequency plateau at the current bound would
+    // otherwise hide behind a missed eigenvalue at 0 (seen on a real design).
+    ws.push_back(0.0);
     std::sort(ws.begin(), ws.end());
     std::vector<double> probe;
     if (ws.size() == 1) {
