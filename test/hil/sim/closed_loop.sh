@@ -45,8 +45,9 @@ start_fsw() {
 }
 stop_fsw() { kill "$fsw_pid" 2>/dev/null || true; wait "$fsw_pid" 2>/dev/null || true; fsw_pid=""; }
 
-rm -rf "$out"
+case "$mode" in lockstep|realtime) ;; *) echo "$me: unknown mode '$mode' (lockstep or realtime)" >&2; exit 2 ;; esac
 mkdir -p "$out"
+rm -rf "$out/can" "$out/inproc" "$out/rt"   # only what this script writes there
 
 case "$mode" in
 lockstep)
