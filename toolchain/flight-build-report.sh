@@ -82,7 +82,8 @@ probe_sizes() {
 
 flight_libs() { find "$1" \( -name 'libspinhold_fsw_*.a' -o -name 'libspinhold_bsp*.a' \) | sort; }
 
-has_target() { ninja -C "$1" -t targets all 2>/dev/null | grep -q "^$2:"; }
+# (grep without -q: it must read all of ninja's output, or pipefail sees ninja die of SIGPIPE)
+has_target() { ninja -C "$1" -t targets all 2>/dev/null | grep "^$2:" >/dev/null; }
 
 # The compile command of one flight translation unit (fsw/ first, then bsp/, then anything),
 # without include paths, outputs and the source, so only the flags remain.
