@@ -318,16 +318,7 @@ void Model::rebuild_tables() {
     const double d0 = b - a;
     const double d1 = 0.5 * (b * b - a * a);
     const double d2 = (b * b * b - a * a * a) / 3.0;
-    c.m0 += s.a * d0;
-    c.m1 += s.a * d1;
-    c.m2 += s.a * d2;
-    c.x0 += s.x * d0;
-    c.x1 += s.x * d1;
-    c.y0 += s.y * d0;
-    c.y1 += s.y * d1;
-    c.jxx += s.xx * d0;
-    c.jyy += s.yy * d0;
-    c.jxy += s.xy * d0;
+    accumulate(c, s, d0, d1, d2);
   }
   cum_[static_cast<std::size_t>(n_seg_)] = c;
   core0_ = core_moments(c, 0.0);
@@ -359,14 +350,9 @@ int Model::segment_at(const double zeta_m) const {
   return k;
 }
 
-Model::Cumulative Model::cumulative_at(const double zeta_top_m, const int seg) const {
-  Cumulative c = cum_[static_cast<std::size_t>(seg)];
-  const AreaMoments& s = section_[static_cast<std::size_t>(seg)];
-  const double a = zeta_[static_cast<std::size_t>(seg)];
-  const double b = zeta_top_m;
-  const double d0 = b - a;
-  const double d1 = 0.5 * (b - a) * (b + a);
-  const double d2 = (b - a) * (b * b + a * b + a * a) / 3.0;
+void Model::accumulate(Cumulative& c, const AreaMoments& s, const double d0, const double d1,
+                       const double d2) {
+  // d0, d1, d2: integrals of 1, zeta and zeta^2 over the depth interval.
   c.m0 += s.a * d0;
   c.m1 += s.a * d1;
   c.m2 += s.a * d2;
@@ -377,6 +363,17 @@ Model::Cumulative Model::cumulative_at(const double zeta_top_m, const int seg) c
   c.jxx += s.xx * d0;
   c.jyy += s.yy * d0;
   c.jxy += s.xy * d0;
+}
+
+Model::Cumulative Model::cumulative_at(const double zeta_top_m, const int seg) const {
+  Cumulative c = cum_[static_cast<std::size_t>(seg)];
+  const AreaMoments& s = section_[static_cast<std::size_t>(seg)];
+  const double a = zeta_[static_cast<std::size_t>(seg)];
+  const double b = zeta_top_m;
+  const double d0 = b - a;
+  const double d1 = 0.5 * (b - a) * (b + a);
+  const double d2 = (b - a) * (b * b + a * b + a * a) / 3.0;
+  accumulate(c, s, d0, d1, d2);
   return c;
 }
 

@@ -154,6 +154,8 @@ class Model {
     double m0, m1, m2, x0, x1, y0, y1, jxx, jyy, jxy;
   };
   Cumulative cumulative_at(double zeta_top_m, int seg) const;
+  /// Adds a section's moments over a depth interval (d0, d1, d2: integrals of 1, zeta, zeta^2).
+  static void accumulate(Cumulative& c, const AreaMoments& s, double d0, double d1, double d2);
   // evaluate() after its checks: the state is inside the domain.
   void compute(const ExtractionState& state, MassProperties& out) const;
   Moments core_moments(const Cumulative& c, double lift_m) const;
