@@ -53,8 +53,10 @@ Plant::Plant(PlantOptions options, MassPropsSource source, const double t0_s,
     throw std::invalid_argument("plant: initial time, rate and attitude must be finite");
   }
   std::sort(opt_.breakpoints.begin(), opt_.breakpoints.end());
-  const MassProperties mp = source_(t0_s, Side::kAfter);
-  h_body_ = variant_inertia(mp) * omega0_radps + variant_h(mp);
+  evaluate(t0_s, Side::kAfter, points_[now_]);
+  const Point& p = now();
+  h_body_ = variant_inertia(p.mp) * omega0_radps + p.h_rel;
+  omega_ = p.inertia.solve(h_body_ - p.h_rel);
 }
 
 const Mat3& Plant::variant_inertia(const MassProperties& mp) const {
@@ -65,25 +67,24 @@ Vec3 Plant::variant_h(const MassProperties& mp) const {
   return opt_.variant == Variant::kFull ? mp.h_rel_Nms : Vec3::Zero();
 }
 
-MassProperties Plant::mass_properties() const { return source_(t_s_, Side::kAfter); }
-
-Vec3 Plant::omega_radps() const {
-  const MassProperties mp = mass_properties();
-  return variant_inertia(mp).ldlt().solve(h_body_ - variant_h(mp));
+void Plant::evaluate(const double t, const Side side, Point& out) const {
+  out.mp = source_(t, side);
+  out.inertia.compute(variant_inertia(out.mp));
+  out.h_rel = variant_h(out.mp);
 }
 
 double Plant::kinetic_energy_J() const {
-  const MassProperties mp = mass_properties();
-  const Vec3 w = variant_inertia(mp).ldlt().solve(h_body_ - variant_h(mp));
-  return 0.5 * w.dot(variant_inertia(mp) * w);
+  return 0.5 * omega_.dot(variant_inertia(now().mp) * omega_);
 }
 
-Plant::Derivative Plant::rate(const double t, const Side side, const Vec3& h,
-                              const Eigen::Vector4d& q, const TorqueFn& torque) const {
-  const MassProperties mp = source_(t, side);
-  const Vec3 w = variant_inertia(mp).ldlt().solve(h - variant_h(mp));
-  const Eigen::Quaterniond qq(q(0), q(1), q(2), q(3));
-  const Vec3 tau = torque ? torque(Stage{t, side, h, qq, w, mp}) : Vec3::Zero();
+Plant::Derivative Plant::rate(const Point& p, const double t, const Side side, const Vec3& h,
+                              const Eigen::Vector4d& q, const Vec3& w, const TorqueFn* torque,
+                              const Vec3& hold) const {
+  Vec3 tau = hold;
+  if (torque != nullptr) {
+    const Eigen::Quaterniond qq(q(0), q(1), q(2), q(3));
+    tau = *torque ? (*torque)(Stage{t, side, h, qq, w, p.mp}) : Vec3::Zero();
+  }
   Derivative d;
   d.dh = -w.cross(h) + tau;
   // dq/dt = 1/2 q (x) (0, w), components (w, x, y, z).
@@ -93,35 +94,55 @@ Plant::Derivative Plant::rate(const double t, const Side side, const Vec3& h,
   return d;
 }
 
-void Plant::substep(const double t_end, const TorqueFn& torque) {
+void Plant::substep(const double t_end, const bool end_is_breakpoint, const TorqueFn* torque,
+                    const Vec3& hold) {
   const double t = t_s_;
   const double dt = t_end - t;
+  const double t_mid = t + 0.5 * dt;
   const Eigen::Vector4d q0(q_.w(), q_.x(), q_.y(), q_.z());
   const Vec3 h0 = h_body_;
-  const Derivative k1 = rate(t, Side::kAfter, h0, q0, torque);
-  const Derivative k2 =
-      rate(t + 0.5 * dt, Side::kAfter, h0 + 0.5 * dt * k1.dh, q0 + 0.5 * dt * k1.dq, torque);
-  const Derivative k3 =
-      rate(t + 0.5 * dt, Side::kAfter, h0 + 0.5 * dt * k2.dh, q0 + 0.5 * dt * k2.dq, torque);
-  const Derivative k4 = rate(t_end, Side::kBefore, h0 + dt * k3.dh, q0 + dt * k3.dq, torque);
+  const Derivative k1 = rate(now(), t, Side::kAfter, h0, q0, omega_, torque, hold);
+  // Both middle stages are at the same instant and side: one evaluation serves them.
+  Point& mid = points_[1 - now_];
+  evaluate(t_mid, Side::kAfter, mid);
+  const Vec3 h2 = h0 + 0.5 * dt * k1.dh;
+  const Derivative k2 = rate(mid, t_mid, Side::kAfter, h2, q0 + 0.5 * dt * k1.dq,
+                             mid.inertia.solve(h2 - mid.h_rel), torque, hold);
+  const Vec3 h3 = h0 + 0.5 * dt * k2.dh;
+  const Derivative k3 = rate(mid, t_mid, Side::kAfter, h3, q0 + 0.5 * dt * k2.dq,
+                             mid.inertia.solve(h3 - mid.h_rel), torque, hold);
+  // The end (limit from before) replaces the middle in the scratch point.
+  Point& end = mid;
+  evaluate(t_end, Side::kBefore, end);
+  const Vec3 h4 = h0 + dt * k3.dh;
+  const Derivative k4 = rate(end, t_end, Side::kBefore, h4, q0 + dt * k3.dq,
+                             end.inertia.solve(h4 - end.h_rel), torque, hold);
   h_body_ = h0 + dt / 6.0 * (k1.dh + 2.0 * k2.dh + 2.0 * k3.dh + k4.dh);
   const Eigen::Vector4d q1 = q0 + dt / 6.0 * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
   q_ = Eigen::Quaterniond(q1(0), q1(1), q1(2), q1(3)).normalized();
   t_s_ = t_end;
+  // Away from a breakpoint the limit from before is the value from after.
+  if (end_is_breakpoint) evaluate(t_end, Side::kAfter, end);
+  now_ = 1 - now_;
+  omega_ = now().inertia.solve(h_body_ - now().h_rel);
 }
 
 void Plant::apply_impulse(const Vec3& impulse_Nms) {
   if (!impulse_Nms.allFinite()) throw std::invalid_argument("plant: impulse must be finite");
   h_body_ += impulse_Nms;
+  omega_ = now().inertia.solve(h_body_ - now().h_rel);
 }
 
 void Plant::step(const double dt_s, const Vec3& torque_Nm) {
   if (!torque_Nm.allFinite()) throw std::invalid_argument("plant: torque must be finite");
-  const Vec3 tau = torque_Nm;
-  step_with(dt_s, TorqueFn([tau](const Stage&) { return tau; }));
+  advance(dt_s, nullptr, torque_Nm);
 }
 
 void Plant::step_with(const double dt_s, const TorqueFn& torque) {
+  advance(dt_s, &torque, Vec3::Zero());
+}
+
+void Plant::advance(const double dt_s, const TorqueFn* torque, const Vec3& hold) {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     throw std::invalid_argument("plant: step dt must be a finite number > 0");
   }
@@ -129,22 +150,26 @@ void Plant::step_with(const double dt_s, const TorqueFn& torque) {
   // Breakpoints closer than eps to a step end are taken as that end (snapping the end onto
   // the breakpoint), so no sub-step of rounding size is ever taken.
   const double eps = 1e-9 * std::max(1.0, std::fabs(t_end));
-  std::vector<double> cuts;
+  bool end_is_breakpoint = false;
+  cuts_.clear();
   for (const double b : opt_.breakpoints) {
     if (std::fabs(b - t_end) <= eps) {
       t_end = b;
+      end_is_breakpoint = true;
     } else if (b > t_s_ + eps && b < t_end) {
-      cuts.push_back(b);
+      cuts_.push_back(b);
     }
   }
-  cuts.push_back(t_end);
-  for (const double c : cuts) {
+  cuts_.push_back(t_end);
+  for (std::size_t k = 0; k < cuts_.size(); ++k) {
+    const double c = cuts_[k];
+    const bool c_is_breakpoint = k + 1 < cuts_.size() || end_is_breakpoint;
     const double t0 = t_s_;
     const double span = c - t0;
     const int n = std::max(1, static_cast<int>(std::ceil(span / opt_.max_step_s - 1e-9)));
     for (int i = 1; i <= n; ++i) {
       // The last sub-step ends exactly on the cut (no accumulated rounding).
-      substep(i == n ? c : t0 + span * i / n, torque);
+      substep(i == n ? c : t0 + span * i / n, i == n && c_is_breakpoint, torque, hold);
     }
   }
 }

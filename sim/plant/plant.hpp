@@ -14,11 +14,14 @@
 //
 // Integration: classical RK4 with sub-steps no longer than `max_step_s`, split so that every
 // breakpoint (times where I, h or their rates jump) is stepped onto exactly. Each sub-step
-// evaluates the mass properties at its start (one-sided limit from after), its middle, and its
-// end (limit from before).
+// uses the mass properties at its start (one-sided limit from after), its middle, and its
+// end (limit from before). The source is called once per distinct instant: the middle serves
+// both middle stages, and the end of a sub-step that is not a breakpoint (where both limits
+// are the same value) also serves as the start of the next one and as mass_properties().
 #include <functional>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
 #include "fsw/common/linalg.hpp"
@@ -93,11 +96,14 @@ class Plant {
   /// Inertial angular momentum R(q) H: constant when no torque acts.
   Vec3 h_inertial_Nms() const { return q_ * h_body_; }
   /// Body rate at the current time (limit from after).
-  Vec3 omega_radps() const;
+  const Vec3& omega_radps() const { return omega_; }
   /// Rotational kinetic energy of the rigid part, 1/2 omega^T I omega.
   double kinetic_energy_J() const;
-  /// Mass properties at the current time (limit from after).
-  massprops::MassProperties mass_properties() const;
+  /// Mass properties at the current time (limit from after). After construction and after
+  /// every step they are the value of the source's latest call, made at t_s() (with the limit
+  /// from before where t_s() is not a breakpoint: the same value), so a caller that records
+  /// what its source computed alongside (e.g. the extraction state) can reuse it.
+  const massprops::MassProperties& mass_properties() const { return now().mp; }
   /// The inertia and relative momentum the variant uses, from a MassProperties.
   const Mat3& variant_inertia(const massprops::MassProperties& mp) const;
   Vec3 variant_h(const massprops::MassProperties& mp) const;
@@ -107,15 +113,34 @@ class Plant {
     Vec3 dh;
     Eigen::Vector4d dq;
   };
-  Derivative rate(double t, massprops::Side side, const Vec3& h, const Eigen::Vector4d& q,
-                  const TorqueFn& torque) const;
-  void substep(double t_end, const TorqueFn& torque);  // one RK4 step from t_s_ to t_end
+  /// The mass properties at one instant with what every RK stage there needs: the variant's
+  /// inertia factored once and its relative momentum.
+  struct Point {
+    massprops::MassProperties mp;
+    Eigen::LDLT<Mat3> inertia;
+    Vec3 h_rel{Vec3::Zero()};
+  };
+  void evaluate(double t, massprops::Side side, Point& out) const;
+  /// Rates at one stage with body rate w = I^-1 (h - h_rel). The torque is `*torque` at the
+  /// stage when `torque` is given (zero if it is empty), else `hold`.
+  Derivative rate(const Point& p, double t, massprops::Side side, const Vec3& h,
+                  const Eigen::Vector4d& q, const Vec3& w, const TorqueFn* torque,
+                  const Vec3& hold) const;
+  /// One RK4 step from t_s_ to t_end; `end_is_breakpoint` asks for the limit from after to be
+  /// evaluated there for what follows.
+  void substep(double t_end, bool end_is_breakpoint, const TorqueFn* torque, const Vec3& hold);
+  void advance(double dt_s, const TorqueFn* torque, const Vec3& hold);
+  const Point& now() const { return points_[now_]; }
 
   PlantOptions opt_;
   MassPropsSource source_;
   double t_s_{0.0};
   Vec3 h_body_{Vec3::Zero()};
   Eigen::Quaterniond q_{Eigen::Quaterniond::Identity()};
+  Point points_[2];  // points_[now_]: at t_s_ (limit from after); the other one is scratch
+  int now_{0};
+  Vec3 omega_{Vec3::Zero()};  // body rate at t_s_
+  std::vector<double> cuts_;  // scratch of step(), kept to reuse its storage
 };
 
 }  // namespace spinhold::plant

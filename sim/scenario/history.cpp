@@ -22,20 +22,27 @@ Timeline::Timeline(const Scenario& s)
 }
 
 massprops::MassProperties Timeline::at(double t_s, massprops::Side side) const {
+  massprops::ExtractionState state;
   massprops::MassProperties out;
-  const massprops::Status st = profiles_->evaluate(*model_, t_s - start_s_, side, out);
-  const bool finite = std::isfinite(out.mass_kg) && out.inertia_G_kgm2.allFinite() &&
-                      out.inertia_G_rate_kgm2ps.allFinite() && out.h_rel_Nms.allFinite() &&
-                      out.barycenter_acceleration_mps2.allFinite();
-  if (st == massprops::Status::kOk && !finite) {
-    throw std::runtime_error("mass-property evaluation at t = " + format_number(t_s) +
-                             " s gave a non-finite value");
-  }
+  evaluate(t_s, side, state, out);
+  return out;
+}
+
+void Timeline::evaluate(double t_s, massprops::Side side, massprops::ExtractionState& state,
+                        massprops::MassProperties& out) const {
+  massprops::Status st = profiles_->state(*model_, t_s - start_s_, side, state);
+  if (st == massprops::Status::kOk) st = model_->evaluate(state, out);
   if (st != massprops::Status::kOk) {
     throw std::runtime_error("mass-property evaluation failed at t = " + format_number(t_s) +
                              " s: " + massprops::status_text(st));
   }
-  return out;
+  const bool finite = std::isfinite(out.mass_kg) && out.inertia_G_kgm2.allFinite() &&
+                      out.inertia_G_rate_kgm2ps.allFinite() && out.h_rel_Nms.allFinite() &&
+                      out.barycenter_acceleration_mps2.allFinite();
+  if (!finite) {
+    throw std::runtime_error("mass-property evaluation at t = " + format_number(t_s) +
+                             " s gave a non-finite value");
+  }
 }
 
 namespace {

@@ -25,6 +25,9 @@ class Timeline {
   /// Throws std::runtime_error if the model reports a status other than kOk (a bug).
   massprops::MassProperties at(double t_s,
                                massprops::Side side = massprops::Side::kAfter) const;
+  /// The same, also giving the extraction state the mass properties were computed from.
+  void evaluate(double t_s, massprops::Side side, massprops::ExtractionState& state,
+                massprops::MassProperties& out) const;
 
   const massprops::Model& model() const { return *model_; }
   const massprops::Profiles& profiles() const { return *profiles_; }

@@ -34,10 +34,15 @@ Truth::Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_
   opt.max_step_s = max_step_s;
   opt.breakpoints = plant::profile_breakpoints(timeline_.profiles());
   for (double& b : opt.breakpoints) b += timeline_.profile_start_s();
-  const scenario::Timeline* tl = &timeline_;
   plant_ = std::make_unique<plant::Plant>(
-      opt, [tl](double t, massprops::Side side) { return tl->at(t, side); }, t0_s,
-      s.spin.omega0_radps);
+      opt,
+      [this](double t, massprops::Side side) {
+        MassProperties mp;
+        timeline_.evaluate(t, side, state_, mp);
+        state_t_s_ = t;
+        return mp;
+      },
+      t0_s, s.spin.omega0_radps);
 }
 
 void Truth::advance_to(double t_end_s, const Vec3& torque_Nm) {
@@ -50,19 +55,15 @@ void Truth::advance_to(double t_end_s, const Vec3& torque_Nm) {
 TruthSample Truth::sample() const {
   TruthSample s;
   s.t_s = plant_->t_s();
-  // One extraction state serves the mass properties and the drill sensors.
+  // The plant's latest evaluation was at its current time (plant.hpp), and with it the
+  // extraction state for the drill sensors.
+  if (state_t_s_ != s.t_s) throw std::logic_error("truth: extraction state not at plant time");
+  const massprops::ExtractionState& st = state_;
   const double tp = s.t_s - timeline_.profile_start_s();
-  massprops::ExtractionState st;
-  MassProperties mp;
-  if (timeline_.profiles().state(timeline_.model(), tp, massprops::Side::kAfter, st) !=
-          massprops::Status::kOk ||
-      timeline_.model().evaluate(st, mp) != massprops::Status::kOk)
-    throw std::runtime_error("truth: mass properties unavailable at t = " +
-                             std::to_string(s.t_s));
-  const Vec3 h_body = plant_->h_body_Nms();
+  const MassProperties& mp = plant_->mass_properties();
   const Mat3& inertia = plant_->variant_inertia(mp);
   const Vec3 h_rel = plant_->variant_h(mp);
-  s.omega_radps = inertia.ldlt().solve(h_body - h_rel);
+  s.omega_radps = plant_->omega_radps();
   s.omega_ref_radps = reference_.omega_radps();
   s.attitude_error_rad = attitude_angle_rad(plant_->attitude(), reference_.attitude());
   s.inertia_kgm2 = inertia;

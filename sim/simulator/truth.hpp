@@ -38,17 +38,23 @@ class Truth {
   /// max_step_s: longest plant sub-step (the plant also stops on every breakpoint).
   /// Starts at scenario time t0_s (<= 0: before the extraction) with the scenario's spin.
   Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s, double t0_s);
+  Truth(const Truth&) = delete;  // the plant's source refers to this object
+  Truth& operator=(const Truth&) = delete;
 
   /// Advances to t_end_s > t_s() with the torque held constant.
   void advance_to(double t_end_s, const Vec3& torque_Nm);
   double t_s() const { return plant_->t_s(); }
-  /// The truth now. Evaluates the mass properties once.
+  /// The truth now. Evaluates nothing: the plant's mass properties at t_s() and the extraction
+  /// state they came from serve it.
   TruthSample sample() const;
   /// Norm of the initial spin (for relative errors).
   double omega0_norm() const { return omega0_norm_; }
 
  private:
   scenario::Timeline timeline_;
+  // The extraction state of the plant source's latest call, and its time (the drill truth).
+  massprops::ExtractionState state_{};
+  double state_t_s_{0.0};
   std::unique_ptr<plant::Plant> plant_;
   TruthReference reference_;
   Mat3 inertia0_;
