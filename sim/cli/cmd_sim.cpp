@@ -1,9 +1,12 @@
 // spinhold sim SCENARIO [--can IFACE] [--lockstep | --realtime [--speed X]] [--inproc]
 //                       [--out DIR] [--fsw-config FILE] [--duration S] [--timeout-ms N]
-//                       [--no-plots]
+//                       [--no-plots] [--rt-priority N]
 // The closed loop against the flight software (docs/sim.md, SIM-01).
 #include <iostream>
 #include <memory>
+#include <stdexcept>
+
+#include "bsp/realtime.hpp"
 
 #include "sim/cli/commands.hpp"
 #include "sim/simulator/record.hpp"
@@ -21,6 +24,7 @@ struct SimCliOptions {
   double duration_s{0.0};
   int timeout_ms{2000};
   bool no_plots{false};
+  int rt_priority{0};
 };
 
 void run_sim(SimCliOptions& o) {
@@ -29,6 +33,19 @@ void run_sim(SimCliOptions& o) {
   if (o.duration_s < 0.0 || !std::isfinite(o.duration_s))
     throw InputError("--duration must be positive seconds");
   if (o.timeout_ms <= 0) throw InputError("--timeout-ms must be positive");
+  if (o.rt_priority < 0 || o.rt_priority > 99)
+    throw InputError("--rt-priority must be 0..99 (got " + std::to_string(o.rt_priority) + ")");
+  if (o.rt_priority > 0) {
+    // Asked for, so required: a rig that silently runs without its priority would measure
+    // something else than it says.
+    bsp::RtConfig rc;
+    rc.priority = o.rt_priority;
+    rc.required = true;
+    const bsp::RtResult r = bsp::setup_realtime(rc);
+    if (r.status != bsp::RtStatus::kOk)
+      throw std::runtime_error(std::string("--rt-priority ") + std::to_string(o.rt_priority) +
+                               ": " + r.message);
+  }
   auto& s = o.session;
   s.run.time = o.realtime ? simulator::TimeMode::kRealtime : simulator::TimeMode::kLockstep;
   s.run.speed = o.speed;
@@ -79,6 +96,9 @@ void register_sim(CLI::App& app) {
   sub->add_option("--timeout-ms", o->timeout_ms,
                   "lockstep: longest wait for the FSW's answer to a tick (default 2000)");
   sub->add_flag("--no-plots", o->no_plots, "skip the PNG plots");
+  sub->add_option("--rt-priority", o->rt_priority,
+                  "SCHED_FIFO priority 1..99 and locked memory for the simulator (0: none, the "
+                  "default); fails if not permitted");
   sub->callback([o] { run_sim(*o); });
 }
 

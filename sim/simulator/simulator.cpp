@@ -335,9 +335,11 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
       can::CanFrame f;
       if (!can::encode_protected(tick, tick_tx, f).ok())
         throw std::logic_error("tick frame cannot be encoded");
-      outbox.push_back(f);
+      // The round trip runs from the tick's write to the command's read: logging and
+      // decoding on this side stay outside it.
+      log.write(f, log_time(t_ns));
       const auto sent = Clock::now();
-      send_all(t_ns);
+      if (!link.send(f)) ++tx_refused;
       // The four frames of this cycle: torque command, status, mass properties A and B.
       bool done[4] = {false, false, false, false};
       int got = 0;
@@ -346,7 +348,9 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
         const std::int64_t left =
             opt.timeout_ns -
             std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - sent).count();
-        if (left <= 0 || !link.receive(in, left))
+        const bool arrived = left > 0 && link.receive(in, left);
+        const auto arrived_at = Clock::now();
+        if (!arrived)
           throw std::runtime_error("lockstep: the FSW did not answer tick " + std::to_string(k) +
                                    " within " + std::to_string(opt.timeout_ns / 1000000) +
                                    " ms (" + std::to_string(got) + " of its 4 frames arrived)");
@@ -354,7 +358,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
         const int slot = FswReceiver::slot_of(id);
         if (slot < 0 || done[slot] || rx.cycle_of(id) != tick.step) continue;
         if (id == can::kIdTorqueCommand)
-          rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
+          rtt_us.push_back(std::chrono::duration<double, std::micro>(arrived_at - sent).count());
         done[slot] = true;
         ++got;
       }

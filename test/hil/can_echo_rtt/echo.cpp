@@ -7,6 +7,7 @@
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/utsname.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -170,19 +171,32 @@ EchoRun run_echo(const std::string& iface, const EchoOptions& options) {
     return run;
   }
 
-  // The echo side: returns every request with the reply id until the stop frame.
-  std::thread echo([&echoer] {
+  // The echo side: returns every request with the reply id until the stop frame. The
+  // sockets are open before a child is forked, so no request can be missed.
+  const auto echo_loop = [&echoer] {
     for (;;) {
       canfd_frame f{};
       bool is_fd = false;
       const int got = echoer.receive(f, is_fd, 100);
-      if (got < 0) return;
+      if (got < 0) return 1;
       if (got == 0) continue;
-      if (f.can_id == kStopId) return;
+      if (f.can_id == kStopId) return 0;
       f.can_id = kReplyId;
-      if (!echoer.send(f, is_fd)) return;
+      if (!echoer.send(f, is_fd)) return 1;
     }
-  });
+  };
+  std::thread echo;
+  pid_t child = -1;
+  if (options.echo_in_child_process) {
+    child = fork();
+    if (child < 0) {
+      run.error = errno_text("fork");
+      return run;
+    }
+    if (child == 0) _exit(echo_loop());
+  } else {
+    echo = std::thread(echo_loop);
+  }
 
   const std::size_t window = std::max<std::size_t>(options.window, 1);
   std::vector<std::chrono::steady_clock::time_point> sent_at(options.frames);
@@ -228,7 +242,12 @@ EchoRun run_echo(const std::string& iface, const EchoOptions& options) {
   canfd_frame stop{};
   stop.can_id = kStopId;
   if (!requester.send(stop, false)) run.error += (run.error.empty() ? "" : "; ") + errno_text("write(stop)");
-  echo.join();
+  if (echo.joinable()) echo.join();
+  if (child > 0) {
+    int status = 0;
+    if (waitpid(child, &status, 0) != child || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      run.error += (run.error.empty() ? "" : "; ") + std::string("the echo process failed");
+  }
   return run;
 }
 

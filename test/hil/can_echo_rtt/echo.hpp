@@ -34,10 +34,14 @@ struct EchoOptions {
   bool fd = false;            // CAN FD frames (12..64 bytes, bit-rate switch) instead of classic
   std::size_t window = 1;     // frames in flight; 1 = ping-pong, the round-trip figure
   int timeout_ms = 2000;      // a reply later than this counts as lost and ends the run
+  // Echo side in a child process instead of a thread: the topology of the two-process HIL
+  // loop (simulator and spinhold-fsw), where every hand-over also switches address space.
+  bool echo_in_child_process = false;
 };
 
 // One echo run: this thread sends request frames (id 0x7A0) on one CAN_RAW socket, an echo
-// thread on a second socket returns each one with id 0x7A1 and the same flags and payload.
+// thread (or child process) on a second socket returns each one with id 0x7A1 and the same
+// flags and payload.
 struct EchoRun {
   std::string error;              // non-empty: the run could not be done (socket, thread)
   std::size_t sent = 0;

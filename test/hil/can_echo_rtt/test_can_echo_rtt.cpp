@@ -46,11 +46,12 @@ TEST(CanEchoRtt, InterfaceIsUpWithCanFdMtu) {
   EXPECT_EQ(req.ifr_mtu, static_cast<int>(CANFD_MTU));
 }
 
-void check_ping_pong(bool fd, const char* what, const char* json_name) {
+void check_ping_pong(bool fd, bool child_process, const char* what, const char* json_name) {
   const std::string iface = can_iface();
   EchoOptions options;
   options.frames = 2000;
   options.fd = fd;
+  options.echo_in_child_process = child_process;
   const EchoRun run = run_echo(iface, options);
   ASSERT_TRUE(run.error.empty()) << run.error;
   EXPECT_EQ(run.sent, options.frames);
@@ -70,13 +71,20 @@ void check_ping_pong(bool fd, const char* what, const char* json_name) {
 // HIL-05, HIL-07: classic frames (4..8 bytes) come back intact, in order, none lost.
 TEST(CanEchoRtt, ClassicFramesComeBackIntactInOrder) {
   SPINHOLD_REQUIRE_CAN(can_iface());
-  check_ping_pong(false, "classic", "can_echo_rtt_classic.json");
+  check_ping_pong(false, false, "classic", "can_echo_rtt_classic.json");
 }
 
 // HIL-05, HIL-07: CAN FD frames (12..64 bytes, bit-rate switch) come back intact and in order.
 TEST(CanEchoRtt, FdFramesComeBackIntactInOrder) {
   SPINHOLD_REQUIRE_CAN(can_iface());
-  check_ping_pong(true, "fd", "can_echo_rtt_fd.json");
+  check_ping_pong(true, false, "fd", "can_echo_rtt_fd.json");
+}
+
+// HIL-05, HIL-07: the same with the echo in a second process, as the simulator and
+// spinhold-fsw are: the baseline of the two-process lockstep round trip (HIL-06).
+TEST(CanEchoRtt, FdFramesComeBackIntactFromAnotherProcess) {
+  SPINHOLD_REQUIRE_CAN(can_iface());
+  check_ping_pong(true, true, "fd-process", "can_echo_rtt_fd_process.json");
 }
 
 // HIL-05: with 16 frames in flight (far below the socket buffers) nothing is lost or reordered.

@@ -6,6 +6,7 @@ if(SPINHOLD_GROUND AND TARGET spinhold-fsw)
   add_test(NAME hil_sim_lockstep_closed_loop
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop.sh lockstep ${_sim_hil}
                    ${CMAKE_CURRENT_BINARY_DIR}/lockstep
+                   ${CMAKE_BINARY_DIR}/test/hil/can_echo_rtt/can_echo_rtt_fd_process.json
                    ${CMAKE_BINARY_DIR}/test/hil/can_echo_rtt/can_echo_rtt_fd.json)  # FD, like ours
   set_tests_properties(hil_sim_lockstep_closed_loop PROPERTIES
     LABELS hil RUN_SERIAL TRUE SKIP_RETURN_CODE 77 TIMEOUT 900

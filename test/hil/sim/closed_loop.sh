@@ -3,12 +3,17 @@
 # real SocketCAN (docs/sdd/sim.md SIM-15, docs/hil.md). Asserts behaviour; timing figures are
 # printed and written to JSON, never asserted.
 #
-# Usage: closed_loop.sh lockstep|realtime SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR
-#                       [ECHO_JSON | CYCLICTEST_JSON]
+# Usage: closed_loop.sh lockstep SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR
+#                       [ECHO_JSON [THREAD_ECHO_JSON]]
+#        closed_loop.sh realtime SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR [CYCLICTEST_JSON]
 #   lockstep  full reference extraction in lockstep over CAN; must meet peak |w - w_ref|/|w0|
 #             <= 1e-3, equal the --inproc run bit for bit (CSV and bus log), replay bit for bit,
 #             and its log must play back through canplayer; tick-to-command round trip beside
-#             the bare echo round trip of ECHO_JSON (when present)
+#             the bare echo round trips of ECHO_JSON (echo in a second process: the same
+#             topology, the baseline) and THREAD_ECHO_JSON (echo thread), when present. As
+#             root the simulator runs at SCHED_FIFO (--rt-priority), spinhold-fsw does not:
+#             on the VM's one CPU the simulator then reads the command when it is written,
+#             as a rig with its own CPU would, not when the FSW next blocks
 #   realtime  60 s simulated (15 s standby + 45 s extraction) at --speed 1 with spinhold-fsw free-running; must complete with
 #             every FSW release accounted for (a command received, or a reported overrun);
 #             command-arrival jitter beside the cyclictest baseline of CYCLICTEST_JSON
@@ -17,7 +22,8 @@ set -euo pipefail
 me="hil-sim"
 [ $# -ge 6 ] || { echo "usage: $me lockstep|realtime SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR [JSON]" >&2; exit 2; }
 mode="$1"; spinhold="$2"; fsw="$3"; scenario="$4"; cfg="$5"; out="$6"; baseline="${7:-}"
-iface="${SPINHOLD_HIL_IFACE:-vcan0}"
+thread_echo="${8:-}"
+iface="${SPINHOLD_CAN_IFACE:-vcan0}"   # the same variable as the C++ HIL tests
 fail() { echo "$me: FAILED: $*" >&2; exit 1; }
 
 # No CAN here: skip with the reason, unless this run promised CAN (the VM, CI).
@@ -52,8 +58,10 @@ rm -rf "$out/can" "$out/inproc" "$out/rt"   # only what this script writes there
 case "$mode" in
 lockstep)
   start_fsw --lockstep
+  sim_rt=0
+  [ "$(id -u)" = 0 ] && sim_rt=20
   "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --lockstep --out "$out/can" \
-    --no-plots --timeout-ms 5000 || fail "spinhold sim over $iface exited with $?"
+    --no-plots --timeout-ms 5000 --rt-priority "$sim_rt" || fail "spinhold sim over $iface exited with $?"
   stop_fsw
   "$spinhold" sim "$scenario" --fsw-config "$cfg" --inproc --out "$out/inproc" --no-plots \
     >/dev/null || fail "spinhold sim --inproc exited with $?"
@@ -89,14 +97,24 @@ lockstep)
   rtt_p50=$(json_in "$out/can/summary.json" round_trip_us p50)
   rtt_p99=$(json_in "$out/can/summary.json" round_trip_us p99)
   rtt_max=$(json_in "$out/can/summary.json" round_trip_us max)
-  echo_p99=""
-  if [ -n "$baseline" ] && [ -f "$baseline" ]; then
-    echo_p99=$(awk -F'[:,]' '/"p99_us"/ { gsub(/ /, "", $2); print $2; exit }' "$baseline")
-  fi
-  ratio=$(awk -v a="$rtt_p99" -v b="${echo_p99:-0}" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "null" }')
-  echo "$me: tick-to-command round trip p50 $rtt_p50 us, p99 $rtt_p99 us, max $rtt_max us; bare echo p99 ${echo_p99:-n/a} us; ratio $ratio"
-  printf '{"iface": "%s", "round_trip_us": {"p50": %s, "p99": %s, "max": %s}, "echo_p99_us": %s, "p99_ratio_to_echo": %s}\n' \
-    "$iface" "$rtt_p50" "$rtt_p99" "$rtt_max" "${echo_p99:-null}" "$ratio" >"$out/figures.json"
+  # {"p50": .., "p99": .., "max": ..} of an echo figures file, or null.
+  echo_stats() {
+    [ -n "$1" ] && [ -f "$1" ] || { echo null; return; }
+    awk -F'[:,]' '/"p50_us"/ { gsub(/ /, "", $2); a = $2 } /"p99_us"/ { gsub(/ /, "", $2); b = $2 }
+                  /"max_us"/ { gsub(/ /, "", $2); c = $2 }
+                  END { printf "{\"p50\": %s, \"p99\": %s, \"max\": %s}", a, b, c }' "$1"
+  }
+  p99_of() { [ -n "$1" ] && [ -f "$1" ] && awk -F'[:,]' '/"p99_us"/ { gsub(/ /, "", $2); print $2; exit }' "$1"; }
+  ratio_to() { awk -v a="$rtt_p99" -v b="${1:-0}" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "null" }'; }
+  echo_p99=$(p99_of "$baseline" || true)
+  thread_p99=$(p99_of "$thread_echo" || true)
+  ratio=$(ratio_to "$echo_p99")
+  thread_ratio=$(ratio_to "$thread_p99")
+  echo "$me: tick-to-command round trip p50 $rtt_p50 us, p99 $rtt_p99 us, max $rtt_max us (simulator SCHED_FIFO priority $sim_rt)"
+  echo "$me: bare echo p99: two processes ${echo_p99:-n/a} us (ratio $ratio), two threads ${thread_p99:-n/a} us (ratio $thread_ratio)"
+  printf '{"iface": "%s", "sim_rt_priority": %s, "round_trip_us": {"p50": %s, "p99": %s, "max": %s}, "echo_process_us": %s, "echo_thread_us": %s, "p99_ratio_to_echo": %s, "p99_ratio_to_thread_echo": %s}\n' \
+    "$iface" "$sim_rt" "$rtt_p50" "$rtt_p99" "$rtt_max" "$(echo_stats "$baseline")" "$(echo_stats "$thread_echo")" \
+    "$ratio" "$thread_ratio" >"$out/figures.json"
   ;;
 realtime)
   start_fsw
