@@ -73,6 +73,21 @@ void Plant::evaluate(const double t, const Side side, Point& out) const {
   out.h_rel = variant_h(out.mp);
 }
 
+void Plant::interpolate_middle(const Point& a, const Point& b, const double dt,
+                               Point& out) const {
+  // Cubic Hermite at the middle: (f0 + f1) / 2 + dt / 8 (f0' - f1').
+  const bool thesis = opt_.variant == Variant::kThesis;
+  const Mat3& i0 = variant_inertia(a.mp);
+  const Mat3& i1 = variant_inertia(b.mp);
+  const Mat3& r0 = thesis ? a.mp.inertia_D_rate_kgm2ps : a.mp.inertia_G_rate_kgm2ps;
+  const Mat3& r1 = thesis ? b.mp.inertia_D_rate_kgm2ps : b.mp.inertia_G_rate_kgm2ps;
+  const double c = 0.125 * dt;
+  out.inertia.compute(0.5 * (i0 + i1) + c * (r0 - r1));
+  out.h_rel = opt_.variant == Variant::kFull
+                  ? Vec3(0.5 * (a.h_rel + b.h_rel) + c * (a.mp.h_rel_rate_Nm - b.mp.h_rel_rate_Nm))
+                  : Vec3::Zero();
+}
+
 double Plant::kinetic_energy_J() const {
   return 0.5 * omega_.dot(variant_inertia(now().mp) * omega_);
 }
@@ -102,18 +117,24 @@ void Plant::substep(const double t_end, const bool end_is_breakpoint, const Torq
   const Eigen::Vector4d q0(q_.w(), q_.x(), q_.y(), q_.z());
   const Vec3 h0 = h_body_;
   const Derivative k1 = rate(now(), t, Side::kAfter, h0, q0, omega_, torque, hold);
-  // Both middle stages are at the same instant and side: one evaluation serves them.
-  Point& mid = points_[1 - now_];
-  evaluate(t_mid, Side::kAfter, mid);
+  // Both middle stages are at the same instant and side: one evaluation (or interpolation)
+  // serves them.
+  Point& mid = mid_;
+  Point& end = points_[1 - now_];
+  const bool hermite = opt_.midpoint == Midpoint::kHermite && torque == nullptr;
+  if (hermite) {
+    evaluate(t_end, Side::kBefore, end);
+    interpolate_middle(now(), end, dt, mid);
+  } else {
+    evaluate(t_mid, Side::kAfter, mid);
+  }
   const Vec3 h2 = h0 + 0.5 * dt * k1.dh;
   const Derivative k2 = rate(mid, t_mid, Side::kAfter, h2, q0 + 0.5 * dt * k1.dq,
                              mid.inertia.solve(h2 - mid.h_rel), torque, hold);
   const Vec3 h3 = h0 + 0.5 * dt * k2.dh;
   const Derivative k3 = rate(mid, t_mid, Side::kAfter, h3, q0 + 0.5 * dt * k2.dq,
                              mid.inertia.solve(h3 - mid.h_rel), torque, hold);
-  // The end (limit from before) replaces the middle in the scratch point.
-  Point& end = mid;
-  evaluate(t_end, Side::kBefore, end);
+  if (!hermite) evaluate(t_end, Side::kBefore, end);
   const Vec3 h4 = h0 + dt * k3.dh;
   const Derivative k4 = rate(end, t_end, Side::kBefore, h4, q0 + dt * k3.dq,
                              end.inertia.solve(h4 - end.h_rel), torque, hold);

@@ -61,10 +61,21 @@ struct Stage {
 /// continuous-time controllers).
 using TorqueFn = std::function<Vec3(const Stage& stage)>;
 
+/// Where the two middle RK4 stages of a sub-step get the variant's inertia and relative
+/// momentum from.
+enum class Midpoint {
+  kExact,    ///< the source, evaluated at the middle (the default)
+  kHermite,  ///< cubic Hermite interpolation of the end values and their rates (dI/dt, dh/dt
+             ///< in MassProperties): O(dt^4) at the middle, so RK4 stays fourth order, with one
+             ///< source call per sub-step instead of two. Applies to step(); step_with()
+             ///< evaluates the middle, as its torque callback may read any mass property there.
+};
+
 struct PlantOptions {
   Variant variant{Variant::kFull};
   double max_step_s{1.0};           // longest RK4 sub-step
   std::vector<double> breakpoints;  // stepped onto exactly (any order; duplicates allowed)
+  Midpoint midpoint{Midpoint::kExact};
 };
 
 /// Breakpoints of a profile, for PlantOptions::breakpoints.
@@ -121,6 +132,9 @@ class Plant {
     Vec3 h_rel{Vec3::Zero()};
   };
   void evaluate(double t, massprops::Side side, Point& out) const;
+  /// The middle of a sub-step of length dt from a to b by Midpoint::kHermite (out.mp is not
+  /// set: only step_with()'s callbacks read it, and they get evaluated middles).
+  void interpolate_middle(const Point& a, const Point& b, double dt, Point& out) const;
   /// Rates at one stage with body rate w = I^-1 (h - h_rel). The torque is `*torque` at the
   /// stage when `torque` is given (zero if it is empty), else `hold`.
   Derivative rate(const Point& p, double t, massprops::Side side, const Vec3& h,
@@ -137,8 +151,9 @@ class Plant {
   double t_s_{0.0};
   Vec3 h_body_{Vec3::Zero()};
   Eigen::Quaterniond q_{Eigen::Quaterniond::Identity()};
-  Point points_[2];  // points_[now_]: at t_s_ (limit from after); the other one is scratch
+  Point points_[2];  // points_[now_]: at t_s_ (limit from after); the other: the step's end
   int now_{0};
+  Point mid_;        // the middle of the sub-step being taken
   Vec3 omega_{Vec3::Zero()};  // body rate at t_s_
   std::vector<double> cuts_;  // scratch of step(), kept to reuse its storage
 };

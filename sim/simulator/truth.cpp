@@ -22,7 +22,8 @@ plant::Variant to_plant_variant(PlantVariant v) {
   throw std::invalid_argument("unknown plant variant");
 }
 
-Truth::Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s, double t0_s)
+Truth::Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s, double t0_s,
+             plant::Midpoint midpoint)
     : timeline_(s),
       reference_(variant_inertia(variant, timeline_.at(0.0)), s.spin.omega0_radps),
       inertia0_(variant_inertia(variant, timeline_.at(0.0))),
@@ -32,6 +33,7 @@ Truth::Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_
   plant::PlantOptions opt;
   opt.variant = to_plant_variant(variant);
   opt.max_step_s = max_step_s;
+  opt.midpoint = midpoint;
   opt.breakpoints = plant::profile_breakpoints(timeline_.profiles());
   for (double& b : opt.breakpoints) b += timeline_.profile_start_s();
   plant_ = std::make_unique<plant::Plant>(

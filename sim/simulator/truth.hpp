@@ -37,7 +37,11 @@ class Truth {
  public:
   /// max_step_s: longest plant sub-step (the plant also stops on every breakpoint).
   /// Starts at scenario time t0_s (<= 0: before the extraction) with the scenario's spin.
-  Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s, double t0_s);
+  /// midpoint: how the plant's RK4 middle stages get the mass properties (plant.hpp; the
+  /// Hermite route costs one evaluation per sub-step, and agrees with the exact one to
+  /// <= 1e-10 of |omega0| along the reference scenario, test_truth.cpp).
+  Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s, double t0_s,
+        plant::Midpoint midpoint = plant::Midpoint::kHermite);
   Truth(const Truth&) = delete;  // the plant's source refers to this object
   Truth& operator=(const Truth&) = delete;
 

@@ -23,12 +23,14 @@ struct Case {
     EXPECT_TRUE(model.init(massprops::reference_config(radius, bottom, tau)).ok());
     EXPECT_TRUE(profiles.init(model, massprops::reference_profile(t_end, from_rest)).ok());
   }
-  Plant plant(const Variant v, const Vec3& w0, const double max_step = 1.0) const {
+  Plant plant(const Variant v, const Vec3& w0, const double max_step = 1.0,
+              const Midpoint midpoint = Midpoint::kExact, const double t0 = 0.0) const {
     PlantOptions o;
     o.variant = v;
     o.max_step_s = max_step;
+    o.midpoint = midpoint;
     o.breakpoints = profile_breakpoints(profiles);
-    return Plant(o, profile_source(model, profiles), 0.0, w0);
+    return Plant(o, profile_source(model, profiles), t0, w0);
   }
 };
 
@@ -119,6 +121,62 @@ TEST(Plant, Rk4StepHalvingConverges) {
   EXPECT_GT(order, 3.5);
   EXPECT_LT(order, 4.5);
   EXPECT_LT(e1 / w[2].norm(), 1e-6);
+}
+
+// PL-11: the Hermite middle keeps RK4 fourth order (the step halving of PL-03).
+TEST(Plant, HermiteMidpointKeepsFourthOrder) {
+  const Case c(1.5, -22.0, 30.0, 120.0, false);
+  Vec3 w[3];
+  const double steps[3] = {0.4, 0.2, 0.1};
+  for (int i = 0; i < 3; ++i) {
+    Plant p = c.plant(Variant::kFull, massprops::thesis_spin_radps(), steps[i], Midpoint::kHermite);
+    p.step(600.0, Vec3::Zero());
+    w[i] = p.omega_radps();
+  }
+  const double e1 = (w[0] - w[1]).norm();
+  const double e2 = (w[1] - w[2]).norm();
+  const double order = std::log2(e1 / e2);
+  std::printf("VALIDATION rk4_halving_hermite diff(0.4,0.2)=%.2e diff(0.2,0.1)=%.2e order=%.2f\n",
+              e1 / w[2].norm(), e2 / w[2].norm(), order);
+  EXPECT_GT(order, 3.5);
+  EXPECT_LT(order, 4.5);
+  EXPECT_LT(e1 / w[2].norm(), 1e-6);
+}
+
+// PL-11: along the reference extraction (0.1 s sub-steps, the simulator's, from 15 s before
+// the start to 300 s after the end, through every breakpoint) the Hermite middle and the
+// exact one give the same rate to <= 1e-12 of |omega0| and the same attitude to <= 1e-12 rad,
+// in all three variants and with instantaneous transfer (jumps of h at the interfaces). A
+// linear middle (without the rate terms) is off by 3e-10 here, and second order.
+TEST(Plant, HermiteMidpointAgreesWithExactAlongTheReferenceExtraction) {
+  struct Run {
+    double tau;
+    Variant v;
+  };
+  for (const Run r : {Run{30.0, Variant::kFull}, Run{30.0, Variant::kQuasiStatic},
+                      Run{30.0, Variant::kThesis}, Run{0.0, Variant::kFull}}) {
+    const Case c(1.5, -22.0, r.tau, 1200.0, true);
+    const Vec3 w0 = principal_spin(c.model);
+    Plant exact = c.plant(r.v, w0, 0.1, Midpoint::kExact, -15.0);
+    Plant hermite = c.plant(r.v, w0, 0.1, Midpoint::kHermite, -15.0);
+    double worst_rate = 0.0;
+    double worst_angle = 0.0;
+    while (exact.t_s() < 1500.0 - 1e-6) {
+      exact.step(1.0, Vec3::Zero());
+      hermite.step(1.0, Vec3::Zero());
+      ASSERT_EQ(exact.t_s(), hermite.t_s());
+      worst_rate = std::fmax(worst_rate, (hermite.omega_radps() - exact.omega_radps()).norm() /
+                                             w0.norm());
+      worst_angle =
+          std::fmax(worst_angle, exact.attitude().angularDistance(hermite.attitude()));
+    }
+    std::printf("VALIDATION hermite_vs_exact variant=%s tau=%g worst_rate_rel=%.2e "
+                "worst_attitude_rad=%.2e\n",
+                variant_name(r.v), r.tau, worst_rate, worst_angle);
+    EXPECT_LT(worst_rate, 1e-12) << variant_name(r.v) << " tau=" << r.tau;
+    EXPECT_LT(worst_angle, 1e-12) << variant_name(r.v) << " tau=" << r.tau;
+    EXPECT_GT(worst_rate, 0.0);  // two different routes, not the same one twice
+  }
 }
 
 // PL-04: a step across a breakpoint lands on it: one long step equals two steps split there.
