@@ -81,10 +81,6 @@ double overlap_volume(const Box& a, const Box& b) {
   return v;
 }
 
-Mat3 inertia_from_second_moment(const Mat3& p) {
-  return p.trace() * Mat3::Identity() - p;
-}
-
 InitResult fail(const Status s, const int box = -1, const int other = -1, const double z = 0.0) {
   InitResult r;
   r.status = s;
@@ -468,8 +464,15 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   // Paths: end points, material in transit, and the path momentum
   // Pi = sum_k d_k w_k (w_k = m_k / tau, or the inflow for tau = 0), which is both the rate of
   // the paths' static moment and what enters h.
-  Moments sys = fixed_;
-  add_scaled(sys, core, 1.0);
+  // Written element by element: the same operations in the same order as the Moments/Mat3
+  // expressions they replace (bit-identical results), without temporaries. Sums that start
+  // from zero keep the explicit 0.0 + x so that signed zeros come out as before.
+  Moments sys;
+  sys.m_kg = fixed_.m_kg + core.m_kg;
+  for (int i = 0; i < 3; ++i) sys.s_kgm(i) = fixed_.s_kgm(i) + core.s_kgm(i);
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) sys.p_kgm2(i, j) = fixed_.p_kgm2(i, j) + core.p_kgm2(i, j);
+  }
   Vec3 s_d = core_s_d;
   Vec3 s_dd = core_s_dd;
   Mat3 p_d = core_p_d;
@@ -479,37 +482,78 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   for (std::size_t k = 0; k < 2; ++k) {
     const PathState& p = *paths[k];
     const Vec3& d = ends[k];
-    const Mat3 dd = d * d.transpose();
-    add_scaled(sys, point(p.arrived_kg, d), 1.0);
+    // Arrived mass: a point mass at d.
+    const double ma = p.arrived_kg;
+    sys.m_kg += ma;
+    for (int i = 0; i < 3; ++i) sys.s_kgm(i) += ma * d(i);
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i < 3; ++i) sys.p_kgm2(i, j) += d(j) * (ma * d(i));
+    }
     if (tau > 0.0) {
       sys.m_kg += p.transit_kg;
-      sys.s_kgm += p.transit_u1_kg * d;
-      sys.p_kgm2 += p.transit_u2_kg * dd;
+      const double u1 = p.transit_u1_kg;
+      const double u2 = p.transit_u2_kg;
+      for (int i = 0; i < 3; ++i) sys.s_kgm(i) += u1 * d(i);
       transit_m += p.transit_kg;
       const double w = p.transit_kg / tau;
       const double w_d = (in[k] - p.arrival_kgps) / tau;
-      pi += w * d;
-      pi_d += w_d * d;
+      for (int i = 0; i < 3; ++i) {
+        pi(i) += w * d(i);
+        pi_d(i) += w_d * d(i);
+      }
       // d/dt of the u^2 moment: -arrival + 2 u1 / tau; arrivals add d d^T.
-      p_d += (2.0 * p.transit_u1_kg / tau) * dd;
+      const double c = 2.0 * u1 / tau;
+      for (int j = 0; j < 3; ++j) {
+        for (int i = 0; i < 3; ++i) {
+          const double ddij = d(j) * d(i);
+          sys.p_kgm2(i, j) += u2 * ddij;
+          p_d(i, j) += c * ddij;
+        }
+      }
     } else {
-      pi += in[k] * d;
-      pi_d += in_d[k] * d;
-      p_d += in[k] * dd;
+      for (int i = 0; i < 3; ++i) {
+        pi(i) += in[k] * d(i);
+        pi_d(i) += in_d[k] * d(i);
+      }
+      for (int j = 0; j < 3; ++j) {
+        for (int i = 0; i < 3; ++i) p_d(i, j) += in[k] * (d(j) * d(i));
+      }
     }
   }
-  s_d += pi;
-  s_dd += pi_d;
+  for (int i = 0; i < 3; ++i) {
+    s_d(i) += pi(i);
+    s_dd(i) += pi_d(i);
+  }
 
   const double mass = sys.m_kg;
-  const Vec3 dg = sys.s_kgm / mass;
-  const Vec3 dg_d = s_d / mass;
-  const Vec3 dg_dd = s_dd / mass;
-  const Mat3 id = inertia_from_second_moment(sys.p_kgm2) + cfg_.lander.inertia_about_center_kgm2;
-  const Mat3 id_d = inertia_from_second_moment(p_d);
-  const Mat3 ig = id - mass * (dg.squaredNorm() * Mat3::Identity() - dg * dg.transpose());
-  const Mat3 ig_d = id_d - mass * (2.0 * dg.dot(dg_d) * Mat3::Identity() -
-                                   dg_d * dg.transpose() - dg * dg_d.transpose());
+  Vec3 dg;
+  Vec3 dg_d;
+  Vec3 dg_dd;
+  for (int i = 0; i < 3; ++i) {
+    dg(i) = sys.s_kgm(i) / mass;
+    dg_d(i) = s_d(i) / mass;
+    dg_dd(i) = s_dd(i) / mass;
+  }
+  // I_D = tr(P) 1 - P (+ lander), I_G = I_D - m (|d_G|^2 1 - d_G d_G^T) and their rates; the
+  // identity is multiplied in (x * 0.0, not 0.0) so that signed zeros come out as before.
+  const Mat3& lander = cfg_.lander.inertia_about_center_kgm2;
+  const double tr_p = sys.p_kgm2(0, 0) + (sys.p_kgm2(1, 1) + sys.p_kgm2(2, 2));  // trace()'s order
+  const double tr_pd = p_d(0, 0) + (p_d(1, 1) + p_d(2, 2));
+  const double dg2 = (dg(0) * dg(0) + dg(1) * dg(1)) + dg(2) * dg(2);
+  const double two_dgdgd = 2.0 * ((dg(0) * dg_d(0) + dg(1) * dg_d(1)) + dg(2) * dg_d(2));
+  Mat3 id;
+  Mat3 id_d;
+  Mat3 ig;
+  Mat3 ig_d;
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      const double e = i == j ? 1.0 : 0.0;
+      id(i, j) = (tr_p * e - sys.p_kgm2(i, j)) + lander(i, j);
+      id_d(i, j) = tr_pd * e - p_d(i, j);
+      ig(i, j) = id(i, j) - mass * (dg2 * e - dg(j) * dg(i));
+      ig_d(i, j) = id_d(i, j) - mass * ((two_dgdgd * e - dg(j) * dg_d(i)) - dg_d(j) * dg(i));
+    }
+  }
 
   // Relative angular momentum about G of the moving mass (note section 3 / 3b).
   const Vec3 ez(0.0, 0.0, 1.0);

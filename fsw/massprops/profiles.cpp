@@ -170,6 +170,8 @@ InitResult Profiles::init(const Model& model, const ProfileParams& p) {
 
   params_ = p;
   z_ = q;
+  dz_ = dz;
+  ddz_ = derivative(dz);
   zb0_ = zb0;
   const double zlow = model.core_bottom_min_z_m();
   const int top = model.segment_count() - 1;
@@ -207,7 +209,7 @@ InitResult Profiles::init(const Model& model, const ProfileParams& p) {
   cum_arrived_[0] = {0.0, 0.0};
   for (int j = 0; j + 1 < n_flow_; ++j) {
     std::array<std::array<double, 3>, 2> acc{};
-    integrate_piece(model, j, flow_t_[static_cast<std::size_t>(j)],
+    integrate_piece<false>(model, j, flow_t_[static_cast<std::size_t>(j)],
                     flow_t_[static_cast<std::size_t>(j + 1)], 0.0, 0.0, acc);
     cum_arrived_[static_cast<std::size_t>(j + 1)] = {
         cum_arrived_[static_cast<std::size_t>(j)][0] + acc[0][0],
@@ -251,8 +253,8 @@ DrillState Profiles::drill(const double t_s, const Side side) const {
     d.z_m = 0.0;
   } else {
     d.z_m = z_.value(t_s);
-    d.rate_mps = z_.rate(t_s);
-    d.accel_mps2 = z_.accel(t_s);
+    d.rate_mps = drill_rate_mps(t_s);
+    d.accel_mps2 = drill_accel_mps2(t_s);
   }
   return d;
 }
@@ -284,29 +286,50 @@ int Profiles::piece_at(const double t_s, const Side side) const {
   return -1;
 }
 
-double Profiles::inflow_kgps(const Model& model, const int piece, const double t_s) const {
-  const int seg = flow_seg_[static_cast<std::size_t>(piece)];
-  if (seg < 0) return 0.0;
-  return model.line_density_kgpm(seg) * z_.rate(t_s);
+// The same arithmetic as Quintic::rate / Quintic::accel, without rebuilding the derivative
+// polynomials on every call.
+double Profiles::drill_rate_mps(const double t_s) const {
+  return horner(dz_, t_s / z_.duration_s) / z_.duration_s;
 }
 
+double Profiles::drill_accel_mps2(const double t_s) const {
+  return horner(ddz_, t_s / z_.duration_s) / (z_.duration_s * z_.duration_s);
+}
+
+double Profiles::alpha_at(const double t_s) const {
+  const double t_end = params_.duration_s;
+  const double a0 = params_.alpha_start;
+  if (t_s <= 0.0) return a0;
+  if (t_s >= t_end) return params_.alpha_end;
+  const double u = t_s / t_end;
+  return a0 + (params_.alpha_end - a0) * u * u * (3.0 - 2.0 * u);
+}
+
+template <bool kMoments>
 void Profiles::integrate_piece(const Model& model, const int piece, const double a,
                                const double b, const double t_s, const double tau,
                                std::array<std::array<double, 3>, 2>& acc) const {
-  if (!(b > a) || flow_seg_[static_cast<std::size_t>(piece)] < 0) return;
-  for (int q = 0; q < 5; ++q) {
-    const double s = GaussLegendre5::node(a, b, q);
-    const double w = GaussLegendre5::weight(a, b, q);
-    double alpha = 0.0;
-    double alpha_rate = 0.0;
-    stored_fraction(s, alpha, alpha_rate);
-    const double m = inflow_kgps(model, piece, s);
-    const double u = tau > 0.0 ? (t_s - s) / tau : 0.0;
-    const std::array<double, 2> mk{alpha * m, (1.0 - alpha) * m};
-    for (std::size_t k = 0; k < 2; ++k) {
-      acc[k][0] += w * mk[k];
-      acc[k][1] += w * mk[k] * u;
-      acc[k][2] += w * mk[k] * u * u;
+  const int seg = flow_seg_[static_cast<std::size_t>(piece)];
+  if (!(b > a) || seg < 0) return;
+  // Per piece: the line density and the node mapping (GaussLegendre5::node/weight, hoisted).
+  const double lambda = model.line_density_kgpm(seg);
+  const double mid = 0.5 * (a + b);
+  const double half = 0.5 * (b - a);
+  for (std::size_t q = 0; q < 5; ++q) {
+    const double s = mid + half * GaussLegendre5::kNode[q];
+    const double w = half * GaussLegendre5::kWeight[q];
+    const double alpha = alpha_at(s);
+    const double m = lambda * drill_rate_mps(s);
+    const double wm0 = w * (alpha * m);
+    const double wm1 = w * ((1.0 - alpha) * m);
+    acc[0][0] += wm0;
+    acc[1][0] += wm1;
+    if constexpr (kMoments) {
+      const double u = tau > 0.0 ? (t_s - s) / tau : 0.0;
+      acc[0][1] += wm0 * u;
+      acc[0][2] += wm0 * u * u;
+      acc[1][1] += wm1 * u;
+      acc[1][2] += wm1 * u * u;
     }
   }
 }
@@ -348,7 +371,7 @@ Status Profiles::state(const Model& model, const double t_s, const Side side,
     const int q = piece_at(ta, Side::kAfter);  // always found: 0 < ta < T
     if (q < 0) return Status::kStateOutOfRange;
     std::array<std::array<double, 3>, 2> acc{};
-    integrate_piece(model, q, flow_t_[static_cast<std::size_t>(q)], ta, 0.0, 0.0, acc);
+    integrate_piece<false>(model, q, flow_t_[static_cast<std::size_t>(q)], ta, 0.0, 0.0, acc);
     arrived = {cum_arrived_[static_cast<std::size_t>(q)][0] + acc[0][0],
                cum_arrived_[static_cast<std::size_t>(q)][1] + acc[1][0]};
   }
@@ -367,8 +390,8 @@ Status Profiles::state(const Model& model, const double t_s, const Side side,
     double alpha = 0.0;
     double alpha_rate = 0.0;
     stored_fraction(s, alpha, alpha_rate);
-    const double f = lambda * z_.rate(s);
-    const double fd = lambda * z_.accel(s);
+    const double f = lambda * drill_rate_mps(s);
+    const double fd = lambda * drill_accel_mps2(s);
     m = {alpha * f, (1.0 - alpha) * f};
     md = {alpha_rate * f + alpha * fd, -alpha_rate * f + (1.0 - alpha) * fd};
   };
@@ -382,7 +405,7 @@ Status Profiles::state(const Model& model, const double t_s, const Side side,
       const double b0 = flow_t_[static_cast<std::size_t>(j + 1)];
       const double a = a0 > ta ? a0 : ta;
       const double b = b0 < t_s ? b0 : t_s;
-      integrate_piece(model, j, a, b, t_s, tau, acc);
+      integrate_piece<true>(model, j, a, b, t_s, tau, acc);
     }
     PathState* const ps[2] = {&out.store, &out.discard};
     for (std::size_t k = 0; k < 2; ++k) {

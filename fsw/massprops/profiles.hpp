@@ -92,14 +92,20 @@ class Profiles {
 
  private:
   // Mouth flow on piece j = [flow_t_[j], flow_t_[j+1]] is lambda(seg) * zdot(t), polynomial.
-  double inflow_kgps(const Model& model, int piece, double t_s) const;
   int piece_at(double t_s, Side side) const;
-  // Exact integrals over [a, b] inside one piece of mdot_k(s) * {1, u, u^2}, u = (t - s)/tau.
+  // Exact integrals over [a, b] inside one piece of mdot_k(s) * {1, u, u^2}, u = (t - s)/tau
+  // (kMoments false: only the integral of mdot_k, acc[k][0]; the others are left untouched).
+  template <bool kMoments>
   void integrate_piece(const Model& model, int piece, double a, double b, double t_s,
                        double tau, std::array<std::array<double, 3>, 2>& acc) const;
+  double alpha_at(double t_s) const;  // stored_fraction() without the rate
+  double drill_rate_mps(double t_s) const;   // z_.rate(t) from the cached derivative
+  double drill_accel_mps2(double t_s) const; // z_.accel(t) from the cached derivative
 
   ProfileParams params_{};
   Quintic z_{};
+  std::array<double, 6> dz_{};   // coefficients of dz/du and d2z/du2 (u = t/T), cached because
+  std::array<double, 6> ddz_{};  // every state() needs them several times
   double zb0_{0.0};
   double contact_s_{0.0};
   bool initialised_{false};
