@@ -36,6 +36,25 @@ MassPropsSource constant_source(const MassProperties& mp) {
   return [mp](double, Side) { return mp; };
 }
 
+bool symmetric_inverse(const Mat3& a, Mat3& inv) {
+  const double a00 = a(0, 0), a10 = a(1, 0), a20 = a(2, 0);
+  const double a11 = a(1, 1), a21 = a(2, 1), a22 = a(2, 2);
+  const double c00 = a11 * a22 - a21 * a21;
+  const double c10 = a21 * a20 - a10 * a22;
+  const double c20 = a10 * a21 - a11 * a20;
+  const double c11 = a00 * a22 - a20 * a20;
+  const double c21 = a10 * a20 - a00 * a21;
+  const double c22 = a00 * a11 - a10 * a10;
+  const double det = a00 * c00 + a10 * c10 + a20 * c20;
+  // Written so that NaN fails too.
+  if (!(a00 > 0.0 && c22 > 0.0 && det > 0.0 && det < HUGE_VAL)) return false;
+  const double s = 1.0 / det;
+  inv << c00 * s, c10 * s, c20 * s,
+         c10 * s, c11 * s, c21 * s,
+         c20 * s, c21 * s, c22 * s;
+  return true;
+}
+
 std::vector<double> profile_breakpoints(const massprops::Profiles& profiles) {
   std::vector<double> b;
   for (int i = 0; i < profiles.breakpoint_count(); ++i) b.push_back(profiles.breakpoint_s(i));
@@ -56,7 +75,7 @@ Plant::Plant(PlantOptions options, MassPropsSource source, const double t0_s,
   evaluate(t0_s, Side::kAfter, points_[now_]);
   const Point& p = now();
   h_body_ = variant_inertia(p.mp) * omega0_radps + p.h_rel;
-  omega_ = p.inertia.solve(h_body_ - p.h_rel);
+  omega_ = p.inertia_inv * (h_body_ - p.h_rel);
 }
 
 const Mat3& Plant::variant_inertia(const MassProperties& mp) const {
@@ -69,12 +88,19 @@ Vec3 Plant::variant_h(const MassProperties& mp) const {
 
 void Plant::evaluate(const double t, const Side side, Point& out) const {
   out.mp = source_(t, side);
-  out.inertia.compute(variant_inertia(out.mp));
+  invert(variant_inertia(out.mp), t, out);
   out.h_rel = variant_h(out.mp);
 }
 
-void Plant::interpolate_middle(const Point& a, const Point& b, const double dt,
-                               Point& out) const {
+void Plant::invert(const Mat3& inertia, const double t, Point& out) {
+  if (!symmetric_inverse(inertia, out.inertia_inv)) {
+    throw std::runtime_error("plant: the inertia at t = " + std::to_string(t) +
+                             " s is not positive definite");
+  }
+}
+
+void Plant::interpolate_middle(const Point& a, const Point& b, const double t_mid,
+                               const double dt, Point& out) const {
   // Cubic Hermite at the middle: (f0 + f1) / 2 + dt / 8 (f0' - f1').
   const bool thesis = opt_.variant == Variant::kThesis;
   const Mat3& i0 = variant_inertia(a.mp);
@@ -82,7 +108,7 @@ void Plant::interpolate_middle(const Point& a, const Point& b, const double dt,
   const Mat3& r0 = thesis ? a.mp.inertia_D_rate_kgm2ps : a.mp.inertia_G_rate_kgm2ps;
   const Mat3& r1 = thesis ? b.mp.inertia_D_rate_kgm2ps : b.mp.inertia_G_rate_kgm2ps;
   const double c = 0.125 * dt;
-  out.inertia.compute(0.5 * (i0 + i1) + c * (r0 - r1));
+  invert(0.5 * (i0 + i1) + c * (r0 - r1), t_mid, out);
   out.h_rel = opt_.variant == Variant::kFull
                   ? Vec3(0.5 * (a.h_rel + b.h_rel) + c * (a.mp.h_rel_rate_Nm - b.mp.h_rel_rate_Nm))
                   : Vec3::Zero();
@@ -124,20 +150,20 @@ void Plant::substep(const double t_end, const bool end_is_breakpoint, const Torq
   const bool hermite = opt_.midpoint == Midpoint::kHermite && torque == nullptr;
   if (hermite) {
     evaluate(t_end, Side::kBefore, end);
-    interpolate_middle(now(), end, dt, mid);
+    interpolate_middle(now(), end, t_mid, dt, mid);
   } else {
     evaluate(t_mid, Side::kAfter, mid);
   }
   const Vec3 h2 = h0 + 0.5 * dt * k1.dh;
   const Derivative k2 = rate(mid, t_mid, Side::kAfter, h2, q0 + 0.5 * dt * k1.dq,
-                             mid.inertia.solve(h2 - mid.h_rel), torque, hold);
+                             mid.inertia_inv * (h2 - mid.h_rel), torque, hold);
   const Vec3 h3 = h0 + 0.5 * dt * k2.dh;
   const Derivative k3 = rate(mid, t_mid, Side::kAfter, h3, q0 + 0.5 * dt * k2.dq,
-                             mid.inertia.solve(h3 - mid.h_rel), torque, hold);
+                             mid.inertia_inv * (h3 - mid.h_rel), torque, hold);
   if (!hermite) evaluate(t_end, Side::kBefore, end);
   const Vec3 h4 = h0 + dt * k3.dh;
   const Derivative k4 = rate(end, t_end, Side::kBefore, h4, q0 + dt * k3.dq,
-                             end.inertia.solve(h4 - end.h_rel), torque, hold);
+                             end.inertia_inv * (h4 - end.h_rel), torque, hold);
   h_body_ = h0 + dt / 6.0 * (k1.dh + 2.0 * k2.dh + 2.0 * k3.dh + k4.dh);
   const Eigen::Vector4d q1 = q0 + dt / 6.0 * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
   q_ = Eigen::Quaterniond(q1(0), q1(1), q1(2), q1(3)).normalized();
@@ -145,13 +171,13 @@ void Plant::substep(const double t_end, const bool end_is_breakpoint, const Torq
   // Away from a breakpoint the limit from before is the value from after.
   if (end_is_breakpoint) evaluate(t_end, Side::kAfter, end);
   now_ = 1 - now_;
-  omega_ = now().inertia.solve(h_body_ - now().h_rel);
+  omega_ = now().inertia_inv * (h_body_ - now().h_rel);
 }
 
 void Plant::apply_impulse(const Vec3& impulse_Nms) {
   if (!impulse_Nms.allFinite()) throw std::invalid_argument("plant: impulse must be finite");
   h_body_ += impulse_Nms;
-  omega_ = now().inertia.solve(h_body_ - now().h_rel);
+  omega_ = now().inertia_inv * (h_body_ - now().h_rel);
 }
 
 void Plant::step(const double dt_s, const Vec3& torque_Nm) {

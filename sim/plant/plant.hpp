@@ -21,7 +21,6 @@
 #include <functional>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
 #include "fsw/common/linalg.hpp"
@@ -78,6 +77,12 @@ struct PlantOptions {
   Midpoint midpoint{Midpoint::kExact};
 };
 
+/// Inverse of a symmetric positive-definite 3x3 matrix from its lower triangle, by cofactors
+/// (the plant's solves; for condition number k it is exact to about k ulps, and inertias are
+/// well conditioned). Returns false, leaving `inv` unchanged, when the matrix is not positive
+/// definite (Sylvester: a leading minor is not > 0) or not finite.
+bool symmetric_inverse(const Mat3& a, Mat3& inv);
+
 /// Breakpoints of a profile, for PlantOptions::breakpoints.
 std::vector<double> profile_breakpoints(const massprops::Profiles& profiles);
 
@@ -125,16 +130,19 @@ class Plant {
     Eigen::Vector4d dq;
   };
   /// The mass properties at one instant with what every RK stage there needs: the variant's
-  /// inertia factored once and its relative momentum.
+  /// inertia inverted once and its relative momentum.
   struct Point {
     massprops::MassProperties mp;
-    Eigen::LDLT<Mat3> inertia;
+    Mat3 inertia_inv{Mat3::Identity()};
     Vec3 h_rel{Vec3::Zero()};
   };
   void evaluate(double t, massprops::Side side, Point& out) const;
-  /// The middle of a sub-step of length dt from a to b by Midpoint::kHermite (out.mp is not
-  /// set: only step_with()'s callbacks read it, and they get evaluated middles).
-  void interpolate_middle(const Point& a, const Point& b, double dt, Point& out) const;
+  /// out.inertia_inv = inertia^-1; throws std::runtime_error naming t if that is impossible.
+  static void invert(const Mat3& inertia, double t, Point& out);
+  /// The middle t_mid of a sub-step of length dt from a to b by Midpoint::kHermite (out.mp is
+  /// not set: only step_with()'s callbacks read it, and they get evaluated middles).
+  void interpolate_middle(const Point& a, const Point& b, double t_mid, double dt,
+                          Point& out) const;
   /// Rates at one stage with body rate w = I^-1 (h - h_rel). The torque is `*torque` at the
   /// stage when `torque` is given (zero if it is empty), else `hold`.
   Derivative rate(const Point& p, double t, massprops::Side side, const Vec3& h,

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "fsw/massprops/reference_case.hpp"
 #include "sim/plant/plant.hpp"
@@ -177,6 +178,53 @@ TEST(Plant, HermiteMidpointAgreesWithExactAlongTheReferenceExtraction) {
     EXPECT_LT(worst_angle, 1e-12) << variant_name(r.v) << " tau=" << r.tau;
     EXPECT_GT(worst_rate, 0.0);  // two different routes, not the same one twice
   }
+}
+
+// PL-12: the cofactor inverse that the plant's solves use agrees with Eigen's pivoted LDLT
+// (an independent route): to <= 2e-15 relative on the reference run's I_G and I_D, and to
+// <= 1e-15 * condition number on random SPD matrices of condition number up to 1e4 (both
+// routes round: this bounds their sum). Matrices that are not positive definite are refused.
+TEST(Plant, SymmetricInverseAgreesWithLdlt) {
+  const Case c(1.5, -22.0, 30.0, 1200.0, true);
+  const auto src = profile_source(c.model, c.profiles);
+  const Vec3 b(0.3, -1.1, 0.7);
+  auto rel_error = [&b](const Mat3& a) {
+    Mat3 inv;
+    EXPECT_TRUE(symmetric_inverse(a, inv));
+    const Vec3 want = a.ldlt().solve(b);
+    return (inv * b - want).norm() / want.norm();
+  };
+  double worst_ref = 0.0;
+  for (int k = 0; k <= 123; ++k) {
+    const MassProperties mp = src(10.0 * k, Side::kAfter);
+    worst_ref = std::fmax(worst_ref, rel_error(mp.inertia_G_kgm2));
+    worst_ref = std::fmax(worst_ref, rel_error(mp.inertia_D_kgm2));
+  }
+  double worst_scaled = 0.0;
+  std::srand(7);
+  auto uniform = [] { return static_cast<double>(std::rand()) / RAND_MAX; };
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::Vector4d(
+        uniform() - 0.5, uniform() - 0.5, uniform() - 0.5, uniform() - 0.5)).normalized();
+    const double cond = std::pow(10.0, 4.0 * uniform());
+    const Vec3 eig(1.0, 1.0 + (cond - 1.0) * uniform(), cond);
+    const Mat3 r = q.toRotationMatrix();
+    Mat3 a = 3e8 * r * eig.asDiagonal() * r.transpose();
+    a = 0.5 * (a + a.transpose()).eval();
+    worst_scaled = std::fmax(worst_scaled, rel_error(a) / cond);
+  }
+  std::printf("VALIDATION symmetric_inverse reference_worst_rel=%.2e random_worst_rel/cond=%.2e\n",
+              worst_ref, worst_scaled);
+  EXPECT_LT(worst_ref, 2e-15);
+  EXPECT_LT(worst_scaled, 1e-15);
+  Mat3 inv = Mat3::Identity();
+  EXPECT_FALSE(symmetric_inverse(Vec3(1.0, -1.0, -1.0).asDiagonal(), inv));  // det > 0
+  EXPECT_FALSE(symmetric_inverse(Vec3(1.0, 1.0, 0.0).asDiagonal(), inv));
+  EXPECT_FALSE(symmetric_inverse(Vec3(1.0, std::nan(""), 1.0).asDiagonal(), inv));
+  EXPECT_EQ(inv, Mat3::Identity());
+  MassProperties bad = c.model.initial();
+  bad.inertia_G_kgm2(2, 2) = -1.0;
+  EXPECT_THROW(Plant(PlantOptions{}, constant_source(bad), 0.0, Vec3::Zero()), std::runtime_error);
 }
 
 // PL-04: a step across a breakpoint lands on it: one long step equals two steps split there.
