@@ -5,9 +5,7 @@
 namespace spinhold::hinf {
 namespace {
 
-using MatN = Eigen::Matrix<double, kMaxOrder, kMaxOrder, Eigen::RowMajor>;
 using MatN3 = Eigen::Matrix<double, kMaxOrder, kAxes, Eigen::RowMajor>;
-using Mat3N = Eigen::Matrix<double, kAxes, kMaxOrder, Eigen::RowMajor>;
 using Mat33 = Eigen::Matrix<double, kAxes, kAxes, Eigen::RowMajor>;
 using VecN = Eigen::Matrix<double, kMaxOrder, 1>;
 
@@ -29,6 +27,76 @@ bool all_finite(const std::array<double, K>& a) {
 
 bool finite3(const Vec3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+// The arithmetic of one step for a design of order N: loops over the N states in use only
+// (the padding is zero, so it would only cost work), every sum in index order. One
+// instantiation per possible order, chosen at run time from Design::order (step), so the
+// compiler unrolls the short fixed-length sums.
+template <int N>
+void step_order(const Design& d, const State& state, const Vec3& rate_error_radps,
+                const Vec3& torque_limit_Nm, State& next, Output& out) {
+  constexpr int n = N;
+  const auto at = [](const auto& m, const int cols, const int i, const int j) {
+    return m[static_cast<std::size_t>(i * cols + j)];
+  };
+  const auto mul3 = [&](const std::array<double, kAxes * kAxes>& m, const Vec3& v, const int i) {
+    return (at(m, kAxes, i, 0) * v[0] + at(m, kAxes, i, 1) * v[1]) + at(m, kAxes, i, 2) * v[2];
+  };
+  const std::array<double, kMaxOrder>& xhat = state.observer;
+  Vec3 innovation;
+  Vec3 u_s;
+  Vec3 torque;
+  for (int i = 0; i < kAxes; ++i) {
+    double cx = 0.0;
+    for (int j = 0; j < n; ++j) cx += at(d.obs_c, kMaxOrder, i, j) * xhat[static_cast<std::size_t>(j)];
+    innovation[i] = cx - mul3(d.w2, rate_error_radps, i);
+  }
+  for (int i = 0; i < kAxes; ++i) {
+    double fx = 0.0;
+    for (int j = 0; j < n; ++j) fx += at(d.fb_f, kMaxOrder, i, j) * xhat[static_cast<std::size_t>(j)];
+    u_s[i] = fx + mul3(d.fb_l, innovation, i);
+  }
+  for (int i = 0; i < kAxes; ++i) torque[i] = mul3(d.w1_c, state.w1, i) + mul3(d.w1_d, u_s, i);
+
+  Vec3 torque_sat = torque;
+  std::uint8_t mask = 0;
+  for (int i = 0; i < kAxes; ++i) {
+    const double lim = torque_limit_Nm[i];
+    if (torque[i] > lim) {
+      torque_sat[i] = lim;
+      mask = static_cast<std::uint8_t>(mask | (1U << i));
+    } else if (torque[i] < -lim) {
+      torque_sat[i] = -lim;
+      mask = static_cast<std::uint8_t>(mask | (1U << i));
+    }
+  }
+
+  // Anti-windup: the observer and W1 see what was actually applied.
+  Vec3 achieved;  // tau_sat - W1c x_w
+  for (int i = 0; i < kAxes; ++i) achieved[i] = torque_sat[i] - mul3(d.w1_c, state.w1, i);
+  Vec3 u_s_applied;
+  for (int i = 0; i < kAxes; ++i) u_s_applied[i] = mul3(d.w1_d_inv, achieved, i);
+  State s{};  // states beyond the order stay zero
+  for (int i = 0; i < n; ++i) {
+    double ax = 0.0;
+    for (int j = 0; j < n; ++j) ax += at(d.obs_a, kMaxOrder, i, j) * xhat[static_cast<std::size_t>(j)];
+    double bu = 0.0;
+    double hr = 0.0;
+    for (int j = 0; j < kAxes; ++j) {
+      bu += at(d.obs_b, kAxes, i, j) * u_s_applied[j];
+      hr += at(d.obs_h, kAxes, i, j) * innovation[j];
+    }
+    s.observer[static_cast<std::size_t>(i)] = (ax + bu) + hr;
+  }
+  for (int i = 0; i < kAxes; ++i) {
+    s.w1[i] = mul3(d.hanus_a, state.w1, i) + mul3(d.hanus_b, torque_sat, i);
+  }
+
+  next = s;
+  out.torque_Nm = torque_sat;
+  out.unsaturated_torque_Nm = torque;
+  out.saturated_axes = mask;
 }
 
 }  // namespace
@@ -81,37 +149,25 @@ Status step(const Design& d, const State& state, const Vec3& rate_error_radps,
     }
   }
 
-  const Eigen::Map<const VecN> xhat(state.observer.data());
-  const Vec3 y = view<Mat33>(d.w2) * rate_error_radps;
-  const Vec3 innovation = view<Mat3N>(d.obs_c) * xhat - y;
-  const Vec3 u_s = view<Mat3N>(d.fb_f) * xhat + view<Mat33>(d.fb_l) * innovation;
-  const Vec3 torque = view<Mat33>(d.w1_c) * state.w1 + view<Mat33>(d.w1_d) * u_s;
-
-  Vec3 torque_sat = torque;
-  std::uint8_t mask = 0;
-  for (int i = 0; i < kAxes; ++i) {
-    const double lim = torque_limit_Nm[i];
-    if (torque[i] > lim) {
-      torque_sat[i] = lim;
-      mask = static_cast<std::uint8_t>(mask | (1U << i));
-    } else if (torque[i] < -lim) {
-      torque_sat[i] = -lim;
-      mask = static_cast<std::uint8_t>(mask | (1U << i));
-    }
+  // A switch rather than a table of function pointers: every call stays visible to the
+  // call-graph (recursion) check.
+  static_assert(kMaxOrder == 12, "one case per possible order");
+  const Vec3& e = rate_error_radps;
+  const Vec3& lim = torque_limit_Nm;
+  switch (d.order) {
+    case 1: step_order<1>(d, state, e, lim, next, out); break;
+    case 2: step_order<2>(d, state, e, lim, next, out); break;
+    case 3: step_order<3>(d, state, e, lim, next, out); break;
+    case 4: step_order<4>(d, state, e, lim, next, out); break;
+    case 5: step_order<5>(d, state, e, lim, next, out); break;
+    case 6: step_order<6>(d, state, e, lim, next, out); break;
+    case 7: step_order<7>(d, state, e, lim, next, out); break;
+    case 8: step_order<8>(d, state, e, lim, next, out); break;
+    case 9: step_order<9>(d, state, e, lim, next, out); break;
+    case 10: step_order<10>(d, state, e, lim, next, out); break;
+    case 11: step_order<11>(d, state, e, lim, next, out); break;
+    default: step_order<12>(d, state, e, lim, next, out); break;  // order == 12 (checked above)
   }
-
-  // Anti-windup: the observer and W1 see what was actually applied.
-  const Vec3 u_s_applied = view<Mat33>(d.w1_d_inv) * (torque_sat - view<Mat33>(d.w1_c) * state.w1);
-  State s{};
-  Eigen::Map<VecN>(s.observer.data()) = view<MatN>(d.obs_a) * xhat +
-                                        view<MatN3>(d.obs_b) * u_s_applied +
-                                        view<MatN3>(d.obs_h) * innovation;
-  s.w1 = view<Mat33>(d.hanus_a) * state.w1 + view<Mat33>(d.hanus_b) * torque_sat;
-
-  next = s;
-  out.torque_Nm = torque_sat;
-  out.unsaturated_torque_Nm = torque;
-  out.saturated_axes = mask;
   return Status::kOk;
 }
 

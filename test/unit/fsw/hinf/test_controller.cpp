@@ -3,6 +3,7 @@
 // (test/unit/sim/synth/test_runtime_vs_ground.cpp, HINF-07).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -154,6 +155,93 @@ TEST(HinfRuntime, Deterministic) {
     b = nb;
   }
   EXPECT_EQ(a.observer, b.observer);
+}
+
+// HINF-11: the runtime's order-bounded sums against an independent evaluation of the design
+// equations in long double over the full zero-padded matrices, on a run that saturates and
+// recovers. Stated tolerance per step: 1e-14 of the torque scale, and of the magnitude of the
+// terms summed for each observer state (what bounds the rounding of a sum). The
+// runtime's own state is carried, the reference route restarts from it each step.
+long double dot_ld(const double* row, const long double* v, const int n) {
+  long double s = 0.0L;
+  for (int j = 0; j < n; ++j) s += static_cast<long double>(row[j]) * v[j];
+  return s;
+}
+
+TEST(HinfRuntime, MatchesLongDoubleDesignEquations) {
+  const Design& d = ref();
+  State s = reset();
+  double worst_torque = 0.0;
+  double worst_state = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    const Vec3 e(3e-5 * std::sin(0.05 * k), 2e-5 * std::cos(0.031 * k), 1e-5 * std::sin(0.2 * k));
+    const Vec3 limit = k % 100 < 30 ? Vec3(5.0, 5.0, 5.0) : kBig;  // saturates for a while
+    State next;
+    Output o;
+    ASSERT_EQ(step(d, s, e, limit, next, o), Status::kOk);
+    // Reference route: all kMaxOrder states, long double.
+    constexpr int N = kMaxOrder;
+    long double x[N];
+    for (int j = 0; j < N; ++j) x[j] = s.observer[static_cast<std::size_t>(j)];
+    const long double ev[3] = {e[0], e[1], e[2]};
+    const long double w1[3] = {s.w1[0], s.w1[1], s.w1[2]};
+    long double r[3], us[3], tau[3], tsat[3], ach[3], usa[3];
+    for (int i = 0; i < 3; ++i) r[i] = dot_ld(&d.obs_c[static_cast<std::size_t>(i * N)], x, N) -
+                                       dot_ld(&d.w2[static_cast<std::size_t>(i * 3)], ev, 3);
+    for (int i = 0; i < 3; ++i) us[i] = dot_ld(&d.fb_f[static_cast<std::size_t>(i * N)], x, N) +
+                                        dot_ld(&d.fb_l[static_cast<std::size_t>(i * 3)], r, 3);
+    for (int i = 0; i < 3; ++i) {
+      tau[i] = dot_ld(&d.w1_c[static_cast<std::size_t>(i * 3)], w1, 3) +
+               dot_ld(&d.w1_d[static_cast<std::size_t>(i * 3)], us, 3);
+      const long double lim = limit[i];
+      tsat[i] = tau[i] > lim ? lim : (tau[i] < -lim ? -lim : tau[i]);
+      ach[i] = tsat[i] - dot_ld(&d.w1_c[static_cast<std::size_t>(i * 3)], w1, 3);
+    }
+    for (int i = 0; i < 3; ++i) usa[i] = dot_ld(&d.w1_d_inv[static_cast<std::size_t>(i * 3)], ach, 3);
+    double tscale = 1e-300;
+    double xscale = 1e-300;
+    for (int i = 0; i < 3; ++i) tscale = std::max(tscale, std::fabs(static_cast<double>(tau[i])));
+    for (int i = 0; i < N; ++i) xscale = std::max(xscale, std::fabs(s.observer[static_cast<std::size_t>(i)]));
+    for (int i = 0; i < 3; ++i) {
+      // Same saturation decision unless the request sits on the limit within rounding.
+      worst_torque = std::max(worst_torque,
+                              std::fabs(o.torque_Nm[i] - static_cast<double>(tsat[i])) / tscale);
+      worst_torque = std::max(worst_torque, std::fabs(o.unsaturated_torque_Nm[i] -
+                                                      static_cast<double>(tau[i])) / tscale);
+      const long double w1n = dot_ld(&d.hanus_a[static_cast<std::size_t>(i * 3)], w1, 3) +
+                              dot_ld(&d.hanus_b[static_cast<std::size_t>(i * 3)], tsat, 3);
+      long double w1_terms = 0.0L;
+      for (int j = 0; j < 3; ++j) {
+        w1_terms += std::fabs(d.hanus_a[static_cast<std::size_t>(i * 3 + j)] * w1[j]) +
+                    std::fabs(d.hanus_b[static_cast<std::size_t>(i * 3 + j)] * tsat[j]);
+      }
+      worst_state = std::max(worst_state, std::fabs(next.w1[i] - static_cast<double>(w1n)) /
+                                              std::max(1e-300, static_cast<double>(w1_terms)));
+    }
+    for (int i = 0; i < N; ++i) {
+      const long double xn = dot_ld(&d.obs_a[static_cast<std::size_t>(i * N)], x, N) +
+                             dot_ld(&d.obs_b[static_cast<std::size_t>(i * 3)], usa, 3) +
+                             dot_ld(&d.obs_h[static_cast<std::size_t>(i * 3)], r, 3);
+      // Rounding of a sum is bounded by its terms' magnitudes, not by its value.
+      long double terms = 0.0L;
+      for (int j = 0; j < N; ++j) terms += std::fabs(d.obs_a[static_cast<std::size_t>(i * N + j)] * x[j]);
+      for (int j = 0; j < 3; ++j) {
+        terms += std::fabs(d.obs_b[static_cast<std::size_t>(i * 3 + j)] * usa[j]) +
+                 std::fabs(d.obs_h[static_cast<std::size_t>(i * 3 + j)] * r[j]);
+      }
+      worst_state = std::max(worst_state,
+                             std::fabs(next.observer[static_cast<std::size_t>(i)] - static_cast<double>(xn)) /
+                                 std::max(static_cast<double>(terms), xscale * 1e-300));
+      if (i >= d.order) {
+        EXPECT_EQ(next.observer[static_cast<std::size_t>(i)], 0.0);
+      }
+    }
+    s = next;
+  }
+  std::printf("order-bounded step vs long-double design equations: torque %.2e, state %.2e "
+              "(relative)\n", worst_torque, worst_state);
+  EXPECT_LE(worst_torque, 1e-14);
+  EXPECT_LE(worst_state, 1e-14);
 }
 
 }  // namespace
