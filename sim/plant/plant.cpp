@@ -199,7 +199,13 @@ void Plant::advance(const double dt_s, const TorqueFn* torque, const Vec3& hold)
   const double eps = 1e-9 * std::max(1.0, std::fabs(t_end));
   bool end_is_breakpoint = false;
   cuts_.clear();
-  for (const double b : opt_.breakpoints) {
+  // The list is sorted: breakpoints below lo can neither snap nor cut, nor can any from the
+  // first one beyond t_end + 2 eps on (the margins keep rounding out of the comparisons).
+  const double lo = std::min(t_s_, t_end - 2.0 * eps);
+  const auto last = opt_.breakpoints.end();
+  for (auto it = std::lower_bound(opt_.breakpoints.begin(), last, lo); it != last; ++it) {
+    const double b = *it;
+    if (b > t_end + 2.0 * eps) break;
     if (std::fabs(b - t_end) <= eps) {
       t_end = b;
       end_is_breakpoint = true;

@@ -36,10 +36,14 @@ void Timeline::evaluate(double t_s, massprops::Side side, massprops::ExtractionS
     throw std::runtime_error("mass-property evaluation failed at t = " + format_number(t_s) +
                              " s: " + massprops::status_text(st));
   }
-  const bool finite = std::isfinite(out.mass_kg) && out.inertia_G_kgm2.allFinite() &&
-                      out.inertia_G_rate_kgm2ps.allFinite() && out.h_rel_Nms.allFinite() &&
-                      out.barycenter_acceleration_mps2.allFinite();
-  if (!finite) {
+  // x * 0 is NaN exactly when x is infinite or NaN, so the sum is 0 exactly when all are
+  // finite (one pass, no branch per value).
+  double probe = out.mass_kg * 0.0;
+  for (const double* v : {out.inertia_G_kgm2.data(), out.inertia_G_rate_kgm2ps.data()})
+    for (int i = 0; i < 9; ++i) probe += v[i] * 0.0;
+  for (const double* v : {out.h_rel_Nms.data(), out.barycenter_acceleration_mps2.data()})
+    for (int i = 0; i < 3; ++i) probe += v[i] * 0.0;
+  if (probe != 0.0) {
     throw std::runtime_error("mass-property evaluation at t = " + format_number(t_s) +
                              " s gave a non-finite value");
   }

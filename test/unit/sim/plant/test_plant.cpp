@@ -239,6 +239,32 @@ TEST(Plant, StepsExactlyOntoBreakpoints) {
   EXPECT_NEAR((a.h_body_Nms() - b.h_body_Nms()).norm(), 0.0, 1e-12 * a.h_body_Nms().norm());
 }
 
+// PL-04: step ends within 1e-9 relative of a breakpoint snap onto it, whatever the order of
+// the list and with duplicates; breakpoints inside a step cut it (then RK4 is exact for a
+// constant-rate spin about a principal axis, so only the times are checked).
+TEST(Plant, StepEndsSnapOntoNearbyBreakpoints) {
+  const Case c(1.5, -22.0, 30.0, 1200.0, true);
+  PlantOptions o;
+  o.breakpoints = {5.0, 3.0 + 2e-9, 5.0, 7.0 + 4e-9, 0.5};
+  o.max_step_s = 10.0;
+  int source_calls = 0;
+  const MassProperties mp0 = c.model.initial();
+  Plant p(o,
+          [&](double, Side) {
+            ++source_calls;
+            return mp0;
+          },
+          0.0, Vec3::Zero());
+  const double want[] = {1.0, 2.0, 3.0 + 2e-9, 4.0 + 2e-9, 5.0, 6.0, 7.0 + 4e-9};
+  for (const double t : want) {
+    p.step(1.0, Vec3::Zero());
+    EXPECT_EQ(p.t_s(), t);
+  }
+  // Calls: 1 at the start; per sub-step the middle and the end, and the limit from after at
+  // each breakpoint landed on (0.5 cuts the first step in two; 3, 5, 7 are step ends).
+  EXPECT_EQ(source_calls, 1 + 2 * 8 + 4);
+}
+
 // PL-05: bad arguments are rejected.
 TEST(Plant, RejectsBadArguments) {
   const Case c(1.5, -22.0, 30.0, 1200.0, true);
