@@ -3,7 +3,7 @@
 // torque. Per-axis saturation at the actuator limit, a latency of whole FSW cycles, and
 // optional misalignment (a small fixed rotation) and per-axis scale error:
 //   applied(k) = R(misalignment) * diag(1 + scale_error) * sat(command(k - latency)).
-#include <deque>
+#include <vector>
 
 #include "fsw/common/linalg.hpp"
 #include "sim/simulator/params.hpp"
@@ -22,7 +22,8 @@ class Thrusters {
  private:
   ThrusterParams p_;
   Mat3 gain_;
-  std::deque<Vec3> pipeline_;
+  std::vector<Vec3> pipeline_;  // ring of the latency_cycles commands in flight
+  std::size_t next_{0};         // the oldest of them, due now
   bool saturated_{false};
 };
 

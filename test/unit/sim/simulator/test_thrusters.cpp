@@ -16,6 +16,16 @@ TEST(Thrusters, OneCycleLatencyDelaysEachCommandByOneCycle) {
   EXPECT_EQ(t.step(Vec3::Zero()), Vec3(4, 5, 6));
 }
 
+TEST(Thrusters, LongerLatencyKeepsOrderOverManyCycles) {
+  sim::ThrusterParams p;
+  p.latency_cycles = 3;
+  sim::Thrusters t(p);
+  for (int k = 0; k < 20; ++k) {
+    const Vec3 out = t.step(Vec3(k + 1.0, 0, 0));
+    EXPECT_EQ(out, k < 3 ? Vec3::Zero() : Vec3(k - 2.0, 0, 0)) << k;
+  }
+}
+
 TEST(Thrusters, ZeroLatencyAppliesAtOnce) {
   sim::ThrusterParams p;
   p.latency_cycles = 0;
