@@ -118,9 +118,10 @@ double Plant::kinetic_energy_J() const {
   return 0.5 * omega_.dot(variant_inertia(now().mp) * omega_);
 }
 
-Plant::Derivative Plant::rate(const Point& p, const double t, const Side side, const Vec3& h,
-                              const Eigen::Vector4d& q, const Vec3& w, const TorqueFn* torque,
-                              const Vec3& hold) const {
+// Inline: four calls per sub-step, and the call costs as much as the arithmetic.
+inline Plant::Derivative Plant::rate(const Point& p, const double t, const Side side,
+                                     const Vec3& h, const Eigen::Vector4d& q, const Vec3& w,
+                                     const TorqueFn* torque, const Vec3& hold) const {
   Vec3 tau = hold;
   if (torque != nullptr) {
     const Eigen::Quaterniond qq(q(0), q(1), q(2), q(3));
