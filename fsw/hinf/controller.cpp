@@ -34,7 +34,7 @@ bool finite3(const Vec3& v) {
 // instantiation per possible order, chosen at run time from Design::order (step), so the
 // compiler unrolls the short fixed-length sums.
 template <int N>
-void step_order(const Design& d, const State& state, const Vec3& rate_error_radps,
+[[gnu::noinline]] void step_order(const Design& d, const State& state, const Vec3& rate_error_radps,
                 const Vec3& torque_limit_Nm, State& next, Output& out) {
   constexpr int n = N;
   const auto at = [](const auto& m, const int cols, const int i, const int j) {
