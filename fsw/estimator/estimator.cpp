@@ -42,6 +42,16 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
                                                          box.max_m.y())
                                 .a;
   }
+  crossed_boxes_ = 0;
+  const double low = model_.core_bottom_min_z_m();
+  for (int b = 0; b < body.box_count; ++b) {
+    const auto ub = static_cast<std::size_t>(b);
+    if (box_line_density_kgpm_[ub] == 0.0) continue;  // would add exactly zero
+    const auto c = static_cast<std::size_t>(crossed_boxes_++);
+    crossed_box_[c] = b;
+    crossed_top_m_[c] = std::min(body.boxes[ub].max_m.z(), 0.0);
+    crossed_bottom_m_[c] = std::max(body.boxes[ub].min_m.z(), low);
+  }
   k_ = ZoneVector::Ones();
   k_applied_ = k_;
   const double sc = cfg.density_common_sigma, sz = cfg.density_zone_sigma;
@@ -62,26 +72,26 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
   history_.fill(start);
   head_ = 0;
   count_ = 1;
-  props_ = model_.initial();
+  props_[0] = model_.initial();
+  props_current_ = 0;
   prior_core_mass_kg_ = model_.initial_core_mass_kg();
   return r;
 }
 
 const Estimator::Entry& Estimator::back(int age) const {
   const int a = std::min(std::max(age, 0), count_ - 1);
-  return history_[static_cast<std::size_t>((head_ - a + kMaxHistory) % kMaxHistory)];
+  return history_[static_cast<std::size_t>(head_ - a + kMaxHistory) %
+                  static_cast<std::size_t>(kMaxHistory)];
 }
 
 ZoneVector Estimator::extracted_prior_mass_kg(double core_z_m) const {
   ZoneVector a = ZoneVector::Zero();
-  const double low = model_.core_bottom_min_z_m();
-  const double zeta_top = low - core_z_m;  // original depth now at the mouth
-  const massprops::Body& body = model_.config().body;
-  for (int b = 0; b < body.box_count && b < kBoxes; ++b) {
-    const auto ub = static_cast<std::size_t>(b);
-    const massprops::Box& box = body.boxes[ub];
-    const double top = std::min(box.max_m.z(), 0.0);
-    const double bottom = std::max(std::max(box.min_m.z(), zeta_top), low);
+  const double zeta_top = model_.core_bottom_min_z_m() - core_z_m;  // original depth now at the mouth
+  for (int c = 0; c < crossed_boxes_ && c < kBoxes; ++c) {
+    const auto uc = static_cast<std::size_t>(c);
+    const auto ub = static_cast<std::size_t>(crossed_box_[uc]);
+    const double top = crossed_top_m_[uc];
+    const double bottom = std::max(crossed_bottom_m_[uc], zeta_top);
     if (top > bottom) a(zone_of_box_[ub]) += box_line_density_kgpm_[ub] * (top - bottom);
   }
   return a;
@@ -95,10 +105,11 @@ double Estimator::crossed_density_scale() const {
 
 feedforward::MassState Estimator::mass_state() const {
   feedforward::MassState m;
-  m.inertia_kgm2 = props_.inertia_G_kgm2;
-  m.inertia_rate_kgm2ps = props_.inertia_G_rate_kgm2ps;
-  m.h_Nms = props_.h_rel_Nms;
-  m.h_rate_Nm = props_.h_rel_rate_Nm;
+  const massprops::MassProperties& p = properties();
+  m.inertia_kgm2 = p.inertia_G_kgm2;
+  m.inertia_rate_kgm2ps = p.inertia_G_rate_kgm2ps;
+  m.h_Nms = p.h_rel_Nms;
+  m.h_rate_Nm = p.h_rel_rate_Nm;
   return m;
 }
 
@@ -299,10 +310,11 @@ Status Estimator::update(const DrillSample* sample) {
   };
   path(a_arr, st.stored_fraction_rate_ps, stored_kg_, s0, s1, s2, st.store);
   path(1.0 - a_arr, -st.stored_fraction_rate_ps, discarded_kg_, d0, d1, d2, st.discard);
-  massprops::MassProperties next;
+  const int spare = 1 - props_current_;
+  massprops::MassProperties& next = props_[static_cast<std::size_t>(spare)];
   if (model_.evaluate(st, next) != massprops::Status::kOk || !next.inertia_G_kgm2.allFinite())
     return Status::kModelError;
-  props_ = next;
+  props_current_ = spare;
   return Status::kOk;
 }
 

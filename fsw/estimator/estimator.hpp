@@ -49,7 +49,9 @@ class Estimator {
   Status update(const DrillSample* sample);
 
   bool initialised() const { return model_.initialised(); }
-  const massprops::MassProperties& properties() const { return props_; }
+  const massprops::MassProperties& properties() const {
+    return props_[static_cast<std::size_t>(props_current_)];
+  }
   /// What the feed-forward needs: I_G, its rate, h and its rate.
   feedforward::MassState mass_state() const;
   /// Inertia about G of the body before extraction with the current density correction.
@@ -104,6 +106,12 @@ class Estimator {
   int zones_{0};
   std::array<int, massprops::kMaxBoxes> zone_of_box_{};
   std::array<double, massprops::kMaxBoxes> box_line_density_kgpm_{};  // prior, per box
+  // The boxes the drill disc crosses (non-zero line density), with their depth range clipped
+  // to the mouth and to the lowest core material: all extracted_prior_mass_kg() needs.
+  int crossed_boxes_{0};
+  std::array<int, massprops::kMaxBoxes> crossed_box_{};
+  std::array<double, massprops::kMaxBoxes> crossed_top_m_{};     // min(box top, 0)
+  std::array<double, massprops::kMaxBoxes> crossed_bottom_m_{};  // max(box bottom, zeta_low)
   ZoneVector k_{ZoneVector::Ones()};
   ZoneVector k_applied_{ZoneVector::Ones()};
   ZoneMatrix p_{ZoneMatrix::Zero()};
@@ -124,7 +132,10 @@ class Estimator {
   double innovation_sigma_kg_{0.0};
   bool inconsistent_{false};
   std::uint32_t revision_{0};
-  massprops::MassProperties props_{};
+  // Two buffers: update() evaluates into the spare one and switches only on success, so a
+  // refused state keeps the last estimate without copying the whole result every cycle.
+  std::array<massprops::MassProperties, 2> props_{};
+  int props_current_{0};
 };
 
 }  // namespace spinhold::estimator
