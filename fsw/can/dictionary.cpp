@@ -101,7 +101,7 @@ constexpr std::uint8_t count(const SignalDef (&)[N]) { return static_cast<std::u
 
 // Ground command: sporadic, with a 1 Hz heartbeat, so up to 14 cycles without new data are
 // normal and no re-synchronisation phase (a command must act on its first valid frame).
-const std::array<MessageDef, kMessageCount> kMessages = {{
+constexpr std::array<MessageDef, kMessageCount> kMessages = {{
     {"LockstepTick", kIdLockstepTick, 8, true, "SIM", "FSW", 100,
      p01(kIdLockstepTick, 8, 2, 2), kTick, count(kTick)},
     {"RateTelemetry", kIdRateTelemetry, 20, true, "SIM", "FSW", 100,
@@ -121,42 +121,122 @@ const std::array<MessageDef, kMessageCount> kMessages = {{
      p01(kIdGroundCommand, 8, 0, 14), kGcmd, count(kGcmd)},
 }};
 
-constexpr std::size_t kMaxSignals = 12;
+static_assert([] {
+  for (const MessageDef& d : kMessages) {
+    if (!e2e_p01_config_valid(d.e2e) || d.e2e.data_length_bits / 8u > d.len) return false;
+  }
+  return true;
+}(), "every E2E configuration is valid and inside its frame");
 
-void start_frame(const MessageDef& d, CanFrame& out) {
+template <class M>
+constexpr const MessageDef& def() { return kMessages[MessageTraits<M>::index]; }
+
+// ---- Per-message codec -----------------------------------------------------------------
+// Each message's encode/decode names its signals by table index, so every SignalDef is a
+// compile-time constant and encode_signal/decode_signal fold to a few instructions per
+// signal. Signals are handled in table order and the first error stops the message, which
+// keeps the reported signal and the frame content those of the generic loop over the table
+// (test_codec_equivalence.cpp checks that against the reference codec).
+
+// Integer-valued fields (counters, enumerations, flags) skip the conversion to double: for
+// factor 1, offset 0 and limits well inside 2^52, the double route gives exactly the integer
+// range check and the integer itself.
+constexpr bool plain_integer(const SignalDef& s) {
+  return s.factor == 1.0 && s.offset == 0.0 && !s.is_signed && s.raw_lo >= 0 &&
+         s.raw_hi < (std::int64_t{1} << 52);
+}
+
+template <const auto& Table>
+class Packer {
+ public:
+  explicit Packer(std::uint8_t* data) : data_(data) {}
+  template <std::size_t I>
+  bool real(double phys) {
+    return done<I>(encode_signal(Table[I], phys, data_));
+  }
+  template <std::size_t I>
+  bool integer(std::uint64_t v) {
+    static_assert(plain_integer(Table[I]));
+    if (v < static_cast<std::uint64_t>(Table[I].raw_lo) ||
+        v > static_cast<std::uint64_t>(Table[I].raw_hi)) {
+      return done<I>(CodecError::kOutOfRange);
+    }
+    put_raw(data_, Table[I].start_bit, Table[I].length, v);
+    return true;
+  }
+  [[nodiscard]] CodecResult result() const { return result_; }
+
+ private:
+  template <std::size_t I>
+  bool done(CodecError e) {
+    static_assert(Table[I].role == SignalRole::kData);
+    if (e == CodecError::kNone) return true;
+    result_ = {e, static_cast<std::int8_t>(I)};
+    return false;
+  }
+  std::uint8_t* data_;
+  CodecResult result_{};
+};
+
+template <const auto& Table>
+class Unpacker {
+ public:
+  explicit Unpacker(const std::uint8_t* data) : data_(data) {}
+  template <std::size_t I>
+  bool real(double& phys) {
+    return done<I>(decode_signal(Table[I], data_, phys));
+  }
+  template <std::size_t I, class U>
+  bool integer(U& v) {
+    static_assert(plain_integer(Table[I]) &&
+                  Table[I].raw_hi <= static_cast<std::int64_t>(static_cast<U>(~U{0})));
+    const std::uint64_t raw = get_raw(data_, Table[I].start_bit, Table[I].length);
+    if (raw < static_cast<std::uint64_t>(Table[I].raw_lo) ||
+        raw > static_cast<std::uint64_t>(Table[I].raw_hi)) {
+      return done<I>(CodecError::kOutOfRange);
+    }
+    v = static_cast<U>(raw);
+    return true;
+  }
+  [[nodiscard]] CodecResult result() const { return result_; }
+
+ private:
+  template <std::size_t I>
+  bool done(CodecError e) {
+    static_assert(Table[I].role == SignalRole::kData);
+    if (e == CodecError::kNone) return true;
+    result_ = {e, static_cast<std::int8_t>(I)};
+    return false;
+  }
+  const std::uint8_t* data_;
+  CodecResult result_{};
+};
+
+template <class M>
+void start_frame(CanFrame& out) {
+  constexpr const MessageDef& d = def<M>();
   out = CanFrame{};
   out.id = d.id;
   out.len = d.len;
   out.flags = d.fd ? static_cast<std::uint8_t>(kFlagFd) : std::uint8_t{0};
 }
 
-// phys[i] is the value of signal i (E2E entries ignored).
-CodecResult pack(const MessageDef& d, const double* phys, CanFrame& out) {
-  start_frame(d, out);
-  for (std::uint8_t i = 0; i < d.signal_count; ++i) {
-    if (d.signals[i].role != SignalRole::kData) continue;
-    const CodecError e = encode_signal(d.signals[i], phys[i], out.data.data());
-    if (e != CodecError::kNone) return {e, static_cast<std::int8_t>(i)};
-  }
-  return {};
-}
-
-CodecResult unpack(const MessageDef& d, const CanFrame& f, double* phys) {
+template <class M>
+CodecResult check_frame(const CanFrame& f) {
+  constexpr const MessageDef& d = def<M>();
   if (f.id != d.id || f.is_extended()) return {CodecError::kWrongId, -1};
   if (f.len != d.len) return {CodecError::kWrongLength, -1};
   if (f.is_fd() != d.fd) return {CodecError::kWrongFormat, -1};
-  for (std::uint8_t i = 0; i < d.signal_count; ++i) {
-    phys[i] = 0.0;
-    if (d.signals[i].role != SignalRole::kData) continue;
-    const CodecError e = decode_signal(d.signals[i], f.data.data(), phys[i]);
-    if (e != CodecError::kNone) return {e, static_cast<std::int8_t>(i)};
-  }
   return {};
 }
 
-// Decoded values are integral by construction of the tables (factor 1, offset 0).
-std::uint32_t as_u32(double v) { return static_cast<std::uint32_t>(v); }
-std::uint8_t as_u8(double v) { return static_cast<std::uint8_t>(v); }
+// check() of the header, inline for the per-message receive below.
+inline E2eStatus check_inline(const MessageDef& def, E2eP01CheckState& state,
+                              const CanFrame* frame) {
+  if (frame == nullptr) return e2e_p01_check(def.e2e, state, nullptr, false);
+  if (frame->len < def.e2e.data_length_bits / 8) return E2eStatus::kBadArgument;
+  return e2e_p01_check(def.e2e, state, frame->data.data(), true);
+}
 
 }  // namespace
 
@@ -185,133 +265,173 @@ std::array<std::uint32_t, kMessageCount> message_ids() {
 
 // ---- encode ----
 CodecResult encode(const LockstepTick& m, CanFrame& out) {
-  const double v[] = {0, 0, static_cast<double>(m.step)};
-  return pack(def_of<LockstepTick>(), v, out);
+  start_frame<LockstepTick>(out);
+  Packer<kTick> p(out.data.data());
+  (void)p.integer<2>(m.step);
+  return p.result();
 }
 CodecResult encode(const RateTelemetry& m, CanFrame& out) {
-  const double v[] = {0, 0, m.sensor_ok ? 1.0 : 0.0, static_cast<double>(m.sample),
-                      m.rate_radps.x(), m.rate_radps.y(), m.rate_radps.z()};
-  return pack(def_of<RateTelemetry>(), v, out);
+  start_frame<RateTelemetry>(out);
+  Packer<kRate> p(out.data.data());
+  (void)(p.integer<2>(m.sensor_ok ? 1u : 0u) && p.integer<3>(m.sample) &&
+         p.real<4>(m.rate_radps.x()) && p.real<5>(m.rate_radps.y()) &&
+         p.real<6>(m.rate_radps.z()));
+  return p.result();
 }
 CodecResult encode(const DrillTelemetry& m, CanFrame& out) {
-  const double v[] = {0, 0, static_cast<double>(m.state), static_cast<double>(m.sample),
-                      m.core_bottom_pos_m, m.core_bottom_rate_mps, m.stored_mass_kg,
-                      m.discarded_mass_kg};
-  return pack(def_of<DrillTelemetry>(), v, out);
+  start_frame<DrillTelemetry>(out);
+  Packer<kDrill> p(out.data.data());
+  (void)(p.integer<2>(static_cast<std::uint8_t>(m.state)) && p.integer<3>(m.sample) &&
+         p.real<4>(m.core_bottom_pos_m) && p.real<5>(m.core_bottom_rate_mps) &&
+         p.real<6>(m.stored_mass_kg) && p.real<7>(m.discarded_mass_kg));
+  return p.result();
 }
 CodecResult encode(const TorqueCommand& m, CanFrame& out) {
-  const double v[] = {0, 0, static_cast<double>(m.mode), static_cast<double>(m.cycle),
-                      m.torque_Nm.x(), m.torque_Nm.y(), m.torque_Nm.z(),
-                      static_cast<double>(m.saturated_axes)};
-  return pack(def_of<TorqueCommand>(), v, out);
+  start_frame<TorqueCommand>(out);
+  Packer<kTorque> p(out.data.data());
+  (void)(p.integer<2>(static_cast<std::uint8_t>(m.mode)) && p.integer<3>(m.cycle) &&
+         p.real<4>(m.torque_Nm.x()) && p.real<5>(m.torque_Nm.y()) &&
+         p.real<6>(m.torque_Nm.z()) && p.integer<7>(m.saturated_axes));
+  return p.result();
 }
 CodecResult encode(const FswStatus& m, CanFrame& out) {
-  const double v[] = {0, 0, static_cast<double>(m.mode), static_cast<double>(m.cycle),
-                      static_cast<double>(m.overruns), static_cast<double>(m.faults)};
-  return pack(def_of<FswStatus>(), v, out);
+  start_frame<FswStatus>(out);
+  Packer<kStatus> p(out.data.data());
+  (void)(p.integer<2>(static_cast<std::uint8_t>(m.mode)) && p.integer<3>(m.cycle) &&
+         p.integer<4>(m.overruns) && p.integer<5>(m.faults));
+  return p.result();
 }
 CodecResult encode(const MassPropsA& m, CanFrame& out) {
-  const double v[] = {0, 0, static_cast<double>(m.cycle), m.mass_kg,
-                      m.cg_m.x(), m.cg_m.y(), m.cg_m.z(), m.density_scale};
-  return pack(def_of<MassPropsA>(), v, out);
+  start_frame<MassPropsA>(out);
+  Packer<kMassA> p(out.data.data());
+  (void)(p.integer<2>(m.cycle) && p.real<3>(m.mass_kg) && p.real<4>(m.cg_m.x()) &&
+         p.real<5>(m.cg_m.y()) && p.real<6>(m.cg_m.z()) && p.real<7>(m.density_scale));
+  return p.result();
 }
 CodecResult encode(const MassPropsB& m, CanFrame& out) {
   const Mat3& i = m.inertia_kgm2;
-  const double v[] = {0, 0, static_cast<double>(m.cycle), i(0, 0), i(1, 1), i(2, 2),
-                      i(0, 1), i(0, 2), i(1, 2)};
-  return pack(def_of<MassPropsB>(), v, out);
+  start_frame<MassPropsB>(out);
+  Packer<kMassB> p(out.data.data());
+  (void)(p.integer<2>(m.cycle) && p.real<3>(i(0, 0)) && p.real<4>(i(1, 1)) &&
+         p.real<5>(i(2, 2)) && p.real<6>(i(0, 1)) && p.real<7>(i(0, 2)) && p.real<8>(i(1, 2)));
+  return p.result();
 }
 CodecResult encode(const GroundCommand& m, CanFrame& out) {
-  const double v[] = {0, 0, static_cast<double>(m.command), static_cast<double>(m.sequence)};
-  return pack(def_of<GroundCommand>(), v, out);
+  start_frame<GroundCommand>(out);
+  Packer<kGcmd> p(out.data.data());
+  (void)(p.integer<2>(static_cast<std::uint8_t>(m.command)) && p.integer<3>(m.sequence));
+  return p.result();
 }
 
-// ---- decode: unpack into a scratch array, commit to the struct only when all is well ----
+// ---- decode: into locals, committed to the struct only when all is well ----
 CodecResult decode(const CanFrame& f, LockstepTick& m) {
-  double v[kMaxSignals];
-  const CodecResult r = unpack(def_of<LockstepTick>(), f, v);
-  if (r.ok()) m.step = as_u32(v[2]);
-  return r;
+  if (const CodecResult r = check_frame<LockstepTick>(f); !r.ok()) return r;
+  Unpacker<kTick> u(f.data.data());
+  std::uint32_t step = 0;
+  if (u.integer<2>(step)) m.step = step;
+  return u.result();
 }
 CodecResult decode(const CanFrame& f, RateTelemetry& m) {
-  double v[kMaxSignals];
-  const CodecResult r = unpack(def_of<RateTelemetry>(), f, v);
-  if (r.ok()) {
-    m.sensor_ok = v[2] != 0.0;
-    m.sample = as_u32(v[3]);
-    m.rate_radps = Vec3(v[4], v[5], v[6]);
+  if (const CodecResult r = check_frame<RateTelemetry>(f); !r.ok()) return r;
+  Unpacker<kRate> u(f.data.data());
+  std::uint8_t ok = 0;
+  std::uint32_t sample = 0;
+  double x = 0.0, y = 0.0, z = 0.0;
+  if (u.integer<2>(ok) && u.integer<3>(sample) && u.real<4>(x) && u.real<5>(y) && u.real<6>(z)) {
+    m.sensor_ok = ok != 0;
+    m.sample = sample;
+    m.rate_radps = Vec3(x, y, z);
   }
-  return r;
+  return u.result();
 }
 CodecResult decode(const CanFrame& f, DrillTelemetry& m) {
-  double v[kMaxSignals];
-  const CodecResult r = unpack(def_of<DrillTelemetry>(), f, v);
-  if (r.ok()) {
-    m.state = static_cast<DrillState>(as_u8(v[2]));
-    m.sample = as_u32(v[3]);
-    m.core_bottom_pos_m = v[4];
-    m.core_bottom_rate_mps = v[5];
-    m.stored_mass_kg = v[6];
-    m.discarded_mass_kg = v[7];
+  if (const CodecResult r = check_frame<DrillTelemetry>(f); !r.ok()) return r;
+  Unpacker<kDrill> u(f.data.data());
+  std::uint8_t state = 0;
+  std::uint32_t sample = 0;
+  double pos = 0.0, rate = 0.0, stored = 0.0, discarded = 0.0;
+  if (u.integer<2>(state) && u.integer<3>(sample) && u.real<4>(pos) && u.real<5>(rate) &&
+      u.real<6>(stored) && u.real<7>(discarded)) {
+    m.state = static_cast<DrillState>(state);
+    m.sample = sample;
+    m.core_bottom_pos_m = pos;
+    m.core_bottom_rate_mps = rate;
+    m.stored_mass_kg = stored;
+    m.discarded_mass_kg = discarded;
   }
-  return r;
+  return u.result();
 }
 CodecResult decode(const CanFrame& f, TorqueCommand& m) {
-  double v[kMaxSignals];
-  const CodecResult r = unpack(def_of<TorqueCommand>(), f, v);
-  if (r.ok()) {
-    m.mode = static_cast<FswMode>(as_u8(v[2]));
-    m.cycle = as_u32(v[3]);
-    m.torque_Nm = Vec3(v[4], v[5], v[6]);
-    m.saturated_axes = as_u8(v[7]);
+  if (const CodecResult r = check_frame<TorqueCommand>(f); !r.ok()) return r;
+  Unpacker<kTorque> u(f.data.data());
+  std::uint8_t mode = 0, saturated = 0;
+  std::uint32_t cycle = 0;
+  double x = 0.0, y = 0.0, z = 0.0;
+  if (u.integer<2>(mode) && u.integer<3>(cycle) && u.real<4>(x) && u.real<5>(y) &&
+      u.real<6>(z) && u.integer<7>(saturated)) {
+    m.mode = static_cast<FswMode>(mode);
+    m.cycle = cycle;
+    m.torque_Nm = Vec3(x, y, z);
+    m.saturated_axes = saturated;
   }
-  return r;
+  return u.result();
 }
 CodecResult decode(const CanFrame& f, FswStatus& m) {
-  double v[kMaxSignals];
-  const CodecResult r = unpack(def_of<FswStatus>(), f, v);
-  if (r.ok()) {
-    m.mode = static_cast<FswMode>(as_u8(v[2]));
-    m.cycle = as_u32(v[3]);
-    m.overruns = as_u32(v[4]);
-    m.faults = as_u32(v[5]);
+  if (const CodecResult r = check_frame<FswStatus>(f); !r.ok()) return r;
+  Unpacker<kStatus> u(f.data.data());
+  std::uint8_t mode = 0;
+  std::uint32_t cycle = 0, overruns = 0, faults = 0;
+  if (u.integer<2>(mode) && u.integer<3>(cycle) && u.integer<4>(overruns) &&
+      u.integer<5>(faults)) {
+    m.mode = static_cast<FswMode>(mode);
+    m.cycle = cycle;
+    m.overruns = overruns;
+    m.faults = faults;
   }
-  return r;
+  return u.result();
 }
 CodecResult decode(const CanFrame& f, MassPropsA& m) {
-  double v[kMaxSignals];
-  const CodecResult r = unpack(def_of<MassPropsA>(), f, v);
-  if (r.ok()) {
-    m.cycle = as_u32(v[2]);
-    m.mass_kg = v[3];
-    m.cg_m = Vec3(v[4], v[5], v[6]);
-    m.density_scale = v[7];
+  if (const CodecResult r = check_frame<MassPropsA>(f); !r.ok()) return r;
+  Unpacker<kMassA> u(f.data.data());
+  std::uint32_t cycle = 0;
+  double mass = 0.0, x = 0.0, y = 0.0, z = 0.0, scale = 0.0;
+  if (u.integer<2>(cycle) && u.real<3>(mass) && u.real<4>(x) && u.real<5>(y) && u.real<6>(z) &&
+      u.real<7>(scale)) {
+    m.cycle = cycle;
+    m.mass_kg = mass;
+    m.cg_m = Vec3(x, y, z);
+    m.density_scale = scale;
   }
-  return r;
+  return u.result();
 }
 CodecResult decode(const CanFrame& f, MassPropsB& m) {
-  double v[kMaxSignals];
-  const CodecResult r = unpack(def_of<MassPropsB>(), f, v);
-  if (r.ok()) {
-    m.cycle = as_u32(v[2]);
+  if (const CodecResult r = check_frame<MassPropsB>(f); !r.ok()) return r;
+  Unpacker<kMassB> u(f.data.data());
+  std::uint32_t cycle = 0;
+  double xx = 0.0, yy = 0.0, zz = 0.0, xy = 0.0, xz = 0.0, yz = 0.0;
+  if (u.integer<2>(cycle) && u.real<3>(xx) && u.real<4>(yy) && u.real<5>(zz) && u.real<6>(xy) &&
+      u.real<7>(xz) && u.real<8>(yz)) {
+    m.cycle = cycle;
     Mat3& i = m.inertia_kgm2;
-    i(0, 0) = v[3];
-    i(1, 1) = v[4];
-    i(2, 2) = v[5];
-    i(0, 1) = i(1, 0) = v[6];
-    i(0, 2) = i(2, 0) = v[7];
-    i(1, 2) = i(2, 1) = v[8];
+    i(0, 0) = xx;
+    i(1, 1) = yy;
+    i(2, 2) = zz;
+    i(0, 1) = i(1, 0) = xy;
+    i(0, 2) = i(2, 0) = xz;
+    i(1, 2) = i(2, 1) = yz;
   }
-  return r;
+  return u.result();
 }
 CodecResult decode(const CanFrame& f, GroundCommand& m) {
-  double v[kMaxSignals];
-  const CodecResult r = unpack(def_of<GroundCommand>(), f, v);
-  if (r.ok()) {
-    m.command = static_cast<GroundCommandCode>(as_u8(v[2]));
-    m.sequence = as_u32(v[3]);
+  if (const CodecResult r = check_frame<GroundCommand>(f); !r.ok()) return r;
+  Unpacker<kGcmd> u(f.data.data());
+  std::uint8_t command = 0;
+  std::uint32_t sequence = 0;
+  if (u.integer<2>(command) && u.integer<3>(sequence)) {
+    m.command = static_cast<GroundCommandCode>(command);
+    m.sequence = sequence;
   }
-  return r;
+  return u.result();
 }
 
 void split(const MassPropsEstimate& e, MassPropsA& a, MassPropsB& b) {
@@ -340,9 +460,47 @@ bool protect(E2eP01ProtectState& state, CanFrame& frame) {
 }
 
 E2eStatus check(const MessageDef& def, E2eP01CheckState& state, const CanFrame* frame) {
-  if (frame == nullptr) return e2e_p01_check(def.e2e, state, nullptr, false);
-  if (frame->len < def.e2e.data_length_bits / 8) return E2eStatus::kBadArgument;
-  return e2e_p01_check(def.e2e, state, frame->data.data(), true);
+  return check_inline(def, state, frame);
 }
+
+// What protect() and check() do, with the message's table entry known at compile time.
+template <class M>
+CodecResult encode_protected(const M& m, E2eP01ProtectState& state, CanFrame& out) {
+  CodecResult r = encode(m, out);
+  if (r.ok() && !e2e_p01_protect(def<M>().e2e, state, out.data.data())) {
+    r.error = CodecError::kWrongId;
+  }
+  return r;
+}
+
+template <class M>
+RxResult receive(const CanFrame* frame, E2eP01CheckState& state, M& out) {
+  constexpr const MessageDef& d = def<M>();
+  RxResult r;
+  if (frame != nullptr && (frame->id != d.id || frame->len != d.len)) {
+    // Not this message's frame: the cycle counts as one without new data.
+    r.codec.error = frame->id != d.id ? CodecError::kWrongId : CodecError::kWrongLength;
+    r.e2e = check_inline(d, state, nullptr);
+    return r;
+  }
+  r.e2e = check_inline(d, state, frame);
+  if (frame != nullptr && r.e2e != E2eStatus::kWrongCrc && r.e2e != E2eStatus::kBadArgument) {
+    r.codec = decode(*frame, out);
+  }
+  return r;
+}
+
+#define SPINHOLD_CAN_INSTANTIATE(M)                                                        \
+  template CodecResult encode_protected<M>(const M&, E2eP01ProtectState&, CanFrame&); \
+  template RxResult receive<M>(const CanFrame*, E2eP01CheckState&, M&);
+SPINHOLD_CAN_INSTANTIATE(LockstepTick)
+SPINHOLD_CAN_INSTANTIATE(RateTelemetry)
+SPINHOLD_CAN_INSTANTIATE(DrillTelemetry)
+SPINHOLD_CAN_INSTANTIATE(TorqueCommand)
+SPINHOLD_CAN_INSTANTIATE(FswStatus)
+SPINHOLD_CAN_INSTANTIATE(MassPropsA)
+SPINHOLD_CAN_INSTANTIATE(MassPropsB)
+SPINHOLD_CAN_INSTANTIATE(GroundCommand)
+#undef SPINHOLD_CAN_INSTANTIATE
 
 }  // namespace spinhold::can

@@ -196,16 +196,6 @@ void split(const MassPropsEstimate& e, MassPropsA& a, MassPropsB& b);
 /// One receive cycle of the message's P01 check. frame == nullptr: nothing new this cycle.
 E2eStatus check(const MessageDef& def, E2eP01CheckState& state, const CanFrame* frame);
 
-/// encode + protect.
-template <class M>
-[[nodiscard]] CodecResult encode_protected(const M& m, E2eP01ProtectState& state, CanFrame& out) {
-  CodecResult r = encode(m, out);
-  if (r.ok() && !protect(state, out)) {
-    r.error = CodecError::kWrongId;
-  }
-  return r;
-}
-
 /// Outcome of receiving one message in one cycle.
 struct RxResult {
   E2eStatus e2e{E2eStatus::kNoNewData};
@@ -214,26 +204,19 @@ struct RxResult {
   [[nodiscard]] bool usable() const { return e2e_data_usable(e2e) && codec.ok(); }
 };
 
+// The two below exist for the eight message types of the dictionary (defined, with the
+// message's table entry as a compile-time constant, in dictionary.cpp).
+
+/// encode + protect. A failing protect (state out of range) is reported as kWrongId.
+template <class M>
+[[nodiscard]] CodecResult encode_protected(const M& m, E2eP01ProtectState& state, CanFrame& out);
+
 /// check + decode: frame == nullptr means no new frame this cycle. A frame of another
 /// identifier or length is reported (codec error) and counts as no new data. The frame is decoded
 /// whenever its CRC is right (any status but WRONGCRC / NONEWDATA), so that out-of-range
 /// content is reported even while the counter is re-synchronising: out is then overwritten
 /// even if the data is not usable. Use it only when usable().
 template <class M>
-RxResult receive(const CanFrame* frame, E2eP01CheckState& state, M& out) {
-  RxResult r;
-  if (frame != nullptr && (frame->id != MessageTraits<M>::id || frame->len != def_of<M>().len)) {
-    // Not this message's frame: the cycle counts as one without new data.
-    r.codec.error = frame->id != MessageTraits<M>::id ? CodecError::kWrongId
-                                                      : CodecError::kWrongLength;
-    r.e2e = check(def_of<M>(), state, nullptr);
-    return r;
-  }
-  r.e2e = check(def_of<M>(), state, frame);
-  if (frame != nullptr && r.e2e != E2eStatus::kWrongCrc && r.e2e != E2eStatus::kBadArgument) {
-    r.codec = decode(*frame, out);
-  }
-  return r;
-}
+RxResult receive(const CanFrame* frame, E2eP01CheckState& state, M& out);
 
 }  // namespace spinhold::can

@@ -2,6 +2,7 @@
 // Generic DBC-style signal packing: little-endian (Intel, DBC "@1") bit fields, linear
 // scaling phys = raw * factor + offset, physical limits [min, max]. Out-of-range values are
 // reported, never clamped. Requirements: docs/sdd/can.md (CAN-xx).
+#include <cmath>
 #include <cstdint>
 
 #include "fsw/can/frame.hpp"
@@ -30,9 +31,15 @@ struct SignalDef {
   std::int64_t raw_hi;        ///< round((max - offset) / factor)
 };
 
-/// Round half away from zero, usable in constant expressions (std::llround is not).
+/// Round half away from zero (what std::llround does), exact and usable in constant
+/// expressions. Precondition: |v| < 2^63 (not NaN). Why not floor(v + 0.5): the sum itself
+/// rounds (0.49999999999999994 + 0.5 == 1.0, and above 2^52 it can land on the wrong
+/// integer). Truncation and the remainder v - trunc(v) are both exact instead.
 [[nodiscard]] constexpr std::int64_t round_to_int64(double v) {
-  return v >= 0.0 ? static_cast<std::int64_t>(v + 0.5) : -static_cast<std::int64_t>(-v + 0.5);
+  const auto t = static_cast<std::int64_t>(v);  // toward zero
+  // Exact: t is 0, or within a factor of two of v (Sterbenz), and v's own truncation.
+  const double rest = v - static_cast<double>(t);
+  return rest >= 0.5 ? t + 1 : (rest <= -0.5 ? t - 1 : t);
 }
 
 /// A signal with its raw limits derived from the physical ones.
@@ -64,19 +71,93 @@ struct CodecResult {
   [[nodiscard]] bool ok() const { return error == CodecError::kNone; }
 };
 
-/// Raw bit field access (no range checks beyond the field; data must hold the field).
-void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length, std::uint64_t raw);
-[[nodiscard]] std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit,
-                                    std::uint8_t length);
+// The codec is inline: with a signal the compiler knows (the dictionary's tables), a
+// whole-byte field becomes one load or store and the limits become immediate operands.
+
+/// Writes raw's low `length` bits to frame bits start_bit .. start_bit + length - 1 (no range
+/// checks beyond the field; data must hold the field). Other bits are left unchanged.
+/// Intel layout: bit k of the raw value sits at frame bit start_bit + k, frame bit b being
+/// bit (b % 8) of byte b / 8.
+constexpr void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length,
+                       std::uint64_t raw) {
+  if (((start_bit | length) & 7u) == 0) {  // whole bytes (most of the dictionary): no masking
+    for (unsigned i = 0; i < length / 8u; ++i) {
+      data[start_bit / 8u + i] = static_cast<std::uint8_t>(raw >> (8u * i));
+    }
+    return;
+  }
+  // A byte chunk at a time (at most 9 iterations).
+  unsigned done = 0;
+  unsigned pos = start_bit;
+  while (done < length) {
+    const unsigned bit = pos % 8;
+    const unsigned take = (8 - bit) < (length - done) ? (8 - bit) : (length - done);
+    const auto mask = static_cast<std::uint8_t>(((1u << take) - 1u) << bit);
+    const auto chunk = static_cast<std::uint8_t>(((raw >> done) << bit) & mask);
+    data[pos / 8] = static_cast<std::uint8_t>((data[pos / 8] & ~mask) | chunk);
+    done += take;
+    pos += take;
+  }
+}
+
+/// Reads the field put_raw writes (zero-extended).
+[[nodiscard]] constexpr std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit,
+                                              std::uint8_t length) {
+  std::uint64_t raw = 0;
+  if (((start_bit | length) & 7u) == 0) {
+    for (unsigned i = 0; i < length / 8u; ++i) {
+      raw |= static_cast<std::uint64_t>(data[start_bit / 8u + i]) << (8u * i);
+    }
+    return raw;
+  }
+  unsigned done = 0;
+  unsigned pos = start_bit;
+  while (done < length) {
+    const unsigned bit = pos % 8;
+    const unsigned take = (8 - bit) < (length - done) ? (8 - bit) : (length - done);
+    const std::uint64_t chunk = (static_cast<unsigned>(data[pos / 8]) >> bit) & ((1u << take) - 1u);
+    raw |= chunk << done;
+    done += take;
+    pos += take;
+  }
+  return raw;
+}
 
 /// Smallest and largest raw integers allowed by the signal's physical limits.
-[[nodiscard]] inline std::int64_t raw_min(const SignalDef& s) { return s.raw_lo; }
-[[nodiscard]] inline std::int64_t raw_max(const SignalDef& s) { return s.raw_hi; }
+[[nodiscard]] constexpr std::int64_t raw_min(const SignalDef& s) { return s.raw_lo; }
+[[nodiscard]] constexpr std::int64_t raw_max(const SignalDef& s) { return s.raw_hi; }
 
 /// Physical value -> raw field in data. Error (data untouched) if not finite or out of range.
-[[nodiscard]] CodecError encode_signal(const SignalDef& s, double phys, std::uint8_t* data);
+/// The raw value is the physical one scaled and rounded half away from zero.
+[[nodiscard]] inline CodecError encode_signal(const SignalDef& s, double phys,
+                                              std::uint8_t* data) {
+  const double raw_d = (phys - s.offset) / s.factor;
+  // Within half a step of the limit is rounding to the resolution, not clamping. A value
+  // that is not finite always fails this test (the bounds are finite), so it is told
+  // apart only here, off the normal path.
+  if (!(raw_d > static_cast<double>(raw_min(s)) - 0.5) ||
+      !(raw_d < static_cast<double>(raw_max(s)) + 0.5)) {
+    return std::isfinite(phys) ? CodecError::kOutOfRange : CodecError::kNotFinite;
+  }
+  // In range, so |raw_d| < 2^63: the rounding cannot overflow.
+  put_raw(data, s.start_bit, s.length, static_cast<std::uint64_t>(round_to_int64(raw_d)));
+  return CodecError::kNone;
+}
+
 /// Raw field in data -> physical value. Error (phys untouched) if the raw value is beyond
 /// the signal's limits.
-[[nodiscard]] CodecError decode_signal(const SignalDef& s, const std::uint8_t* data, double& phys);
+[[nodiscard]] constexpr CodecError decode_signal(const SignalDef& s, const std::uint8_t* data,
+                                                 double& phys) {
+  const std::uint64_t u = get_raw(data, s.start_bit, s.length);
+  std::int64_t raw = 0;
+  if (s.is_signed && s.length < 64 && ((u >> (s.length - 1)) & 1u) != 0) {
+    raw = static_cast<std::int64_t>(u | (~std::uint64_t{0} << s.length));  // sign-extend
+  } else {
+    raw = static_cast<std::int64_t>(u);
+  }
+  if (raw < raw_min(s) || raw > raw_max(s)) return CodecError::kOutOfRange;
+  phys = static_cast<double>(raw) * s.factor + s.offset;
+  return CodecError::kNone;
+}
 
 }  // namespace spinhold::can
