@@ -2,8 +2,10 @@
 // Generic DBC-style signal packing: little-endian (Intel, DBC "@1") bit fields, linear
 // scaling phys = raw * factor + offset, physical limits [min, max]. Out-of-range values are
 // reported, never clamped. Requirements: docs/sdd/can.md (CAN-xx).
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "fsw/can/frame.hpp"
 
@@ -73,16 +75,22 @@ struct CodecResult {
 
 // The codec is inline: with a signal the compiler knows (the dictionary's tables), a
 // whole-byte field becomes one load or store and the limits become immediate operands.
+// (Frames are little-endian; so are the hosts and the flight targets, where a whole-byte
+// field is a plain memory copy. A big-endian build takes the byte loop.)
 
 /// Writes raw's low `length` bits to frame bits start_bit .. start_bit + length - 1 (no range
 /// checks beyond the field; data must hold the field). Other bits are left unchanged.
 /// Intel layout: bit k of the raw value sits at frame bit start_bit + k, frame bit b being
 /// bit (b % 8) of byte b / 8.
-constexpr void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length,
-                       std::uint64_t raw) {
+inline void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length,
+                    std::uint64_t raw) {
   if (((start_bit | length) & 7u) == 0) {  // whole bytes (most of the dictionary): no masking
-    for (unsigned i = 0; i < length / 8u; ++i) {
-      data[start_bit / 8u + i] = static_cast<std::uint8_t>(raw >> (8u * i));
+    std::uint8_t* const p = data + start_bit / 8u;
+    const unsigned n = length / 8u;
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(p, &raw, n);  // one store where the length is known
+    } else {
+      for (unsigned i = 0; i < n; ++i) p[i] = static_cast<std::uint8_t>(raw >> (8u * i));
     }
     return;
   }
@@ -101,12 +109,16 @@ constexpr void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t
 }
 
 /// Reads the field put_raw writes (zero-extended).
-[[nodiscard]] constexpr std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit,
-                                              std::uint8_t length) {
+[[nodiscard]] inline std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit,
+                                           std::uint8_t length) {
   std::uint64_t raw = 0;
   if (((start_bit | length) & 7u) == 0) {
-    for (unsigned i = 0; i < length / 8u; ++i) {
-      raw |= static_cast<std::uint64_t>(data[start_bit / 8u + i]) << (8u * i);
+    const std::uint8_t* const p = data + start_bit / 8u;
+    const unsigned n = length / 8u;
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(&raw, p, n);  // one load where the length is known
+    } else {
+      for (unsigned i = 0; i < n; ++i) raw |= static_cast<std::uint64_t>(p[i]) << (8u * i);
     }
     return raw;
   }
@@ -146,14 +158,13 @@ constexpr void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t
 
 /// Raw field in data -> physical value. Error (phys untouched) if the raw value is beyond
 /// the signal's limits.
-[[nodiscard]] constexpr CodecError decode_signal(const SignalDef& s, const std::uint8_t* data,
+[[nodiscard]] inline CodecError decode_signal(const SignalDef& s, const std::uint8_t* data,
                                                  double& phys) {
   const std::uint64_t u = get_raw(data, s.start_bit, s.length);
-  std::int64_t raw = 0;
-  if (s.is_signed && s.length < 64 && ((u >> (s.length - 1)) & 1u) != 0) {
-    raw = static_cast<std::int64_t>(u | (~std::uint64_t{0} << s.length));  // sign-extend
-  } else {
-    raw = static_cast<std::int64_t>(u);
+  std::int64_t raw = static_cast<std::int64_t>(u);
+  if (s.is_signed) {  // sign-extend: the field's top bit to bit 63, then back (arithmetic)
+    const unsigned unused = 64u - s.length;
+    raw = static_cast<std::int64_t>(u << unused) >> unused;
   }
   if (raw < raw_min(s) || raw > raw_max(s)) return CodecError::kOutOfRange;
   phys = static_cast<double>(raw) * s.factor + s.offset;
