@@ -493,7 +493,7 @@ void expect_messages_match(Rng& rng, int count) {
     // Decode the frame, or a damaged copy: random bytes, wrong id, length, format.
     CanFrame f = a;
     switch (rng() % 6) {
-      case 0: f.data[rng() % f.len] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;
+      case 0: f.data[static_cast<std::size_t>(rng() % f.len)] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;
       case 1:
         for (std::size_t k = 0; k < f.len; ++k) f.data[k] = static_cast<std::uint8_t>(rng());
         break;
@@ -570,7 +570,7 @@ void expect_link_matches(Rng& rng, int count) {
     switch (rng() % 12) {
       case 0: p = nullptr; break;                       // lost
       case 1: if (have_last) f = last; break;            // repeated
-      case 2: f.data[rng() % f.len] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;
+      case 2: f.data[static_cast<std::size_t>(rng() % f.len)] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;
       case 3: f.id = messages()[rng() % kMessageCount].id; break;
       case 4: f.len = static_cast<std::uint8_t>(rng() % 65); break;
       case 5: f.flags = static_cast<std::uint8_t>(rng() % 16); break;
@@ -622,7 +622,7 @@ TEST(CodecEquivalence, CrcMatchesBitwiseOnRandomBuffers) {  // E2E-01, E2E-03
   for (int n = 0; n < 20000; ++n) {
     std::array<std::uint8_t, 72> d{};
     for (auto& x : d) x = static_cast<std::uint8_t>(rng());
-    const std::size_t len = rng() % 70;
+    const auto len = static_cast<std::size_t>(rng() % 70);
     const auto start = static_cast<std::uint8_t>(rng());
     ASSERT_EQ(crc8_update(start, d.data(), len), crc_bitwise(d.data(), len, start));
     const bool first = n % 2 == 0;
