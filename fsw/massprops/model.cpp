@@ -62,11 +62,22 @@ void add_scaled(Moments& acc, const Moments& m, const double k) {
   acc.p_kgm2 += k * m.p_kgm2;
 }
 
+// Calls f(i, j) for the upper triangle (i <= j) of a 3x3 matrix, row by row (unrolled).
+template <class F>
+void for_upper(F&& f) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i; j < 3; ++j) f(i, j);
+  }
+}
+
 Moments point(const double m, const Vec3& d) {
   Moments p;
   p.m_kg = m;
   p.s_kgm = m * d;
-  p.p_kgm2 = m * d * d.transpose();
+  for_upper([&](const int i, const int j) {  // exactly symmetric (MP-40)
+    p.p_kgm2(i, j) = d(j) * (m * d(i));
+    p.p_kgm2(j, i) = p.p_kgm2(i, j);
+  });
   return p;
 }
 
@@ -464,15 +475,13 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   // Paths: end points, material in transit, and the path momentum
   // Pi = sum_k d_k w_k (w_k = m_k / tau, or the inflow for tau = 0), which is both the rate of
   // the paths' static moment and what enters h.
-  // Written element by element: the same operations in the same order as the Moments/Mat3
-  // expressions they replace (bit-identical results), without temporaries. Sums that start
-  // from zero keep the explicit 0.0 + x so that signed zeros come out as before.
+  // Written element by element without temporaries. Second moments and inertias are
+  // symmetric: their upper triangle (i <= j) is formed and mirrored (MP-40, for_upper). Sums that
+  // start from zero keep the explicit 0.0 + x so that signed zeros come out as before.
   Moments sys;
   sys.m_kg = fixed_.m_kg + core.m_kg;
   for (int i = 0; i < 3; ++i) sys.s_kgm(i) = fixed_.s_kgm(i) + core.s_kgm(i);
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) sys.p_kgm2(i, j) = fixed_.p_kgm2(i, j) + core.p_kgm2(i, j);
-  }
+  for_upper([&](const int i, const int j) { sys.p_kgm2(i, j) = fixed_.p_kgm2(i, j) + core.p_kgm2(i, j); });
   Vec3 s_d = core_s_d;
   Vec3 s_dd = core_s_dd;
   Mat3 p_d = core_p_d;
@@ -486,9 +495,7 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
     const double ma = p.arrived_kg;
     sys.m_kg += ma;
     for (int i = 0; i < 3; ++i) sys.s_kgm(i) += ma * d(i);
-    for (int j = 0; j < 3; ++j) {
-      for (int i = 0; i < 3; ++i) sys.p_kgm2(i, j) += d(j) * (ma * d(i));
-    }
+    for_upper([&](const int i, const int j) { sys.p_kgm2(i, j) += d(j) * (ma * d(i)); });
     if (tau > 0.0) {
       sys.m_kg += p.transit_kg;
       const double u1 = p.transit_u1_kg;
@@ -503,27 +510,27 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
       }
       // d/dt of the u^2 moment: -arrival + 2 u1 / tau; arrivals add d d^T.
       const double c = 2.0 * u1 / tau;
-      for (int j = 0; j < 3; ++j) {
-        for (int i = 0; i < 3; ++i) {
-          const double ddij = d(j) * d(i);
-          sys.p_kgm2(i, j) += u2 * ddij;
-          p_d(i, j) += c * ddij;
-        }
-      }
+      for_upper([&](const int i, const int j) {
+        const double ddij = d(j) * d(i);
+        sys.p_kgm2(i, j) += u2 * ddij;
+        p_d(i, j) += c * ddij;
+      });
     } else {
       for (int i = 0; i < 3; ++i) {
         pi(i) += in[k] * d(i);
         pi_d(i) += in_d[k] * d(i);
       }
-      for (int j = 0; j < 3; ++j) {
-        for (int i = 0; i < 3; ++i) p_d(i, j) += in[k] * (d(j) * d(i));
-      }
+      for_upper([&](const int i, const int j) { p_d(i, j) += in[k] * (d(j) * d(i)); });
     }
   }
   for (int i = 0; i < 3; ++i) {
     s_d(i) += pi(i);
     s_dd(i) += pi_d(i);
   }
+  for_upper([&](const int i, const int j) {
+    sys.p_kgm2(j, i) = sys.p_kgm2(i, j);
+    p_d(j, i) = p_d(i, j);
+  });
 
   const double mass = sys.m_kg;
   Vec3 dg;
@@ -545,15 +552,20 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   Mat3 id_d;
   Mat3 ig;
   Mat3 ig_d;
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) {
-      const double e = i == j ? 1.0 : 0.0;
-      id(i, j) = (tr_p * e - sys.p_kgm2(i, j)) + lander(i, j);
-      id_d(i, j) = tr_pd * e - p_d(i, j);
-      ig(i, j) = id(i, j) - mass * (dg2 * e - dg(j) * dg(i));
-      ig_d(i, j) = id_d(i, j) - mass * ((two_dgdgd * e - dg(j) * dg_d(i)) - dg_d(j) * dg(i));
-    }
-  }
+  for_upper([&](const int i, const int j) {
+    const double e = i == j ? 1.0 : 0.0;
+    // The lander's inertia is symmetric only to 1e-12 (validated): both of its elements.
+    const double id_rock = tr_p * e - sys.p_kgm2(i, j);
+    id(i, j) = id_rock + lander(i, j);
+    id(j, i) = id_rock + lander(j, i);
+    id_d(i, j) = tr_pd * e - p_d(i, j);
+    id_d(j, i) = id_d(i, j);
+    const double shift = mass * (dg2 * e - dg(j) * dg(i));
+    ig(i, j) = id(i, j) - shift;
+    ig(j, i) = id(j, i) - shift;
+    ig_d(i, j) = id_d(i, j) - mass * ((two_dgdgd * e - dg(j) * dg_d(i)) - dg_d(j) * dg(i));
+    ig_d(j, i) = ig_d(i, j);
+  });
 
   // Relative angular momentum about G of the moving mass (note section 3 / 3b).
   const Vec3 ez(0.0, 0.0, 1.0);

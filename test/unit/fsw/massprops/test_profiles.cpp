@@ -2,6 +2,7 @@
 // bookkeeping and exact derivatives along the extraction.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -217,6 +218,43 @@ TEST(ProfilesState, RatesMatchFiniteDifferences) {
   }
   std::printf("VALIDATION fd_rates worst_rel dG_rate=%.2e dG_accel=%.2e I_D_rate=%.2e I_G_rate=%.2e h_rate=%.2e\n",
               worst[0], worst[1], worst[2], worst[3], worst[4]);
+}
+
+// MP-40: second moments and inertias are exactly symmetric (formed on the upper triangle and
+// mirrored), and I_D, I_G re-derived from the reported moments about D in long double agree
+// to 2e-15 of |I_D| (an independent evaluation of the inertia stage; I_G is a difference of
+// terms of the size of I_D).
+TEST(ProfilesState, InertiasExactlySymmetricAndConsistentWithMoments) {
+  for (const double tau : {0.0, 30.0}) {
+    Model m;
+    ASSERT_TRUE(m.init(reference_config(1.5, -22.0, tau)).ok());
+    Profiles p;
+    ASSERT_TRUE(p.init(m, reference_profile(1200.0, false)).ok());
+    double worst = 0.0;
+    for (int i = 0; i <= 240; ++i) {
+      const double t = (1200.0 + tau + 10.0) * i / 240.0;
+      MassProperties mp;
+      ASSERT_EQ(p.evaluate(m, t, Side::kAfter, mp), Status::kOk);
+      const std::array<const Mat3*, 5> sym{&mp.about_D.p_kgm2, &mp.inertia_D_rate_kgm2ps,
+                                           &mp.inertia_G_kgm2, &mp.inertia_G_rate_kgm2ps,
+                                           &mp.inertia_D_kgm2};
+      for (const Mat3* x : sym) EXPECT_EQ(*x, x->transpose()) << "t " << t;
+      using Mat3L = Eigen::Matrix<long double, 3, 3>;
+      using Vec3L = Eigen::Matrix<long double, 3, 1>;
+      const Mat3L pl = mp.about_D.p_kgm2.cast<long double>();
+      const Mat3L id = pl.trace() * Mat3L::Identity() - pl + m.lander_inertia_kgm2().cast<long double>();
+      const long double mass = mp.about_D.m_kg;
+      const Vec3L dg = mp.about_D.s_kgm.cast<long double>() / mass;
+      const Mat3L ig = id - mass * (dg.squaredNorm() * Mat3L::Identity() - dg * dg.transpose());
+      const long double scale = id.cwiseAbs().maxCoeff();  // I_G = I_D - (...) cancels
+      worst = std::fmax(worst, static_cast<double>((mp.inertia_D_kgm2.cast<long double>() - id)
+                                                       .cwiseAbs().maxCoeff() / scale));
+      worst = std::fmax(worst, static_cast<double>((mp.inertia_G_kgm2.cast<long double>() - ig)
+                                                       .cwiseAbs().maxCoeff() / scale));
+    }
+    EXPECT_LT(worst, 2e-15) << "tau " << tau;
+    std::printf("tau %g: inertia stage vs long double %.2e of |I_D|\n", tau, worst);
+  }
 }
 
 }  // namespace
