@@ -41,18 +41,17 @@ bool InprocLink::send(const can::CanFrame& frame) {
 }
 
 void InprocLink::run_cycle(std::uint32_t cycle, std::uint32_t missed_cycles) {
-  std::array<can::CanFrame, task::kTxFrames> tx{};
-  int n = 0;
+  // Frames of an earlier cycle nobody read are lost, as in a receive queue that overflows.
+  dropped_ += static_cast<std::uint64_t>(out_count_ - out_next_);
   (void)task::cycle(*state_, pending_.data(), static_cast<int>(pending_.size()), cycle, missed_cycles,
-              false, tx, n);
+                    false, out_, out_count_);
+  out_next_ = 0;
   pending_.clear();
-  for (int i = 0; i < n; ++i) out_.push_back(tx[static_cast<std::size_t>(i)]);
 }
 
 bool InprocLink::receive(can::CanFrame& out, std::int64_t) {
-  if (out_.empty()) return false;
-  out = out_.front();
-  out_.pop_front();
+  if (out_next_ >= out_count_) return false;
+  out = out_[static_cast<std::size_t>(out_next_++)];
   return true;
 }
 

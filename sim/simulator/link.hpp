@@ -3,7 +3,6 @@
 // in-memory bus), or in process, calling the flight task's cycle directly on the same frames.
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <vector>
 
@@ -41,7 +40,8 @@ class PortLink final : public FswLink {
 
 /// The flight task in this process (SIM-04). Frames sent are queued as the FSW's receive
 /// queue would hold them; a tick frame runs exactly one task::cycle on the frames that came
-/// before it, as spinhold-fsw does in lockstep, and the cycle's frames become receivable.
+/// before it, as spinhold-fsw does in lockstep, and the cycle's frames become receivable
+/// until the next cycle runs (frames left unread then are counted in rx_dropped()).
 class InprocLink final : public FswLink {
  public:
   /// Throws std::invalid_argument when the task refuses the configuration or design.
@@ -56,7 +56,9 @@ class InprocLink final : public FswLink {
  private:
   std::unique_ptr<task::State> state_;
   std::vector<can::CanFrame> pending_;
-  std::deque<can::CanFrame> out_;
+  std::array<can::CanFrame, task::kTxFrames> out_{};  // the last cycle's frames
+  int out_count_{0};
+  int out_next_{0};  // next of out_ to hand out
   std::uint64_t dropped_{0};
 };
 
