@@ -372,7 +372,7 @@ void Model::accumulate(Cumulative& c, const AreaMoments& s, const double d0, con
   c.jxy += s.xy * d0;
 }
 
-Model::Cumulative Model::cumulative_at(const double zeta_top_m, const int seg) const {
+inline Model::Cumulative Model::cumulative_at(const double zeta_top_m, const int seg) const {
   Cumulative c = cum_[static_cast<std::size_t>(seg)];
   const AreaMoments& s = section_[static_cast<std::size_t>(seg)];
   const double a = zeta_[static_cast<std::size_t>(seg)];
@@ -384,7 +384,7 @@ Model::Cumulative Model::cumulative_at(const double zeta_top_m, const int seg) c
   return c;
 }
 
-Moments Model::core_moments(const Cumulative& c, const double lift_m) const {
+inline Moments Model::core_moments(const Cumulative& c, const double lift_m) const {
   const double s = lift_m;
   Moments m;
   m.m_kg = c.m0;
