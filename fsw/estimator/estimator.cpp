@@ -86,7 +86,7 @@ const Estimator::Entry& Estimator::back(int age) const {
 
 ZoneVector Estimator::extracted_prior_mass_kg(double core_z_m) const {
   ZoneVector a = ZoneVector::Zero();
-  const double zeta_top = model_.core_bottom_min_z_m() - core_z_m;  // original depth now at the mouth
+  const double zeta_top = model_.core_bottom_min_z_m() - core_z_m;  // depth now at the mouth
   for (int c = 0; c < crossed_boxes_ && c < kBoxes; ++c) {
     const auto uc = static_cast<std::size_t>(c);
     const auto ub = static_cast<std::size_t>(crossed_box_[uc]);

@@ -34,8 +34,9 @@ bool finite3(const Vec3& v) {
 // instantiation per possible order, chosen at run time from Design::order (step), so the
 // compiler unrolls the short fixed-length sums.
 template <int N>
-[[gnu::noinline]] void step_order(const Design& d, const State& state, const Vec3& rate_error_radps,
-                const Vec3& torque_limit_Nm, State& next, Output& out) {
+[[gnu::noinline]] void step_order(const Design& d, const State& state,
+                                  const Vec3& rate_error_radps, const Vec3& torque_limit_Nm,
+                                  State& next, Output& out) {
   constexpr int n = N;
   const auto at = [](const auto& m, const int cols, const int i, const int j) {
     return m[static_cast<std::size_t>(i * cols + j)];
@@ -44,17 +45,18 @@ template <int N>
     return (at(m, kAxes, i, 0) * v[0] + at(m, kAxes, i, 1) * v[1]) + at(m, kAxes, i, 2) * v[2];
   };
   const std::array<double, kMaxOrder>& xhat = state.observer;
+  const auto x = [&](const int j) { return xhat[static_cast<std::size_t>(j)]; };
   Vec3 innovation;
   Vec3 u_s;
   Vec3 torque;
   for (int i = 0; i < kAxes; ++i) {
     double cx = 0.0;
-    for (int j = 0; j < n; ++j) cx += at(d.obs_c, kMaxOrder, i, j) * xhat[static_cast<std::size_t>(j)];
+    for (int j = 0; j < n; ++j) cx += at(d.obs_c, kMaxOrder, i, j) * x(j);
     innovation[i] = cx - mul3(d.w2, rate_error_radps, i);
   }
   for (int i = 0; i < kAxes; ++i) {
     double fx = 0.0;
-    for (int j = 0; j < n; ++j) fx += at(d.fb_f, kMaxOrder, i, j) * xhat[static_cast<std::size_t>(j)];
+    for (int j = 0; j < n; ++j) fx += at(d.fb_f, kMaxOrder, i, j) * x(j);
     u_s[i] = fx + mul3(d.fb_l, innovation, i);
   }
   for (int i = 0; i < kAxes; ++i) torque[i] = mul3(d.w1_c, state.w1, i) + mul3(d.w1_d, u_s, i);
@@ -80,7 +82,7 @@ template <int N>
   State s{};  // states beyond the order stay zero
   for (int i = 0; i < n; ++i) {
     double ax = 0.0;
-    for (int j = 0; j < n; ++j) ax += at(d.obs_a, kMaxOrder, i, j) * xhat[static_cast<std::size_t>(j)];
+    for (int j = 0; j < n; ++j) ax += at(d.obs_a, kMaxOrder, i, j) * x(j);
     double bu = 0.0;
     double hr = 0.0;
     for (int j = 0; j < kAxes; ++j) {

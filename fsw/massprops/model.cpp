@@ -476,12 +476,14 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   // Pi = sum_k d_k w_k (w_k = m_k / tau, or the inflow for tau = 0), which is both the rate of
   // the paths' static moment and what enters h.
   // Written element by element without temporaries. Second moments and inertias are
-  // symmetric: their upper triangle (i <= j) is formed and mirrored (MP-40, for_upper). Sums that
-  // start from zero keep the explicit 0.0 + x so that signed zeros come out as before.
+  // symmetric: their upper triangle (i <= j) is formed and mirrored (MP-40). Sums that start
+  // from zero keep the explicit 0.0 + x so that signed zeros come out as before.
   Moments sys;
   sys.m_kg = fixed_.m_kg + core.m_kg;
   for (int i = 0; i < 3; ++i) sys.s_kgm(i) = fixed_.s_kgm(i) + core.s_kgm(i);
-  for_upper([&](const int i, const int j) { sys.p_kgm2(i, j) = fixed_.p_kgm2(i, j) + core.p_kgm2(i, j); });
+  for_upper([&](const int i, const int j) {
+    sys.p_kgm2(i, j) = fixed_.p_kgm2(i, j) + core.p_kgm2(i, j);
+  });
   Vec3 s_d = core_s_d;
   Vec3 s_dd = core_s_dd;
   Mat3 p_d = core_p_d;
