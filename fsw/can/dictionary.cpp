@@ -324,14 +324,16 @@ std::array<std::uint32_t, kMessageCount> message_ids() {
 }
 
 // ---- decode: into locals, committed to the struct only when all is well ----
-CodecResult decode(const CanFrame& f, LockstepTick& m) {
+// (decode_message is inlined into receive() as well as into the public decode.)
+namespace {
+[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, LockstepTick& m) {
   if (const CodecResult r = check_frame<LockstepTick>(f); !r.ok()) return r;
   Unpacker<kTick> u(f.data.data());
   std::uint32_t step = 0;
   if (u.integer<2>(step)) m.step = step;
   return u.result();
 }
-CodecResult decode(const CanFrame& f, RateTelemetry& m) {
+[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, RateTelemetry& m) {
   if (const CodecResult r = check_frame<RateTelemetry>(f); !r.ok()) return r;
   Unpacker<kRate> u(f.data.data());
   std::uint8_t ok = 0;
@@ -344,7 +346,7 @@ CodecResult decode(const CanFrame& f, RateTelemetry& m) {
   }
   return u.result();
 }
-CodecResult decode(const CanFrame& f, DrillTelemetry& m) {
+[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, DrillTelemetry& m) {
   if (const CodecResult r = check_frame<DrillTelemetry>(f); !r.ok()) return r;
   Unpacker<kDrill> u(f.data.data());
   std::uint8_t state = 0;
@@ -361,7 +363,7 @@ CodecResult decode(const CanFrame& f, DrillTelemetry& m) {
   }
   return u.result();
 }
-CodecResult decode(const CanFrame& f, TorqueCommand& m) {
+[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, TorqueCommand& m) {
   if (const CodecResult r = check_frame<TorqueCommand>(f); !r.ok()) return r;
   Unpacker<kTorque> u(f.data.data());
   std::uint8_t mode = 0, saturated = 0;
@@ -376,7 +378,7 @@ CodecResult decode(const CanFrame& f, TorqueCommand& m) {
   }
   return u.result();
 }
-CodecResult decode(const CanFrame& f, FswStatus& m) {
+[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, FswStatus& m) {
   if (const CodecResult r = check_frame<FswStatus>(f); !r.ok()) return r;
   Unpacker<kStatus> u(f.data.data());
   std::uint8_t mode = 0;
@@ -390,7 +392,7 @@ CodecResult decode(const CanFrame& f, FswStatus& m) {
   }
   return u.result();
 }
-CodecResult decode(const CanFrame& f, MassPropsA& m) {
+[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, MassPropsA& m) {
   if (const CodecResult r = check_frame<MassPropsA>(f); !r.ok()) return r;
   Unpacker<kMassA> u(f.data.data());
   std::uint32_t cycle = 0;
@@ -404,7 +406,7 @@ CodecResult decode(const CanFrame& f, MassPropsA& m) {
   }
   return u.result();
 }
-CodecResult decode(const CanFrame& f, MassPropsB& m) {
+[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, MassPropsB& m) {
   if (const CodecResult r = check_frame<MassPropsB>(f); !r.ok()) return r;
   Unpacker<kMassB> u(f.data.data());
   std::uint32_t cycle = 0;
@@ -422,7 +424,7 @@ CodecResult decode(const CanFrame& f, MassPropsB& m) {
   }
   return u.result();
 }
-CodecResult decode(const CanFrame& f, GroundCommand& m) {
+[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, GroundCommand& m) {
   if (const CodecResult r = check_frame<GroundCommand>(f); !r.ok()) return r;
   Unpacker<kGcmd> u(f.data.data());
   std::uint8_t command = 0;
@@ -433,6 +435,17 @@ CodecResult decode(const CanFrame& f, GroundCommand& m) {
   }
   return u.result();
 }
+
+}  // namespace
+
+CodecResult decode(const CanFrame& f, LockstepTick& m) { return decode_message(f, m); }
+CodecResult decode(const CanFrame& f, RateTelemetry& m) { return decode_message(f, m); }
+CodecResult decode(const CanFrame& f, DrillTelemetry& m) { return decode_message(f, m); }
+CodecResult decode(const CanFrame& f, TorqueCommand& m) { return decode_message(f, m); }
+CodecResult decode(const CanFrame& f, FswStatus& m) { return decode_message(f, m); }
+CodecResult decode(const CanFrame& f, MassPropsA& m) { return decode_message(f, m); }
+CodecResult decode(const CanFrame& f, MassPropsB& m) { return decode_message(f, m); }
+CodecResult decode(const CanFrame& f, GroundCommand& m) { return decode_message(f, m); }
 
 void split(const MassPropsEstimate& e, MassPropsA& a, MassPropsB& b) {
   a.cycle = e.cycle;
@@ -485,7 +498,7 @@ RxResult receive(const CanFrame* frame, E2eP01CheckState& state, M& out) {
   }
   r.e2e = check_inline(d, state, frame);
   if (frame != nullptr && r.e2e != E2eStatus::kWrongCrc && r.e2e != E2eStatus::kBadArgument) {
-    r.codec = decode(*frame, out);
+    r.codec = decode_message(*frame, out);
   }
   return r;
 }

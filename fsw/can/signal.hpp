@@ -73,8 +73,9 @@ struct CodecResult {
   [[nodiscard]] bool ok() const { return error == CodecError::kNone; }
 };
 
-// The codec is inline: with a signal the compiler knows (the dictionary's tables), a
-// whole-byte field becomes one load or store and the limits become immediate operands.
+// The codec is inline, forced where the compiler allows it (GCC's heuristics drop it in
+// large callers): with a signal the compiler knows (the dictionary's tables), a whole-byte
+// field becomes one load or store and the limits become immediate operands.
 // (Frames are little-endian; so are the hosts and the flight targets, where a whole-byte
 // field is a plain memory copy. A big-endian build takes the byte loop.)
 
@@ -82,7 +83,7 @@ struct CodecResult {
 /// checks beyond the field; data must hold the field). Other bits are left unchanged.
 /// Intel layout: bit k of the raw value sits at frame bit start_bit + k, frame bit b being
 /// bit (b % 8) of byte b / 8.
-inline void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length,
+[[gnu::always_inline]] inline void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length,
                     std::uint64_t raw) {
   if (((start_bit | length) & 7u) == 0) {  // whole bytes (most of the dictionary): no masking
     std::uint8_t* const p = data + start_bit / 8u;
@@ -109,7 +110,7 @@ inline void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t le
 }
 
 /// Reads the field put_raw writes (zero-extended).
-[[nodiscard]] inline std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit,
+[[nodiscard, gnu::always_inline]] inline std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit,
                                            std::uint8_t length) {
   std::uint64_t raw = 0;
   if (((start_bit | length) & 7u) == 0) {
@@ -141,7 +142,7 @@ inline void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t le
 
 /// Physical value -> raw field in data. Error (data untouched) if not finite or out of range.
 /// The raw value is the physical one scaled and rounded half away from zero.
-[[nodiscard]] inline CodecError encode_signal(const SignalDef& s, double phys,
+[[nodiscard, gnu::always_inline]] inline CodecError encode_signal(const SignalDef& s, double phys,
                                               std::uint8_t* data) {
   const double raw_d = (phys - s.offset) / s.factor;
   // Within half a step of the limit is rounding to the resolution, not clamping. A value
@@ -158,7 +159,7 @@ inline void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t le
 
 /// Raw field in data -> physical value. Error (phys untouched) if the raw value is beyond
 /// the signal's limits.
-[[nodiscard]] inline CodecError decode_signal(const SignalDef& s, const std::uint8_t* data,
+[[nodiscard, gnu::always_inline]] inline CodecError decode_signal(const SignalDef& s, const std::uint8_t* data,
                                                  double& phys) {
   const std::uint64_t u = get_raw(data, s.start_bit, s.length);
   std::int64_t raw = static_cast<std::int64_t>(u);
@@ -167,7 +168,10 @@ inline void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t le
     raw = static_cast<std::int64_t>(u << unused) >> unused;
   }
   if (raw < raw_min(s) || raw > raw_max(s)) return CodecError::kOutOfRange;
-  phys = static_cast<double>(raw) * s.factor + s.offset;
+  const double scaled = static_cast<double>(raw) * s.factor;
+  // Adding a zero offset changes nothing where the product cannot be -0 (factor > 0): skip
+  // it then, which the compiler may not do by itself.
+  phys = s.offset == 0.0 && s.factor > 0.0 ? scaled : scaled + s.offset;
   return CodecError::kNone;
 }
 
