@@ -23,6 +23,7 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
   cfg_ = cfg;
   dt_s_ = dt_s;
   transit_cycles_ = static_cast<int>(std::lround(transit_cycles));
+  split_lead_s_ = transit_cycles_ * dt_s_ + 0.5 * cfg_.split_baseline_cycles * dt_s_;
 
   // Zones: boxes of bit-identical prior density share one scale factor.
   const massprops::Body& body = prior.body;
@@ -67,6 +68,9 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
   innovation_kg_ = innovation_sigma_kg_ = 0.0;
   inconsistent_ = false;
   revision_ = 0;
+  core_mass_z_m_ = core_z_m_;
+  core_mass_kg_ = model_.core_mass_at_kg(core_z_m_);
+  core_mass_revision_ = revision_;
   const Entry start{core_z_m_, 0.0, 0.0, 0.0, 0.0, -1.0};
   moments_.fill(0.0);
   history_.fill(start);
@@ -223,8 +227,7 @@ void Estimator::transit_sums(double& s0, double& s1, double& s2, double& d0, dou
 
 double Estimator::split_at_age_unclipped(double age_s) const {
   if (alpha_seen_ == 0) return cfg_.stored_fraction0;
-  const double lead_s = transit_cycles_ * dt_s_ + 0.5 * cfg_.split_baseline_cycles * dt_s_;
-  return alpha_arrived_ + alpha_rate_ps_ * (lead_s - age_s);
+  return alpha_arrived_ + alpha_rate_ps_ * (split_lead_s_ - age_s);
 }
 
 double Estimator::split_at_age(double age_s) const {
@@ -266,7 +269,15 @@ Status Estimator::update(const DrillSample* sample) {
   }
   z = std::min(std::max(z, low), 0.0);
 
-  const double out_kg = model_.core_mass_at_kg(core_z_m_) - model_.core_mass_at_kg(z);
+  // The core mass at the previous position was computed last cycle, unless the densities
+  // were corrected since (the same call on the same tables: the same value).
+  const bool reuse = core_mass_revision_ == revision_ && core_mass_z_m_ == core_z_m_;
+  const double mass_before = reuse ? core_mass_kg_ : model_.core_mass_at_kg(core_z_m_);
+  const double mass_after = model_.core_mass_at_kg(z);
+  core_mass_z_m_ = z;
+  core_mass_kg_ = mass_after;
+  core_mass_revision_ = revision_;
+  const double out_kg = mass_before - mass_after;
   const int nb = std::min(cfg_.accel_baseline_cycles, count_ - 1);
   accel_mps2_ = nb > 0 ? (rate - back(nb - 1).rate_mps) / (nb * dt_s_) : 0.0;
   head_ = (head_ + 1) % kMaxHistory;

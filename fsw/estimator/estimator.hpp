@@ -103,6 +103,7 @@ class Estimator {
   Config cfg_{};
   double dt_s_{0.1};
   int transit_cycles_{0};
+  double split_lead_s_{0.0};  // transit time + half the split baseline [s]
   int zones_{0};
   std::array<int, massprops::kMaxBoxes> zone_of_box_{};
   std::array<double, massprops::kMaxBoxes> box_line_density_kgpm_{};  // prior, per box
@@ -132,6 +133,10 @@ class Estimator {
   double innovation_sigma_kg_{0.0};
   bool inconsistent_{false};
   std::uint32_t revision_{0};
+  // Core mass at core_mass_z_m_ with the tables of correction core_mass_revision_.
+  double core_mass_z_m_{0.0};
+  double core_mass_kg_{0.0};
+  std::uint32_t core_mass_revision_{0};
   // Two buffers: update() evaluates into the spare one and switches only on success, so a
   // refused state keeps the last estimate without copying the whole result every cycle.
   std::array<massprops::MassProperties, 2> props_{};
