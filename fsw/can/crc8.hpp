@@ -27,8 +27,8 @@ inline constexpr std::array<std::uint8_t, 256> kCrc8Table = make_crc8_table();
 
 /// The bare CRC register after feeding data[0..len) into register value reg (no initial
 /// value, no final XOR). Inline so that a known length unrolls.
-[[nodiscard, gnu::always_inline]] constexpr std::uint8_t crc8_update(std::uint8_t reg, const std::uint8_t* data,
-                                                 std::size_t len) {
+[[nodiscard, gnu::always_inline]] constexpr std::uint8_t crc8_update(
+    std::uint8_t reg, const std::uint8_t* data, std::size_t len) {
   const auto& t = detail::kCrc8Table;
   std::size_t i = 0;
   for (; i + 4 <= len; i += 4) {  // four bytes per turn: fewer loop tests

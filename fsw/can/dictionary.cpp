@@ -264,6 +264,8 @@ std::array<std::uint32_t, kMessageCount> message_ids() {
 }
 
 // ---- encode ----
+// Kept out of line (also from encode_protected): inlined, GCC carries the bytes just stored
+// in shifted registers into the CRC that follows, which costs more than reading them back.
 [[gnu::noinline]] CodecResult encode(const LockstepTick& m, CanFrame& out) {
   start_frame<LockstepTick>(out);
   Packer<kTick> p(out.data.data());

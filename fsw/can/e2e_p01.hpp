@@ -132,8 +132,8 @@ constexpr void count_no_new_or_repeated(E2eP01CheckState& s) {
 
 /// CRC of data as P01 defines it for the given counter (the counter selects the ID byte
 /// in kAlt mode). data must hold cfg.data_length_bits / 8 bytes.
-[[nodiscard, gnu::always_inline]] constexpr std::uint8_t e2e_p01_crc(const E2eP01Config& cfg, std::uint8_t counter,
-                                                 const std::uint8_t* data) {
+[[nodiscard, gnu::always_inline]] constexpr std::uint8_t e2e_p01_crc(
+    const E2eP01Config& cfg, std::uint8_t counter, const std::uint8_t* data) {
   // The CRC runs over [data ID byte(s), data without the CRC byte] from a zero register
   // with no final XOR (Crc_CalculateCRC8 with start value 0xFF, not first call, chained).
   const auto id_lo = static_cast<std::uint8_t>(cfg.data_id & 0xFFu);
@@ -157,8 +157,8 @@ constexpr void count_no_new_or_repeated(E2eP01CheckState& s) {
 
 /// Writes the counter (and in kNibble mode the ID nibble) and the CRC into data, then
 /// advances the counter modulo 15. Returns false (data untouched) if cfg or state is invalid.
-[[nodiscard, gnu::always_inline]] constexpr bool e2e_p01_protect(const E2eP01Config& cfg, E2eP01ProtectState& state,
-                                             std::uint8_t* data) {
+[[nodiscard, gnu::always_inline]] constexpr bool e2e_p01_protect(
+    const E2eP01Config& cfg, E2eP01ProtectState& state, std::uint8_t* data) {
   if (data == nullptr || !e2e_p01_config_valid(cfg) || state.counter > kE2eP01MaxCounter) {
     return false;
   }
@@ -174,8 +174,8 @@ constexpr void count_no_new_or_repeated(E2eP01CheckState& s) {
 
 /// One receive cycle. new_data false means nothing arrived this cycle (data may be null).
 /// Updates state and returns state.status; kBadArgument leaves state untouched.
-[[gnu::always_inline]] constexpr E2eStatus e2e_p01_check(const E2eP01Config& cfg, E2eP01CheckState& state,
-                                  const std::uint8_t* data, bool new_data) {
+[[gnu::always_inline]] constexpr E2eStatus e2e_p01_check(
+    const E2eP01Config& cfg, E2eP01CheckState& state, const std::uint8_t* data, bool new_data) {
   if (!e2e_p01_config_valid(cfg) || !detail::check_state_valid(state) ||
       (new_data && data == nullptr)) {
     return E2eStatus::kBadArgument;

@@ -83,8 +83,8 @@ struct CodecResult {
 /// checks beyond the field; data must hold the field). Other bits are left unchanged.
 /// Intel layout: bit k of the raw value sits at frame bit start_bit + k, frame bit b being
 /// bit (b % 8) of byte b / 8.
-[[gnu::always_inline]] inline void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length,
-                    std::uint64_t raw) {
+[[gnu::always_inline]] inline void put_raw(std::uint8_t* data, std::uint16_t start_bit,
+                                           std::uint8_t length, std::uint64_t raw) {
   if (((start_bit | length) & 7u) == 0) {  // whole bytes (most of the dictionary): no masking
     std::uint8_t* const p = data + start_bit / 8u;
     const unsigned n = length / 8u;
@@ -110,8 +110,9 @@ struct CodecResult {
 }
 
 /// Reads the field put_raw writes (zero-extended).
-[[nodiscard, gnu::always_inline]] inline std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit,
-                                           std::uint8_t length) {
+[[nodiscard, gnu::always_inline]] inline std::uint64_t get_raw(const std::uint8_t* data,
+                                                               std::uint16_t start_bit,
+                                                               std::uint8_t length) {
   std::uint64_t raw = 0;
   if (((start_bit | length) & 7u) == 0) {
     const std::uint8_t* const p = data + start_bit / 8u;
@@ -143,7 +144,7 @@ struct CodecResult {
 /// Physical value -> raw field in data. Error (data untouched) if not finite or out of range.
 /// The raw value is the physical one scaled and rounded half away from zero.
 [[nodiscard, gnu::always_inline]] inline CodecError encode_signal(const SignalDef& s, double phys,
-                                              std::uint8_t* data) {
+                                                                  std::uint8_t* data) {
   const double raw_d = (phys - s.offset) / s.factor;
   // Within half a step of the limit is rounding to the resolution, not clamping. A value
   // that is not finite always fails this test (the bounds are finite), so it is told
@@ -159,8 +160,9 @@ struct CodecResult {
 
 /// Raw field in data -> physical value. Error (phys untouched) if the raw value is beyond
 /// the signal's limits.
-[[nodiscard, gnu::always_inline]] inline CodecError decode_signal(const SignalDef& s, const std::uint8_t* data,
-                                                 double& phys) {
+[[nodiscard, gnu::always_inline]] inline CodecError decode_signal(const SignalDef& s,
+                                                                  const std::uint8_t* data,
+                                                                  double& phys) {
   const std::uint64_t u = get_raw(data, s.start_bit, s.length);
   std::int64_t raw = static_cast<std::int64_t>(u);
   if (s.is_signed) {  // sign-extend: the field's top bit to bit 63, then back (arithmetic)

@@ -361,6 +361,10 @@ M random_message(Rng& rng, double p_valid) {
   return m;
 }
 
+void flip_bit(CanFrame& f, Rng& rng) {
+  f.data[static_cast<std::size_t>(rng() % f.len)] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+}
+
 CanFrame random_background(Rng& rng) {
   CanFrame f;
   for (auto& b : f.data) b = static_cast<std::uint8_t>(rng());
@@ -368,6 +372,21 @@ CanFrame random_background(Rng& rng) {
 }
 
 // ---- Tests --------------------------------------------------------------------------------
+// The field kinds above agree with the table (E2E entries, integer fields plain integers).
+template <class M>
+void expect_kinds_match() {
+  const MessageDef& d = def_of<M>();
+  ASSERT_EQ(std::size(Ref<M>::kinds), d.signal_count) << d.name;
+  for (std::size_t i = 0; i < d.signal_count; ++i) {
+    const SignalDef& s = d.signals[i];
+    const Kind k = Ref<M>::kinds[i];
+    EXPECT_EQ(k == Kind::kE2e, s.role != SignalRole::kData) << s.name;
+    if (k != Kind::kReal && k != Kind::kE2e) {
+      EXPECT_TRUE(s.factor == 1.0 && s.offset == 0.0 && !s.is_signed) << s.name;
+    }
+  }
+}
+
 TEST(CodecEquivalence, TablesAreWhatTheReferenceAssumes) {  // CAN-11
   for (const MessageDef& d : messages()) {
     EXPECT_EQ(d.e2e.data_id_mode, E2eDataIdMode::kBoth) << d.name;
@@ -380,24 +399,14 @@ TEST(CodecEquivalence, TablesAreWhatTheReferenceAssumes) {  // CAN-11
       EXPECT_EQ(s.raw_hi, std::llround((s.max - s.offset) / s.factor)) << s.name;
     }
   }
-  auto kinds_match = [](const MessageDef& d, const Kind* kinds, std::size_t n) {
-    ASSERT_EQ(n, d.signal_count) << d.name;
-    for (std::size_t i = 0; i < n; ++i) {
-      const SignalDef& s = d.signals[i];
-      EXPECT_EQ(kinds[i] == Kind::kE2e, s.role != SignalRole::kData) << s.name;
-      if (kinds[i] != Kind::kReal && kinds[i] != Kind::kE2e) {
-        EXPECT_TRUE(s.factor == 1.0 && s.offset == 0.0 && !s.is_signed) << s.name;
-      }
-    }
-  };
-  kinds_match(def_of<LockstepTick>(), Ref<LockstepTick>::kinds, std::size(Ref<LockstepTick>::kinds));
-  kinds_match(def_of<RateTelemetry>(), Ref<RateTelemetry>::kinds, std::size(Ref<RateTelemetry>::kinds));
-  kinds_match(def_of<DrillTelemetry>(), Ref<DrillTelemetry>::kinds, std::size(Ref<DrillTelemetry>::kinds));
-  kinds_match(def_of<TorqueCommand>(), Ref<TorqueCommand>::kinds, std::size(Ref<TorqueCommand>::kinds));
-  kinds_match(def_of<FswStatus>(), Ref<FswStatus>::kinds, std::size(Ref<FswStatus>::kinds));
-  kinds_match(def_of<MassPropsA>(), Ref<MassPropsA>::kinds, std::size(Ref<MassPropsA>::kinds));
-  kinds_match(def_of<MassPropsB>(), Ref<MassPropsB>::kinds, std::size(Ref<MassPropsB>::kinds));
-  kinds_match(def_of<GroundCommand>(), Ref<GroundCommand>::kinds, std::size(Ref<GroundCommand>::kinds));
+  expect_kinds_match<LockstepTick>();
+  expect_kinds_match<RateTelemetry>();
+  expect_kinds_match<DrillTelemetry>();
+  expect_kinds_match<TorqueCommand>();
+  expect_kinds_match<FswStatus>();
+  expect_kinds_match<MassPropsA>();
+  expect_kinds_match<MassPropsB>();
+  expect_kinds_match<GroundCommand>();
 }
 
 TEST(CodecEquivalence, RoundingIsLlroundExactly) {  // CAN-11
@@ -429,18 +438,17 @@ TEST(CodecEquivalence, RoundingIsLlroundExactly) {  // CAN-11
 
 TEST(CodecEquivalence, BitFieldsMatchBitByBitReference) {  // CAN-03, CAN-11
   Rng rng(3);
-  for (unsigned len = 1; len <= 64; ++len) {
-    for (unsigned start = 0; start + len <= 8 * kMaxFdLen; ++start) {
-      for (int rep = 0; rep < 2; ++rep) {
+  for (std::uint8_t len = 1; len <= 64; ++len) {
+    for (std::uint16_t start = 0; start + len <= 8 * kMaxFdLen; ++start) {
+      for (int rep = 0; rep < 2; ++rep) {  // every field, anywhere in an FD frame
         std::array<std::uint8_t, kMaxFdLen> a{}, b{};
         for (std::size_t i = 0; i < a.size(); ++i) a[i] = b[i] = static_cast<std::uint8_t>(rng());
         const std::uint64_t raw = rng() >> (64 - len);
-        put_raw(a.data(), static_cast<std::uint16_t>(start), static_cast<std::uint8_t>(len), raw);
+        put_raw(a.data(), start, len, raw);
         ref_put_raw(b.data(), start, len, raw);
-        ASSERT_EQ(a, b) << start << "/" << len;
-        ASSERT_EQ(get_raw(a.data(), static_cast<std::uint16_t>(start), static_cast<std::uint8_t>(len)),
-                  ref_get_raw(a.data(), start, len))
-            << start << "/" << len;
+        ASSERT_EQ(a, b) << start << "/" << int(len);
+        ASSERT_EQ(get_raw(a.data(), start, len), ref_get_raw(a.data(), start, len))
+            << start << "/" << int(len);
       }
     }
   }
@@ -493,7 +501,7 @@ void expect_messages_match(Rng& rng, int count) {
     // Decode the frame, or a damaged copy: random bytes, wrong id, length, format.
     CanFrame f = a;
     switch (rng() % 6) {
-      case 0: f.data[static_cast<std::size_t>(rng() % f.len)] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;
+      case 0: flip_bit(f, rng); break;
       case 1:
         for (std::size_t k = 0; k < f.len; ++k) f.data[k] = static_cast<std::uint8_t>(rng());
         break;
@@ -570,7 +578,7 @@ void expect_link_matches(Rng& rng, int count) {
     switch (rng() % 12) {
       case 0: p = nullptr; break;                       // lost
       case 1: if (have_last) f = last; break;            // repeated
-      case 2: f.data[static_cast<std::size_t>(rng() % f.len)] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;
+      case 2: flip_bit(f, rng); break;
       case 3: f.id = messages()[rng() % kMessageCount].id; break;
       case 4: f.len = static_cast<std::uint8_t>(rng() % 65); break;
       case 5: f.flags = static_cast<std::uint8_t>(rng() % 16); break;
