@@ -52,6 +52,10 @@ TEST(Summary, PeakRmsImpulseSaturationAndTransitions) {
   EXPECT_NE(sim::format_summary_table(j).find("overruns"), std::string::npos);
 }
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+
 #include "sim/simulator/stats.hpp"
 
 TEST(Percentiles, NearestRank) {
@@ -65,4 +69,23 @@ TEST(Percentiles, NearestRank) {
   EXPECT_DOUBLE_EQ(p.mean, 50.5);
   EXPECT_EQ(sim::percentiles({7.0}).p99, 7.0);
   EXPECT_EQ(sim::percentiles({}).count, 0u);
+}
+
+// The selections give the ranks a full sort gives, for any size and with repeated values.
+TEST(Percentiles, SameRanksAsSorting) {
+  std::mt19937 gen(7);
+  for (std::size_t n : {1u, 2u, 3u, 99u, 100u, 101u, 1000u, 12151u}) {
+    std::vector<double> v(n);
+    for (double& x : v) x = static_cast<double>(gen() % 50);  // many ties
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    const auto at = [&](double q) {
+      const auto k = static_cast<std::size_t>(std::ceil(q / 100.0 * static_cast<double>(n)));
+      return sorted[std::min(n - 1, k == 0 ? 0 : k - 1)];
+    };
+    const auto p = sim::percentiles(v);
+    EXPECT_EQ(p.p50, at(50.0)) << n;
+    EXPECT_EQ(p.p99, at(99.0)) << n;
+    EXPECT_EQ(p.max, sorted.back()) << n;
+  }
 }
