@@ -49,6 +49,8 @@ class Estimator {
   Status update(const DrillSample* sample);
 
   bool initialised() const { return model_.initialised(); }
+  /// The current estimate. The reference stays valid, but refers to the estimate of this
+  /// cycle only: take it again after the next update().
   const massprops::MassProperties& properties() const {
     return props_[static_cast<std::size_t>(props_current_)];
   }
