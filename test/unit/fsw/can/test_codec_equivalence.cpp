@@ -660,4 +660,31 @@ TEST(CodecEquivalence, CrcMatchesBitwiseOnRandomBuffers) {  // E2E-01, E2E-03
   }
 }
 
+// The sliced CRC works in blocks of 8 plus one block of 0..7: every length 0..64 at every
+// start offset 0..7 (each block/rest split, unaligned starts), every start register 0..255
+// against both the bitwise division and the byte-by-byte table form.
+TEST(CodecEquivalence, SlicedCrcMatchesBitwiseForEveryLengthOffsetAndStart) {  // E2E-01
+  Rng rng(19);
+  std::array<std::uint8_t, 80> d{};
+  for (auto& x : d) x = static_cast<std::uint8_t>(rng());
+  for (std::size_t off = 0; off < 8; ++off) {
+    for (std::size_t len = 0; len <= 64; ++len) {
+      for (unsigned start = 0; start < 256; ++start) {
+        const auto reg = static_cast<std::uint8_t>(start);
+        const std::uint8_t want = crc_bitwise(d.data() + off, len, reg);
+        ASSERT_EQ(crc8_update(reg, d.data() + off, len), want) << off << " " << len << " " << start;
+        ASSERT_EQ(crc8_update_bytewise(reg, d.data() + off, len), want) << off << " " << len;
+      }
+    }
+  }
+  // Every byte value in every position of a block reaches its own slice table.
+  for (std::size_t pos = 0; pos < 16; ++pos) {
+    for (unsigned v = 0; v < 256; ++v) {
+      std::array<std::uint8_t, 16> z{};
+      z[pos] = static_cast<std::uint8_t>(v);
+      ASSERT_EQ(crc8_update(0, z.data(), z.size()), crc_bitwise(z.data(), z.size(), 0)) << pos;
+    }
+  }
+}
+
 }  // namespace
