@@ -10,9 +10,9 @@ namespace spinhold::simulator {
 bool PortLink::send(const can::CanFrame& frame) { return port_.send(frame) == bsp::TxStatus::kOk; }
 
 bool PortLink::receive(can::CanFrame& out, std::int64_t timeout_ns) {
-  if (port_.receive(out) == bsp::RxStatus::kFrame) return true;
-  if (timeout_ns <= 0) return false;
-  if (port_.wait_readable(timeout_ns) != bsp::WaitStatus::kReadable) return false;
+  // Willing to wait: wait first. In lockstep the answer is rarely queued yet, and a read
+  // that finds nothing would cost a system call on the tick-to-command path.
+  if (timeout_ns > 0 && port_.wait_readable(timeout_ns) != bsp::WaitStatus::kReadable) return false;
   return port_.receive(out) == bsp::RxStatus::kFrame;
 }
 

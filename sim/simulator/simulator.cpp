@@ -345,17 +345,13 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
       int got = 0;
       can::CanFrame in;
       while (got < 4) {
-        // A frame already queued is taken without looking at the clock; otherwise wait for
-        // what is left of the timeout.
-        if (!link.receive(in, 0)) {
-          const std::int64_t left =
-              opt.timeout_ns -
-              std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - sent).count();
-          if (left <= 0 || !link.receive(in, left))
-            throw std::runtime_error("lockstep: the FSW did not answer tick " + std::to_string(k) +
-                                     " within " + std::to_string(opt.timeout_ns / 1000000) +
-                                     " ms (" + std::to_string(got) + " of its 4 frames arrived)");
-        }
+        const std::int64_t left =
+            opt.timeout_ns -
+            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - sent).count();
+        if (left <= 0 || !link.receive(in, left))
+          throw std::runtime_error("lockstep: the FSW did not answer tick " + std::to_string(k) +
+                                   " within " + std::to_string(opt.timeout_ns / 1000000) +
+                                   " ms (" + std::to_string(got) + " of its 4 frames arrived)");
         const auto arrived_at = in.id == can::kIdTorqueCommand ? Clock::now() : sent;
         const std::uint32_t id = on_frame(in, t_ns);
         const int slot = FswReceiver::slot_of(id);
