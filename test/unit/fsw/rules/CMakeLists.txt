@@ -15,7 +15,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(spinhold_fsw_callgraph PRIVATE Eigen3::Eigen)
   target_compile_options(spinhold_fsw_callgraph PRIVATE -O0 -fcallgraph-info=su -fno-exceptions -fno-rtti)
   # ccache does not reproduce the .ci side outputs on a cache hit: compile these directly.
-  set_target_properties(spinhold_fsw_callgraph PROPERTIES CXX_COMPILER_LAUNCHER "")
+  # With -flto GCC writes no call graph (only IR), so never link-time-optimise these.
+  set_target_properties(spinhold_fsw_callgraph PROPERTIES CXX_COMPILER_LAUNCHER ""
+                        INTERPROCEDURAL_OPTIMIZATION OFF)
   add_executable(fsw_callgraph_check check_callgraph.cpp)
   add_dependencies(fsw_callgraph_check spinhold_fsw_callgraph)
   add_test(NAME fsw_rules_no_recursion
@@ -27,7 +29,8 @@ if(TARGET fsw_callgraph_check)
   # Self-test: the checker must report a known mutual and a self recursion.
   add_library(spinhold_callgraph_selftest OBJECT selftest/recursive.cpp)
   target_compile_options(spinhold_callgraph_selftest PRIVATE -O0 -fcallgraph-info=su)
-  set_target_properties(spinhold_callgraph_selftest PROPERTIES CXX_COMPILER_LAUNCHER "")
+  set_target_properties(spinhold_callgraph_selftest PROPERTIES CXX_COMPILER_LAUNCHER ""
+                        INTERPROCEDURAL_OPTIMIZATION OFF)
   add_dependencies(fsw_callgraph_check spinhold_callgraph_selftest)
   add_test(NAME fsw_rules_callgraph_selftest
     COMMAND fsw_callgraph_check ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/spinhold_callgraph_selftest.dir)
