@@ -67,6 +67,10 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
   alpha_seen_ = 0;
   innovation_kg_ = innovation_sigma_kg_ = 0.0;
   inconsistent_ = false;
+  quarantined_ = false;
+  rejected_run_ = 0;
+  quarantine_cycles_ =
+      static_cast<int>(std::min(std::ceil(kQuarantineAfter_s / dt_s - 1e-9), 1.0e6));  // dt_s > 0
   revision_ = 0;
   core_mass_z_m_ = core_z_m_;
   core_mass_kg_ = model_.core_mass_at_kg(core_z_m_);
@@ -135,8 +139,12 @@ void Estimator::measurement_update(const DrillSample& s) {
   innovation_kg_ = measured - predicted;
   innovation_sigma_kg_ = std::sqrt(spread2);
   const double limit = cfg_.consistency_sigmas * innovation_sigma_kg_;
-  inconsistent_ = !(std::abs(innovation_kg_) <= limit);
-  if (inconsistent_) return;  // never let an outlier move the densities
+  const bool rejected = !(std::abs(innovation_kg_) <= limit);
+  rejected_run_ = rejected ? (rejected_run_ < quarantine_cycles_ ? rejected_run_ + 1 : rejected_run_) : 0;
+  if (rejected_run_ >= quarantine_cycles_) quarantined_ = true;
+  inconsistent_ = rejected || quarantined_;
+  // Never let an outlier, or cells that kept disagreeing, move the densities.
+  if (inconsistent_) return;
   // Kalman update with the symmetric form P - (P a)(P a)^T / S.
   for (int i = 0; i < n; ++i) {
     k_(i) += pa(i) / spread2 * innovation_kg_;

@@ -38,6 +38,10 @@ enum class Status : std::uint8_t {
 using ZoneVector = Eigen::Matrix<double, massprops::kMaxBoxes, 1>;
 using ZoneMatrix = Eigen::Matrix<double, massprops::kMaxBoxes, massprops::kMaxBoxes>;
 
+/// How long the load cells may disagree with the out-flow, without a break, before they are
+/// quarantined (load_cells_quarantined()).
+inline constexpr double kQuarantineAfter_s = 5.0;
+
 class Estimator {
  public:
   /// Validates the prior (massprops::Model::init) and the tuning against the period dt_s,
@@ -66,6 +70,14 @@ class Estimator {
   double innovation_kg() const { return innovation_kg_; }
   double innovation_sigma_kg() const { return innovation_sigma_kg_; }
   bool inconsistent() const { return inconsistent_; }
+  /// True once the consistency test has failed kQuarantineAfter_s in a row: from then on the
+  /// load cells no longer correct the densities and every cycle is flagged inconsistent,
+  /// until release_load_cells(). A persistent load-cell fault is so never absorbed later,
+  /// when the growing predicted spread of the uncorrected prior would let it pass the test;
+  /// a short disagreement only flags the cycles it lasts.
+  bool load_cells_quarantined() const { return quarantined_; }
+  /// Trusts the load cells again from the next update (ground reset-faults command).
+  void release_load_cells() { quarantined_ = false; }
 
   int zone_count() const { return zones_; }
   double zone_scale(int zone) const { return k_(zone); }
@@ -134,6 +146,9 @@ class Estimator {
   double innovation_kg_{0.0};
   double innovation_sigma_kg_{0.0};
   bool inconsistent_{false};
+  bool quarantined_{false};
+  int rejected_run_{0};       // consecutive failed consistency tests
+  int quarantine_cycles_{1};  // kQuarantineAfter_s in cycles
   std::uint32_t revision_{0};
   // Core mass at core_mass_z_m_ with the tables of correction core_mass_revision_.
   double core_mass_z_m_{0.0};

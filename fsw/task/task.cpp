@@ -188,7 +188,10 @@ Outputs step(State& s, const Inputs& in) {
   if (obs.overrun && s.overruns < 0xFFFFFFFFu) ++s.overruns;
 
   const modes::Command command = to_command(in.ground);
-  if (command == modes::Command::kResetFaults) modes::reset_latched(s.faults);
+  if (command == modes::Command::kResetFaults) {
+    modes::reset_latched(s.faults);
+    s.estimator.release_load_cells();  // used again from the next cycle's update
+  }
   const std::uint32_t faults = modes::update(s.faults, c.faults, obs);
 
   // ---- Spin capture (standby only: no torque acts) ---------------------------------------

@@ -24,6 +24,7 @@ struct RunResult {
   double h_peak{0.0};       // peak |h_est - h_true| / peak |h_true|, t >= 120 s
   double scale{0.0};        // crossed-zone density scale at the end
   bool inconsistent{false};
+  bool final_inconsistent{false};  // at the end of the extraction
 };
 
 RunResult run(double prior_factor, double load_cell_sigma, double cell_bias_kg = 0.0,
@@ -57,7 +58,10 @@ RunResult run(double prior_factor, double load_cell_sigma, double cell_bias_kg =
                                                       p.inertia_G_kgm2));
       h_err = std::max(h_err, (est.properties().h_rel_Nms - p.h_rel_Nms).norm());
     }
-    if (k == n) r.after_final = rel_error(est.properties().inertia_G_kgm2, p.inertia_G_kgm2);
+    if (k == n) {
+      r.after_final = rel_error(est.properties().inertia_G_kgm2, p.inertia_G_kgm2);
+      r.final_inconsistent = est.inconsistent();
+    }
   }
   r.h_peak = h_err / h_max;
   r.scale = est.crossed_density_scale();
@@ -109,10 +113,40 @@ TEST(Estimator, PartlyCorrectsOneZoneWrong) {
   EXPECT_LT(r.after_final, 0.5 * r.before_peak);
 }
 
-// EST-04: load cells that disagree grossly with the out-flow flag the estimate inconsistent.
+// EST-04: load cells that disagree grossly with the out-flow flag the estimate inconsistent;
+// after kQuarantineAfter_s of it they stay distrusted: the offset never moves the densities,
+// although late in the extraction the predicted spread of the uncorrected prior grows past it
+// (before the quarantine, the 200 t offset was absorbed there as a density error).
 TEST(Estimator, FlagsLoadCellsInconsistentWithOutflow) {
   const RunResult r = run(1.0, 1.0, 2.0e5);  // a 200 t offset on the store cell
   EXPECT_TRUE(r.inconsistent);
+  EXPECT_TRUE(r.final_inconsistent);
+  EXPECT_NEAR(r.scale, 1.0, 1e-12);  // the correct prior's densities, untouched
+}
+
+// EST-04: after release_load_cells() (the ground's reset-faults) the cells correct again.
+TEST(Estimator, ReleasedLoadCellsCorrectAgain) {
+  Truth truth;
+  ASSERT_TRUE(truth.init(massprops::reference_config(), kDuration));
+  Estimator est;
+  ASSERT_TRUE(est.init(scaled_prior(1.3, -1), Config{}, kDt).ok());
+  const int n = static_cast<int>(kDuration / kDt);
+  for (int k = 1; k <= n; ++k) {
+    const double t = k * kDt;
+    DrillSample s = truth.sample(t);
+    if (t < 200.0) s.stored_kg += 2.0e5;  // gross offset, then the cell recovers
+    ASSERT_EQ(est.update(&s), Status::kOk);
+    if (t < 200.0 && t > 100.0) {
+      ASSERT_TRUE(est.load_cells_quarantined()) << t;
+    }
+    if (k == static_cast<int>(300.0 / kDt)) {
+      EXPECT_TRUE(est.inconsistent());  // still distrusted until the ground says so
+      est.release_load_cells();
+    }
+  }
+  EXPECT_FALSE(est.load_cells_quarantined());
+  EXPECT_FALSE(est.inconsistent());
+  EXPECT_NEAR(est.crossed_density_scale(), 1.0 / 1.3, 3e-3);
 }
 
 // EST-05: the per-zone prior mass extracted matches the model's core mass bookkeeping.
