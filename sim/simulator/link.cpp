@@ -1,5 +1,6 @@
 #include "sim/simulator/link.hpp"
 
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
@@ -10,10 +11,20 @@ namespace spinhold::simulator {
 bool PortLink::send(const can::CanFrame& frame) { return port_.send(frame) == bsp::TxStatus::kOk; }
 
 bool PortLink::receive(can::CanFrame& out, std::int64_t timeout_ns) {
+  if (timeout_ns <= 0) return port_.receive(out) == bsp::RxStatus::kFrame;
   // Willing to wait: wait first. In lockstep the answer is rarely queued yet, and a read
-  // that finds nothing would cost a system call on the tick-to-command path.
-  if (timeout_ns > 0 && port_.wait_readable(timeout_ns) != bsp::WaitStatus::kReadable) return false;
-  return port_.receive(out) == bsp::RxStatus::kFrame;
+  // that finds nothing would cost a system call on the tick-to-command path. A wake-up that
+  // brought only an error frame (the port counts it) waits again for the time left.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::nanoseconds(timeout_ns);
+  for (;;) {
+    const std::int64_t left =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(end - std::chrono::steady_clock::now())
+            .count();
+    if (left <= 0 || port_.wait_readable(left) != bsp::WaitStatus::kReadable) return false;
+    const bsp::RxStatus st = port_.receive(out);
+    if (st == bsp::RxStatus::kFrame) return true;
+    if (st == bsp::RxStatus::kError) return false;
+  }
 }
 
 InprocLink::InprocLink(const task::FswConfig& config, const hinf::Design& design)
