@@ -146,27 +146,13 @@ constexpr bool plain_integer(const SignalDef& s) {
          s.raw_hi < (std::int64_t{1} << 52);
 }
 
+// What Packer and Unpacker share: the first error and the signal it came from.
 template <const auto& Table>
-class Packer {
+class SignalOutcome {
  public:
-  explicit Packer(std::uint8_t* data) : data_(data) {}
-  template <std::size_t I>
-  bool real(double phys) {
-    return done<I>(encode_signal(Table[I], phys, data_));
-  }
-  template <std::size_t I>
-  bool integer(std::uint64_t v) {
-    static_assert(plain_integer(Table[I]));
-    if (v < static_cast<std::uint64_t>(Table[I].raw_lo) ||
-        v > static_cast<std::uint64_t>(Table[I].raw_hi)) {
-      return done<I>(CodecError::kOutOfRange);
-    }
-    put_raw(data_, Table[I].start_bit, Table[I].length, v);
-    return true;
-  }
   [[nodiscard]] CodecResult result() const { return result_; }
 
- private:
+ protected:
   template <std::size_t I>
   bool done(CodecError e) {
     static_assert(Table[I].role == SignalRole::kData);
@@ -174,42 +160,56 @@ class Packer {
     result_ = {e, static_cast<std::int8_t>(I)};
     return false;
   }
-  std::uint8_t* data_;
+  // The range check of a plain integer field, on its raw value.
+  template <std::size_t I>
+  static bool raw_in_range(std::uint64_t raw) {
+    static_assert(plain_integer(Table[I]));
+    return raw >= static_cast<std::uint64_t>(Table[I].raw_lo) &&
+           raw <= static_cast<std::uint64_t>(Table[I].raw_hi);
+  }
+
+ private:
   CodecResult result_{};
 };
 
 template <const auto& Table>
-class Unpacker {
+class Packer : public SignalOutcome<Table> {
+ public:
+  explicit Packer(std::uint8_t* data) : data_(data) {}
+  template <std::size_t I>
+  bool real(double phys) {
+    return this->template done<I>(encode_signal(Table[I], phys, data_));
+  }
+  template <std::size_t I>
+  bool integer(std::uint64_t v) {
+    if (!this->template raw_in_range<I>(v)) return this->template done<I>(CodecError::kOutOfRange);
+    put_raw(data_, Table[I].start_bit, Table[I].length, v);
+    return true;
+  }
+
+ private:
+  std::uint8_t* data_;
+};
+
+template <const auto& Table>
+class Unpacker : public SignalOutcome<Table> {
  public:
   explicit Unpacker(const std::uint8_t* data) : data_(data) {}
   template <std::size_t I>
   bool real(double& phys) {
-    return done<I>(decode_signal(Table[I], data_, phys));
+    return this->template done<I>(decode_signal(Table[I], data_, phys));
   }
   template <std::size_t I, class U>
   bool integer(U& v) {
-    static_assert(plain_integer(Table[I]) &&
-                  Table[I].raw_hi <= static_cast<std::int64_t>(static_cast<U>(~U{0})));
+    static_assert(Table[I].raw_hi <= static_cast<std::int64_t>(static_cast<U>(~U{0})));
     const std::uint64_t raw = get_raw(data_, Table[I].start_bit, Table[I].length);
-    if (raw < static_cast<std::uint64_t>(Table[I].raw_lo) ||
-        raw > static_cast<std::uint64_t>(Table[I].raw_hi)) {
-      return done<I>(CodecError::kOutOfRange);
-    }
+    if (!this->template raw_in_range<I>(raw)) return this->template done<I>(CodecError::kOutOfRange);
     v = static_cast<U>(raw);
     return true;
   }
-  [[nodiscard]] CodecResult result() const { return result_; }
 
  private:
-  template <std::size_t I>
-  bool done(CodecError e) {
-    static_assert(Table[I].role == SignalRole::kData);
-    if (e == CodecError::kNone) return true;
-    result_ = {e, static_cast<std::int8_t>(I)};
-    return false;
-  }
   const std::uint8_t* data_;
-  CodecResult result_{};
 };
 
 template <class M>
