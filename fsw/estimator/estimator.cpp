@@ -140,7 +140,7 @@ void Estimator::measurement_update(const DrillSample& s) {
   innovation_sigma_kg_ = std::sqrt(spread2);
   const double limit = cfg_.consistency_sigmas * innovation_sigma_kg_;
   const bool rejected = !(std::abs(innovation_kg_) <= limit);
-  rejected_run_ = rejected ? (rejected_run_ < quarantine_cycles_ ? rejected_run_ + 1 : rejected_run_) : 0;
+  rejected_run_ = rejected ? std::min(rejected_run_ + 1, quarantine_cycles_) : 0;
   if (rejected_run_ >= quarantine_cycles_) quarantined_ = true;
   inconsistent_ = rejected || quarantined_;
   // Never let an outlier, or cells that kept disagreeing, move the densities.
