@@ -131,19 +131,19 @@ class SensorSide {
         gyro_period_ns_(period_ns(p.gyro.rate_hz)),
         drill_period_ns_(period_ns(p.drill.rate_hz)) {}
 
+  // The caller visits every sample instant in increasing order (it stops at
+  // next_sample_ns()), so the instants due are kept as the next multiple of each period, by
+  // exact integer addition: no division per event.
   bool is_sample_time(std::int64_t t_ns) const {
-    return t_ns % gyro_period_ns_ == 0 || t_ns % drill_period_ns_ == 0;
+    return t_ns == next_gyro_ns_ || t_ns == next_drill_ns_;
   }
-  /// Next sample instant after t_ns.
-  std::int64_t next_event_after(std::int64_t t_ns) const {
-    const std::int64_t g = (t_ns / gyro_period_ns_ + 1) * gyro_period_ns_;
-    const std::int64_t d = (t_ns / drill_period_ns_ + 1) * drill_period_ns_;
-    return std::min(g, d);
-  }
+  /// The first sample instant not yet taken (after the last sample() call's t_ns).
+  std::int64_t next_sample_ns() const { return std::min(next_gyro_ns_, next_drill_ns_); }
 
   /// Takes the samples due at t_ns and appends their frames to `out`.
   void sample(std::int64_t t_ns, const TruthSample& truth, std::vector<can::CanFrame>& out) {
-    if (t_ns % gyro_period_ns_ == 0) {
+    if (t_ns == next_gyro_ns_) {
+      next_gyro_ns_ += gyro_period_ns_;
       const double dt = gyro_samples_ == 0 ? 0.0 : seconds(gyro_period_ns_);
       can::RateTelemetry m;
       m.sample = gyro_samples_++;
@@ -153,7 +153,8 @@ class SensorSide {
       push(m, rate_tx_, out);
       rate_in_cycle_ = true;
     }
-    if (t_ns % drill_period_ns_ == 0) {
+    if (t_ns == next_drill_ns_) {
+      next_drill_ns_ += drill_period_ns_;
       const DrillTruth d = drill_.sample(truth.drill);
       can::DrillTelemetry m;
       m.sample = drill_samples_++;
@@ -193,6 +194,7 @@ class SensorSide {
   Gyro gyro_;
   DrillSensors drill_;
   std::int64_t gyro_period_ns_, drill_period_ns_;
+  std::int64_t next_gyro_ns_{0}, next_drill_ns_{0};  // multiples of the periods, from 0
   std::uint32_t gyro_samples_{0}, drill_samples_{0};
   can::RateTelemetry last_rate_{};
   can::DrillTelemetry last_drill_{};
@@ -241,6 +243,9 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   const auto cycles =
       static_cast<std::int64_t>(std::ceil((duration - t0) / opt.cycle_s - 1e-9));
   const bool lockstep = opt.time == TimeMode::kLockstep;
+  // In process the FSW's frames are queued by the time the tick's send() returns: receiving
+  // never waits, so the lockstep loop needs no clock for the time left.
+  const bool in_process = dynamic_cast<const InprocLink*>(&link) != nullptr;
 
   Truth truth(scenario, params.plant, opt.cycle_s, t0);
   SensorSide sensors(params);
@@ -346,8 +351,10 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
       can::CanFrame in;
       while (got < 4) {
         const std::int64_t left =
-            opt.timeout_ns -
-            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - sent).count();
+            in_process ? opt.timeout_ns
+                       : opt.timeout_ns - std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                              Clock::now() - sent)
+                                              .count();
         if (left <= 0 || !link.receive(in, left))
           throw std::runtime_error("lockstep: the FSW did not answer tick " + std::to_string(k) +
                                    " within " + std::to_string(opt.timeout_ns / 1000000) +
@@ -392,7 +399,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     // with the next tick; in real time those between ticks go out when their time comes.
     const std::int64_t t_next = (k + 1) * cycle_ns;
     while (t_ns < t_next) {
-      const std::int64_t t_event = std::min(sensors.next_event_after(t_ns), t_next);
+      const std::int64_t t_event = std::min(sensors.next_sample_ns(), t_next);
       truth.advance_to(t0 + seconds(t_event), applied);
       t_ns = t_event;
       const bool sampling = sensors.is_sample_time(t_ns);
