@@ -16,15 +16,16 @@ class Rng {
 
   /// Uniform on [0, 1): the top 53 bits of one engine output, exactly representable.
   double uniform01();
-  /// Standard normal (mean 0, variance 1), Marsaglia's polar method.
+  /// Standard normal (mean 0, variance 1) by the ziggurat method (Marsaglia & Tsang, in
+  /// Doornik's form with 128 layers): one engine output per deviate on ~98.5 % of draws (its
+  /// low 7 bits pick the layer, the top 53 the abscissa), exact rejection in the wedges and
+  /// Marsaglia's exact tail beyond r = 3.4426.
   double normal();
   /// Raw engine output.
   std::uint64_t next_u64() { return engine_(); }
 
  private:
   std::mt19937_64 engine_;
-  bool have_spare_{false};
-  double spare_{0.0};
 };
 
 /// Seed of an independent stream `stream` derived from a scenario seed (SplitMix64 finaliser),

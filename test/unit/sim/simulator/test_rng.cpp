@@ -1,7 +1,9 @@
 // SIM-05: deterministic random numbers with library-independent distributions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "sim/simulator/rng.hpp"
 
@@ -50,4 +52,48 @@ TEST(Rng, SameSeedSameSequenceAndStreamsDiffer) {
   EXPECT_NE(sim::stream_seed(1, 0), sim::stream_seed(1, 1));
   EXPECT_NE(sim::stream_seed(1, 0), sim::stream_seed(2, 0));
   EXPECT_EQ(sim::stream_seed(3, 4), sim::stream_seed(3, 4));
+}
+
+// SIM-05: the ziggurat's deviates follow the normal law as a whole (Kolmogorov-Smirnov
+// against the exact CDF) and in each of its regions: boxes, wedges and the tail beyond
+// r = 3.4426, which only 0.06 % of draws reach (binned counts against the exact
+// probabilities).
+TEST(Rng, NormalPassesKolmogorovSmirnovAgainstTheNormalCdf) {
+  sim::Rng r(2024);
+  const int n = 200000;
+  std::vector<double> x(n);
+  for (double& v : x) v = r.normal();
+  std::sort(x.begin(), x.end());
+  double d = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double cdf = 0.5 * std::erfc(-x[static_cast<std::size_t>(i)] / std::sqrt(2.0));
+    d = std::max({d, cdf - static_cast<double>(i) / n, static_cast<double>(i + 1) / n - cdf});
+  }
+  // Critical value of the KS statistic at significance 0.001: 1.95 / sqrt(n) = 0.0044.
+  EXPECT_LT(d, 1.95 / std::sqrt(static_cast<double>(n)));
+}
+
+TEST(Rng, NormalBinCountsMatchTheExactProbabilitiesIncludingTheTail) {
+  sim::Rng r(77);
+  const int n = 2000000;
+  // Bin edges in |x|: inside the top layers, across the wedges, around r and deep in the tail.
+  const std::vector<double> edges{0.0, 0.1, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.3, 3.4426, 3.6, 4.0, 4.5, 1e300};
+  std::vector<long> pos(edges.size() - 1, 0), neg(edges.size() - 1, 0);
+  for (int i = 0; i < n; ++i) {
+    const double v = r.normal();
+    const double a = std::abs(v);
+    const auto k = static_cast<std::size_t>(std::upper_bound(edges.begin(), edges.end(), a) -
+                                            edges.begin() - 1);
+    (v < 0.0 ? neg : pos)[k]++;
+  }
+  for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
+    const double p = 0.5 * (std::erfc(edges[k] / std::sqrt(2.0)) -
+                            std::erfc(edges[k + 1] / std::sqrt(2.0)));  // one side
+    const double expected = p * n;
+    const double sigma = std::sqrt(expected * (1.0 - p));
+    // Five standard deviations per bin (26 bins: a false alarm has probability ~1e-5).
+    EXPECT_NEAR(static_cast<double>(pos[k]), expected, 5.0 * sigma) << "bin " << edges[k] << "+";
+    EXPECT_NEAR(static_cast<double>(neg[k]), expected, 5.0 * sigma) << "bin " << edges[k] << "-";
+  }
+  EXPECT_GT(pos[pos.size() - 2] + neg[neg.size() - 2], 0);  // the tail beyond 4 was sampled
 }
