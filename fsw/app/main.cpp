@@ -134,14 +134,27 @@ int load(const Args& a) {
   return -1;
 }
 
-void send_all(bsp::CanPort& port, const std::array<can::CanFrame, task::kTxFrames>& tx, int n) {
-  for (int i = 0; i < n; ++i) (void)port.send(tx[static_cast<std::size_t>(i)]);  // counted by the port
+// Sends tx[0..n); a refused frame is counted by the port.
+void send_all(bsp::CanPort& port, const can::CanFrame* tx, int n) {
+  for (int i = 0; i < n; ++i) (void)port.send(tx[i]);
+}
+
+// One cycle, its frames sent as they are made: the torque command first, then the next
+// cycle's input-free work and the telemetry (task::cycle's order and numbers). A lockstep
+// simulator reads the command while the rest is computed, and it waits for all four frames
+// before its next tick, so nothing moves onto the tick-to-command path.
+void run_cycle(bsp::CanPort& port, int n, std::uint32_t cycle, std::uint32_t missed) {
+  std::array<can::CanFrame, task::kTxFrames> tx{};
+  const task::Inputs in = task::receive(g_state, g_rx.data(), n, cycle, missed, port.bus_state().bus_off);
+  const task::Outputs out = task::step(g_state, in);
+  send_all(port, tx.data(), task::transmit_command(g_state, out, tx.data()));
+  task::prepare_next(g_state);
+  send_all(port, tx.data(), task::transmit_telemetry(g_state, out, tx.data()));
 }
 
 // Lockstep: collect frames until a tick arrives, run the cycle numbered by the tick, reply.
 [[noreturn]] void run_lockstep(bsp::CanPort& port) {
   can::E2eP01CheckState tick_e2e{};
-  std::array<can::CanFrame, task::kTxFrames> tx{};
   bsp::MonotonicClock clock;
   int n = 0;  // frames seen since the last tick; the first kMaxRxFrames are kept, the rest
               // are counted as dropped by task::receive
@@ -161,9 +174,7 @@ void send_all(bsp::CanPort& port, const std::array<can::CanFrame, task::kTxFrame
       // The tick only schedules: any frame whose CRC and content are right counts (its first
       // frame is INITIAL, a lost tick makes the next one OK-SOME-LOST or a re-sync).
       if (r.e2e == can::E2eStatus::kWrongCrc || !r.codec.ok()) continue;
-      int ntx = 0;
-      (void)task::cycle(g_state, g_rx.data(), n, tick.step, 0, port.bus_state().bus_off, tx, ntx);
-      send_all(port, tx, ntx);
+      run_cycle(port, n, tick.step, 0);
       n = 0;
     }
   }
@@ -176,7 +187,6 @@ void send_all(bsp::CanPort& port, const std::array<can::CanFrame, task::kTxFrame
   rategroup::Config rc;
   rc.period_ns = static_cast<std::int64_t>(period_s * 1e9 + 0.5);
   rategroup::RateGroup rg(rc, clock.now_ns() + rc.period_ns);
-  std::array<can::CanFrame, task::kTxFrames> tx{};
   std::uint64_t skipped_seen = 0;
   for (;;) {
     (void)clock.sleep_until_ns(rg.next_release_ns());
@@ -187,10 +197,7 @@ void send_all(bsp::CanPort& port, const std::array<can::CanFrame, task::kTxFrame
       g_rx[static_cast<std::size_t>(n++)] = f;
     const auto missed = static_cast<std::uint32_t>(rg.skipped() - skipped_seen);
     skipped_seen = rg.skipped();
-    int ntx = 0;
-    (void)task::cycle(g_state, g_rx.data(), n, static_cast<std::uint32_t>(info.release_index),
-                      missed, port.bus_state().bus_off, tx, ntx);
-    send_all(port, tx, ntx);
+    run_cycle(port, n, static_cast<std::uint32_t>(info.release_index), missed);
     (void)rg.end_cycle(clock.now_ns());
   }
 }

@@ -84,6 +84,9 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   estimator::capture_reset(s.capture);
   s.reference = reference::TorqueFree{};
   s.reference_revision = 0;
+  s.reference_ahead = reference::TorqueFree{};
+  s.reference_ahead_ok = false;
+  s.reference_ahead_ready = false;
   s.controller = hinf::reset();
   s.torque_fb_Nm.setZero();
   s.faults = modes::FaultState{};
@@ -146,6 +149,8 @@ Inputs receive(State& s, const can::CanFrame* frames, int count, std::uint32_t c
 Outputs step(State& s, const Inputs& in) {
   Outputs out;
   out.cycle = in.cycle;
+  const bool ahead_ready = s.reference_ahead_ready;
+  s.reference_ahead_ready = false;  // good for this step only
   if (!s.initialised) return out;  // zero torque, standby
   const FswConfig& c = s.config;
   const double elapsed_s = c.sample_time_s * (1.0 + static_cast<double>(in.missed_cycles));
@@ -225,7 +230,14 @@ Outputs step(State& s, const Inputs& in) {
     s.controller = hinf::reset();
     s.torque_fb_Nm.setZero();
   } else if (engaged(before) && engaged(s.mode.mode)) {
-    if (!reference::propagate(s.reference, elapsed_s)) s.reference.valid = false;
+    // prepare_next ran propagate(s.reference, sample_time_s) on this very reference; nothing
+    // since has touched it (only the branches above do, and they exclude this one).
+    if (ahead_ready && elapsed_s == c.sample_time_s) {
+      s.reference = s.reference_ahead;
+      if (!s.reference_ahead_ok) s.reference.valid = false;
+    } else if (!reference::propagate(s.reference, elapsed_s)) {
+      s.reference.valid = false;
+    }
   }
   // A better density estimate gives a better initial inertia: re-base the reference on it,
   // keeping the reference rate continuous.
@@ -307,28 +319,42 @@ Outputs step(State& s, const Inputs& in) {
   return out;
 }
 
-int transmit(State& s, const Outputs& out, std::array<can::CanFrame, kTxFrames>& tx) {
-  const auto mode = static_cast<can::FswMode>(static_cast<std::uint8_t>(out.mode));
-  int n = 0;
-  auto put = [&](can::CodecResult r) {
-    if (r.ok()) {
-      ++n;
-    } else if (s.tx.encode_errors < 0xFFFFFFFFu) {
-      ++s.tx.encode_errors;
-    }
-  };
+namespace {
+
+// Counts a frame encoded into tx[n], or the encode error (the slot is then reused).
+void count_encoded(State& s, const can::CodecResult r, int& n) {
+  if (r.ok()) {
+    ++n;
+  } else if (s.tx.encode_errors < 0xFFFFFFFFu) {
+    ++s.tx.encode_errors;
+  }
+}
+
+can::FswMode mode_of(const Outputs& out) {
+  return static_cast<can::FswMode>(static_cast<std::uint8_t>(out.mode));
+}
+
+}  // namespace
+
+int transmit_command(State& s, const Outputs& out, can::CanFrame* tx) {
   can::TorqueCommand cmd;
   cmd.cycle = out.cycle;
-  cmd.mode = mode;
+  cmd.mode = mode_of(out);
   cmd.torque_Nm = out.torque_Nm;
   cmd.saturated_axes = out.saturated_axes;
-  put(can::encode_protected(cmd, s.tx.torque, tx[static_cast<std::size_t>(n)]));
+  int n = 0;
+  count_encoded(s, can::encode_protected(cmd, s.tx.torque, tx[0]), n);
+  return n;
+}
+
+int transmit_telemetry(State& s, const Outputs& out, can::CanFrame* tx) {
+  int n = 0;
   can::FswStatus st;
   st.cycle = out.cycle;
-  st.mode = mode;
+  st.mode = mode_of(out);
   st.overruns = out.overruns;
   st.faults = (out.faults_active & 0xFFFFu) | ((out.faults_latched & 0xFFFFu) << 16);
-  put(can::encode_protected(st, s.tx.status, tx[static_cast<std::size_t>(n)]));
+  count_encoded(s, can::encode_protected(st, s.tx.status, tx[n]), n);
   can::MassPropsEstimate e;
   e.cycle = out.cycle;
   e.mass_kg = out.telemetry.mass_kg;
@@ -338,9 +364,22 @@ int transmit(State& s, const Outputs& out, std::array<can::CanFrame, kTxFrames>&
   can::MassPropsA a;
   can::MassPropsB b;
   can::split(e, a, b);
-  put(can::encode_protected(a, s.tx.mass_a, tx[static_cast<std::size_t>(n)]));
-  put(can::encode_protected(b, s.tx.mass_b, tx[static_cast<std::size_t>(n)]));
+  count_encoded(s, can::encode_protected(a, s.tx.mass_a, tx[n]), n);
+  count_encoded(s, can::encode_protected(b, s.tx.mass_b, tx[n]), n);
   return n;
+}
+
+int transmit(State& s, const Outputs& out, std::array<can::CanFrame, kTxFrames>& tx) {
+  const int n = transmit_command(s, out, tx.data());
+  return n + transmit_telemetry(s, out, tx.data() + n);
+}
+
+void prepare_next(State& s) {
+  s.reference_ahead_ready = false;
+  if (!s.initialised || !engaged(s.mode.mode) || !s.reference.valid) return;
+  s.reference_ahead = s.reference;
+  s.reference_ahead_ok = reference::propagate(s.reference_ahead, s.config.sample_time_s);
+  s.reference_ahead_ready = true;
 }
 
 Outputs cycle(State& s, const can::CanFrame* frames, int count, std::uint32_t cycle_number,
@@ -348,7 +387,9 @@ Outputs cycle(State& s, const can::CanFrame* frames, int count, std::uint32_t cy
               int& tx_count) {
   const Inputs in = receive(s, frames, count, cycle_number, missed_cycles, bus_off);
   const Outputs out = step(s, in);
-  tx_count = transmit(s, out, tx);
+  const int n = transmit_command(s, out, tx.data());
+  prepare_next(s);
+  tx_count = n + transmit_telemetry(s, out, tx.data() + n);
   return out;
 }
 

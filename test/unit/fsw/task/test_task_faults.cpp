@@ -247,5 +247,81 @@ TEST(TaskDeterminism, BitIdenticalForIdenticalInputs) {
   EXPECT_EQ(o1.faults_active, o2.faults_active);
 }
 
+// TSK-21: prepare_next never changes a number. Inputs recorded over engagement, missed
+// cycles, a disarm / re-engagement and a safe-mode spell are replayed into two fresh states:
+// one through task::cycle (which does the next cycle's reference propagation ahead), one
+// through receive + step + transmit alone (which propagates inline, as before). Commands,
+// telemetry and frames agree bit for bit in every cycle, and the prepared reference was
+// really used in the engaged cycles without a missed cycle.
+TEST(TaskDeterminism, ReferencePreparedAheadChangesNothing) {
+  ClosedLoop loop(LoopOptions{}, reference_fsw_config(), hinf::generated::kReference);
+  loop.record(true);
+  can::E2eP01ProtectState gtx{};
+  std::uint32_t seq = 0;
+  const auto ground = [&](can::GroundCommandCode code) {
+    return [&, code](int, double, CycleTamper& t) {
+      can::GroundCommand g;
+      g.command = code;
+      g.sequence = ++seq;
+      can::CanFrame f;
+      ASSERT_TRUE(can::encode_protected(g, gtx, f).ok());
+      t.frames.push_back(f);
+    };
+  };
+  loop.run_until(40.0, [](int k, double, CycleTamper& t) {
+    if (k % 97 == 0) t.missed = 1 + static_cast<std::uint32_t>(k % 2);  // now and then late
+  });
+  ASSERT_EQ(loop.last().mode, Mode::kActive);
+  loop.cycle(ground(can::GroundCommandCode::kNone));
+  loop.cycle(ground(can::GroundCommandCode::kDisarm));
+  ASSERT_EQ(loop.last().mode, Mode::kStandby);
+  loop.run_until(loop.t_s() + 12.0);
+  ASSERT_EQ(loop.last().mode, Mode::kActive);
+  for (int i = 0; i < 4; ++i) loop.cycle([](int, double, CycleTamper& t) { drop(t.frames, can::kIdRateTelemetry); });
+  loop.run_until(loop.t_s() + 5.0);
+  ASSERT_EQ(loop.last().mode, Mode::kActive);
+
+  const task::FswConfig cfg = reference_fsw_config();
+  auto ahead = std::make_unique<task::State>();
+  auto inline_only = std::make_unique<task::State>();
+  ASSERT_EQ(task::init(*ahead, cfg, hinf::generated::kReference).status, task::InitStatus::kOk);
+  ASSERT_EQ(task::init(*inline_only, cfg, hinf::generated::kReference).status, task::InitStatus::kOk);
+  int used = 0;
+  int engaged_on_time = 0;
+  const auto& rec = loop.recorded();
+  for (std::size_t k = 0; k < rec.size(); ++k) {
+    const auto& r = rec[k];
+    const int n = static_cast<int>(r.frames.size());
+    const auto cyc = static_cast<std::uint32_t>(k);
+    const bool was_engaged = ahead->mode.mode == Mode::kActive || ahead->mode.mode == Mode::kSafe;
+    const bool ready = ahead->reference_ahead_ready;
+    std::array<can::CanFrame, task::kTxFrames> tx_a{}, tx_b{};
+    int na = 0;
+    const task::Outputs a = task::cycle(*ahead, r.frames.data(), n, cyc, r.missed, r.bus_off, tx_a, na);
+    const task::Inputs in = task::receive(*inline_only, r.frames.data(), n, cyc, r.missed, r.bus_off);
+    const task::Outputs b = task::step(*inline_only, in);
+    const int nb = task::transmit(*inline_only, b, tx_b);
+    ASSERT_EQ(std::memcmp(a.torque_Nm.data(), b.torque_Nm.data(), sizeof(Vec3)), 0) << k;
+    ASSERT_EQ(std::memcmp(a.telemetry.rate_ref_radps.data(), b.telemetry.rate_ref_radps.data(), sizeof(Vec3)), 0) << k;
+    ASSERT_EQ(std::memcmp(a.telemetry.torque_ff_Nm.data(), b.telemetry.torque_ff_Nm.data(), sizeof(Vec3)), 0) << k;
+    ASSERT_EQ(a.mode, b.mode) << k;
+    ASSERT_EQ(a.faults_active, b.faults_active) << k;
+    ASSERT_EQ(na, nb) << k;
+    for (int i = 0; i < na; ++i) {
+      const auto& fa = tx_a[static_cast<std::size_t>(i)];
+      const auto& fb = tx_b[static_cast<std::size_t>(i)];
+      ASSERT_EQ(fa.id, fb.id) << k;
+      ASSERT_EQ(fa.len, fb.len) << k;
+      ASSERT_EQ(std::memcmp(fa.data.data(), fb.data.data(), fa.len), 0) << k << " frame " << i;
+    }
+    if (was_engaged && r.missed == 0 && a.mode != Mode::kStandby) {
+      ++engaged_on_time;
+      if (ready) ++used;
+    }
+  }
+  EXPECT_GT(engaged_on_time, 300);
+  EXPECT_GE(used, engaged_on_time - 2);  // all but the re-engagement's first cycles
+}
+
 }  // namespace
 }  // namespace spinhold::testing
