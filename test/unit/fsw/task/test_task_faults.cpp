@@ -57,6 +57,22 @@ Outcome inject(ClosedLoop& loop, int faulty, const Hook& hook) {
   return r;
 }
 
+// The ground station: each call gives a hook that adds one E2E-protected ground command.
+struct GroundSender {
+  can::E2eP01ProtectState e2e{};
+  std::uint32_t sequence{0};
+  Hook operator()(can::GroundCommandCode code) {
+    return [this, code](int, double, CycleTamper& t) {
+      can::GroundCommand g;
+      g.command = code;
+      g.sequence = ++sequence;
+      can::CanFrame f;
+      ASSERT_TRUE(can::encode_protected(g, e2e, f).ok());
+      t.frames.push_back(f);
+    };
+  }
+};
+
 void drop(std::vector<can::CanFrame>& frames, std::uint32_t id) {
   std::erase_if(frames, [id](const can::CanFrame& f) { return f.id == id; });
 }
@@ -199,18 +215,7 @@ TEST(TaskFaults, CommandInvalid) {
 // new capture), reset-faults clears the latched bits.
 TEST(TaskFaults, GroundCommands) {
   ClosedLoop loop = active_loop();
-  can::E2eP01ProtectState gtx{};
-  std::uint32_t seq = 0;
-  auto send = [&](can::GroundCommandCode code) {
-    return [&, code](int, double, CycleTamper& t) {
-      can::GroundCommand g;
-      g.command = code;
-      g.sequence = ++seq;
-      can::CanFrame f;
-      ASSERT_TRUE(can::encode_protected(g, gtx, f).ok());
-      t.frames.push_back(f);
-    };
-  };
+  GroundSender send;
   // The receiver's first ground frame only initialises its E2E check: send a heartbeat first.
   loop.cycle(send(can::GroundCommandCode::kNone));
   loop.cycle(send(can::GroundCommandCode::kDisarm));
@@ -256,18 +261,7 @@ TEST(TaskDeterminism, BitIdenticalForIdenticalInputs) {
 TEST(TaskDeterminism, ReferencePreparedAheadChangesNothing) {
   ClosedLoop loop(LoopOptions{}, reference_fsw_config(), hinf::generated::kReference);
   loop.record(true);
-  can::E2eP01ProtectState gtx{};
-  std::uint32_t seq = 0;
-  const auto ground = [&](can::GroundCommandCode code) {
-    return [&, code](int, double, CycleTamper& t) {
-      can::GroundCommand g;
-      g.command = code;
-      g.sequence = ++seq;
-      can::CanFrame f;
-      ASSERT_TRUE(can::encode_protected(g, gtx, f).ok());
-      t.frames.push_back(f);
-    };
-  };
+  GroundSender ground;
   loop.run_until(40.0, [](int k, double, CycleTamper& t) {
     if (k % 97 == 0) t.missed = 1 + static_cast<std::uint32_t>(k % 2);  // now and then late
   });
