@@ -17,19 +17,31 @@ bool is_spd(const Mat3& m) {
 }
 
 // One implicit-midpoint step H1 = H0 - h * (I^-1 Hm) x Hm, Hm = (H0 + H1)/2, solved by
-// fixed-point iteration. The map contracts by about h|w| per iteration, so a handful of
-// iterations reach rounding level for the rates this task sees.
-Vec3 midpoint_step(const Mat3& inv, const Vec3& h0, double h) {
+// fixed-point iteration from an explicit Euler guess. The map's Lipschitz constant is at most
+// lip = |h| ||I^-1|| |Hm| (about h|w|, 1e-4 at 10 Hz), so after an iterate that moved by
+// `change` the fixed point is within lip / (1 - lip) * change of it: once that is below a
+// quarter of an ulp of the largest component the iterate is accepted, without the extra
+// iteration that would only confirm it. inv_norm bounds ||I^-1|| (2-norm) from above.
+Vec3 midpoint_step(const Mat3& inv, double inv_norm, const Vec3& h0, double h) {
+  const double scale = h0.cwiseAbs().maxCoeff();
+  // |Hm| <= sqrt(3) max|Hm_i| and Hm stays within a fraction lip of H0: 1.75 covers both.
+  const double lip = std::abs(h) * inv_norm * 1.75 * scale;
+  // lip / (1 - lip) <= 2 lip while lip <= 1/2; beyond that only the exact test applies.
+  const double gain = lip <= 0.5 ? 2.0 * 1.75 * lip : HUGE_VAL;  // 1.75 >= sqrt(3): 2- to max-norm
+  const double quarter_ulp = 0x1.0p-55 * scale;
   Vec3 h1 = h0 - h * (inv * h0).cross(h0);
   for (int i = 0; i < kMaxIterations; ++i) {
     const Vec3 hm = 0.5 * (h0 + h1);
     const Vec3 next = h0 - h * (inv * hm).cross(hm);
     const double change = (next - h1).cwiseAbs().maxCoeff();
     h1 = next;
-    if (change <= 1e-17 * h0.cwiseAbs().maxCoeff()) break;
+    if (change <= 1e-17 * scale || gain * change <= quarter_ulp) break;
   }
   return h1;
 }
+
+// Upper bound of the 2-norm of a symmetric matrix: its largest absolute row sum.
+double norm_bound(const Mat3& m) { return m.cwiseAbs().rowwise().sum().maxCoeff(); }
 
 }  // namespace
 
@@ -54,10 +66,11 @@ bool propagate(TorqueFree& ref, double dt_s) {
   const double cbrt2 = std::cbrt(2.0);
   const double w1 = 1.0 / (2.0 - cbrt2);
   const double w0 = -cbrt2 * w1;
+  const double inv_norm = norm_bound(ref.inertia_inv_perkgm2);
   Vec3 h = ref.momentum_Nms;
-  h = midpoint_step(ref.inertia_inv_perkgm2, h, w1 * dt_s);
-  h = midpoint_step(ref.inertia_inv_perkgm2, h, w0 * dt_s);
-  h = midpoint_step(ref.inertia_inv_perkgm2, h, w1 * dt_s);
+  h = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h, w1 * dt_s);
+  h = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h, w0 * dt_s);
+  h = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h, w1 * dt_s);
   if (!h.allFinite()) return false;
   ref.momentum_Nms = h;
   return true;

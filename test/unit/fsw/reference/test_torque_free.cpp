@@ -96,6 +96,41 @@ TEST(TorqueFree, AccelerationMatchesFiniteDifference) {
   EXPECT_LT((fd - a).norm() / a.norm(), 1e-6);
 }
 
+// REF-07: each propagate() is the Yoshida composition of implicit-midpoint steps solved to
+// rounding level: the iteration's early acceptance leaves no more than rounding behind.
+// Independent route: the same composition in long double, each implicit equation iterated
+// 60 times (far past convergence), from slow (task rate) to the fastest allowed step.
+TEST(TorqueFree, StepIsTheConvergedImplicitMidpointComposition) {
+  using LVec = Eigen::Matrix<long double, 3, 1>;
+  using LMat = Eigen::Matrix<long double, 3, 3>;
+  const Mat3 inertia = triaxial_inertia();
+  for (const double scale : {1.0, 30.0, 300.0}) {
+    for (const double dt : {0.1, 1.0}) {
+      const Vec3 w0 = scale * kThesisRate;
+      if (dt * w0.norm() > 0.1) continue;
+      TorqueFree ref = make_reference(inertia, w0);
+      const LMat inv = ref.inertia_inv_perkgm2.cast<long double>();
+      LVec h = ref.momentum_Nms.cast<long double>();
+      ASSERT_TRUE(propagate(ref, dt));
+      const long double c = std::cbrt(2.0L), w1 = 1.0L / (2.0L - c), wm = -c * w1;
+      for (const long double w : {w1, wm, w1}) {
+        const long double step = w * dt;
+        LVec h1 = h;
+        for (int i = 0; i < 60; ++i) {
+          const LVec hm = 0.5L * (h + h1);
+          h1 = h - step * (inv * hm).cross(hm);
+        }
+        h = h1;
+      }
+      const Vec3 exact = h.cast<double>();
+      // A few roundings of the double evaluation, nothing from the iteration.
+      EXPECT_LT((ref.momentum_Nms - exact).cwiseAbs().maxCoeff(),
+                8e-16 * exact.cwiseAbs().maxCoeff())
+          << "rate x" << scale << ", dt " << dt;
+    }
+  }
+}
+
 // REF-06: invalid inputs give an invalid reference that refuses to move.
 TEST(TorqueFree, RejectsInvalidInputs) {
   Mat3 not_pd = Vec3{1.0, 1.0, -1.0}.asDiagonal();
