@@ -3,10 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 namespace spinhold::simulator {
 
 TruthReference::TruthReference(const Mat3& inertia0_kgm2, const Vec3& omega0_radps)
-    : inv_(inertia0_kgm2.inverse()), h_(inertia0_kgm2 * omega0_radps) {}
+    : inv_(inertia0_kgm2.inverse()), h_(inertia0_kgm2 * omega0_radps) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(inertia0_kgm2, Eigen::EigenvaluesOnly);
+  // 1 % above the bound: RK4 keeps |H| only to truncation and rounding.
+  rate_bound_radps_ = 1.01 * h_.norm() / es.eigenvalues()(0);
+}
 
 Eigen::Vector4d quaternion_rate(const Eigen::Vector4d& q, const Vec3& w) {
   // q = (w, x, y, z); q (x) (0, w) / 2
@@ -17,8 +23,12 @@ Eigen::Vector4d quaternion_rate(const Eigen::Vector4d& q, const Vec3& w) {
 }
 
 void TruthReference::advance(double dt_s) {
-  const double turn = (inv_ * h_).norm() * dt_s;
-  const int n = std::max(1, static_cast<int>(std::ceil(turn / 1e-3)));
+  if (dt_s != last_dt_s_) {
+    const double turn = rate_bound_radps_ * dt_s;
+    last_n_ = std::max(1, static_cast<int>(std::ceil(turn / 1e-3)));
+    last_dt_s_ = dt_s;
+  }
+  const int n = last_n_;
   const double h = dt_s / n;
   Eigen::Vector4d q(q_.w(), q_.x(), q_.y(), q_.z());
   for (int i = 0; i < n; ++i) {

@@ -12,7 +12,7 @@ class TruthReference {
  public:
   TruthReference(const Mat3& inertia0_kgm2, const Vec3& omega0_radps);
   /// Advances by dt_s with classical RK4 on (H, q); dt_s is split so that no step turns the
-  /// body by more than 1e-3 rad.
+  /// body by more than 1e-3 rad (by the bound |w| <= |H| / I_min, |H| being conserved).
   void advance(double dt_s);
   Vec3 omega_radps() const { return inv_ * h_; }
   const Eigen::Quaterniond& attitude() const { return q_; }
@@ -20,6 +20,9 @@ class TruthReference {
  private:
   Mat3 inv_;
   Vec3 h_;
+  double rate_bound_radps_;  // |H0| / smallest principal inertia >= |w| at all times
+  double last_dt_s_{0.0};    // the split of the last step length (runs use one length)
+  int last_n_{1};
   Eigen::Quaterniond q_{Eigen::Quaterniond::Identity()};
 };
 
