@@ -22,6 +22,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Spacing of the truth's exact mass-property evaluations (ResampledMassProps; docs/sdd/sim.md,
+// SIM-02): cubic Hermite in between is within 2e-14 of I_G and 3e-13 of |h| along the
+// reference scenario, at a fifth of the evaluations of a 0.1 s cycle.
+constexpr double kTruthResample_s = 0.5;
+
 std::int64_t period_ns(double rate_hz) {
   return static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
 }
@@ -247,7 +252,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   // never waits, so the lockstep loop needs no clock for the time left.
   const bool in_process = dynamic_cast<const InprocLink*>(&link) != nullptr;
 
-  Truth truth(scenario, params.plant, opt.cycle_s, t0);
+  Truth truth(scenario, params.plant, opt.cycle_s, t0, plant::Midpoint::kHermite, kTruthResample_s);
   SensorSide sensors(params);
   Thrusters thrusters(params.thrusters);
   FswReceiver rx;

@@ -1,6 +1,10 @@
 #include "sim/simulator/truth.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 namespace spinhold::simulator {
 namespace {
@@ -22,8 +26,134 @@ plant::Variant to_plant_variant(PlantVariant v) {
   throw std::invalid_argument("unknown plant variant");
 }
 
+ResampledMassProps::ResampledMassProps(const scenario::Timeline& timeline, bool thesis_inertia,
+                                       double spacing_s)
+    : timeline_(timeline), thesis_(thesis_inertia), spacing_s_(spacing_s) {
+  if (!(spacing_s > 0.0) || !std::isfinite(spacing_s))
+    throw std::invalid_argument("resampled mass properties: spacing must be > 0");
+  breakpoints_ = plant::profile_breakpoints(timeline_.profiles());  // ascending
+  for (double& b : breakpoints_) b += timeline_.profile_start_s();
+}
+
+void ResampledMassProps::exact(double t_s, massprops::Side side, Node& out) const {
+  out.t_s = t_s;
+  timeline_.evaluate(t_s, side, out.state, out.mp);
+}
+
+void ResampledMassProps::seek(double t_s, massprops::Side side) {
+  auto next_node = [this](double t) {
+    // The next multiple of the spacing (not one rounding away), or an earlier breakpoint.
+    double g = (std::floor(t / spacing_s_) + 1.0) * spacing_s_;
+    if (g - t <= 1e-9 * std::max(1.0, std::fabs(t))) g += spacing_s_;
+    const auto it = std::upper_bound(breakpoints_.begin(), breakpoints_.end(), t);
+    return it != breakpoints_.end() && *it < g ? *it : g;
+  };
+  if (!started_) {
+    exact(t_s, massprops::Side::kAfter, a_);
+    exact(next_node(t_s), massprops::Side::kBefore, b_);
+    started_ = true;
+  }
+  while (t_s > b_.t_s || (t_s == b_.t_s && side == massprops::Side::kAfter)) {
+    // b_ becomes the start: at a breakpoint its limit from after is another value.
+    if (std::binary_search(breakpoints_.begin(), breakpoints_.end(), b_.t_s))
+      exact(b_.t_s, massprops::Side::kAfter, a_);
+    else
+      a_ = b_;
+    exact(next_node(a_.t_s), massprops::Side::kBefore, b_);
+  }
+}
+
+void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
+                                     massprops::MassProperties& out) const {
+  const double h = b_.t_s - a_.t_s;
+  const double f = (t_s - a_.t_s) / h;
+  const double g = 1.0 - f;
+  // Cubic Hermite basis and its derivative in t.
+  const double h00 = (1.0 + 2.0 * f) * g * g, h10 = h * f * g * g;
+  const double h01 = f * f * (3.0 - 2.0 * f), h11 = -h * f * f * g;
+  const double d00 = -6.0 * f * g / h, d10 = g * (1.0 - 3.0 * f);
+  const double d01 = -d00, d11 = f * (3.0 * f - 2.0);
+  const auto value = [&](const auto& y0, const auto& r0, const auto& y1, const auto& r1) {
+    using T = std::decay_t<decltype(y0)>;
+    return T(h00 * y0 + h10 * r0 + h01 * y1 + h11 * r1);
+  };
+  const auto rate = [&](const auto& y0, const auto& r0, const auto& y1, const auto& r1) {
+    using T = std::decay_t<decltype(y0)>;
+    return T(d00 * y0 + d10 * r0 + d01 * y1 + d11 * r1);
+  };
+  const massprops::MassProperties& a = a_.mp;
+  const massprops::MassProperties& b = b_.mp;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  out = massprops::MassProperties{};
+  out.core_mass_kg = out.transit_mass_kg = out.bookkeeping_residual_kg = out.outflow_kgps = nan;
+  out.barycenter_acceleration_mps2.setConstant(nan);
+  out.about_D.m_kg = nan;
+  out.about_D.s_kgm.setConstant(nan);
+  out.about_D.p_kgm2.setConstant(nan);
+  out.h_core_Nms.setConstant(nan);
+  out.h_transit_Nms.setConstant(nan);
+  out.mass_kg = g * a.mass_kg + f * b.mass_kg;
+  out.stored_mass_kg = value(a.stored_mass_kg, a_.state.store.arrival_kgps, b.stored_mass_kg,
+                             b_.state.store.arrival_kgps);
+  out.discarded_mass_kg = value(a.discarded_mass_kg, a_.state.discard.arrival_kgps,
+                                b.discarded_mass_kg, b_.state.discard.arrival_kgps);
+  out.barycenter_m = value(a.barycenter_m, a.barycenter_velocity_mps, b.barycenter_m,
+                           b.barycenter_velocity_mps);
+  out.barycenter_velocity_mps = rate(a.barycenter_m, a.barycenter_velocity_mps, b.barycenter_m,
+                                     b.barycenter_velocity_mps);
+  if (thesis_) {
+    out.inertia_D_kgm2 = value(a.inertia_D_kgm2, a.inertia_D_rate_kgm2ps, b.inertia_D_kgm2,
+                               b.inertia_D_rate_kgm2ps);
+    out.inertia_D_rate_kgm2ps = rate(a.inertia_D_kgm2, a.inertia_D_rate_kgm2ps, b.inertia_D_kgm2,
+                                     b.inertia_D_rate_kgm2ps);
+    out.inertia_G_kgm2.setConstant(nan);
+    out.inertia_G_rate_kgm2ps.setConstant(nan);
+  } else {
+    out.inertia_G_kgm2 = value(a.inertia_G_kgm2, a.inertia_G_rate_kgm2ps, b.inertia_G_kgm2,
+                               b.inertia_G_rate_kgm2ps);
+    out.inertia_G_rate_kgm2ps = rate(a.inertia_G_kgm2, a.inertia_G_rate_kgm2ps, b.inertia_G_kgm2,
+                                     b.inertia_G_rate_kgm2ps);
+    out.inertia_D_kgm2.setConstant(nan);
+    out.inertia_D_rate_kgm2ps.setConstant(nan);
+  }
+  out.h_rel_Nms = value(a.h_rel_Nms, a.h_rel_rate_Nm, b.h_rel_Nms, b.h_rel_rate_Nm);
+  out.h_rel_rate_Nm = rate(a.h_rel_Nms, a.h_rel_rate_Nm, b.h_rel_Nms, b.h_rel_rate_Nm);
+
+  const massprops::ExtractionState& sa = a_.state;
+  const massprops::ExtractionState& sb = b_.state;
+  st = massprops::ExtractionState{};
+  st.core_bottom_z_m = value(sa.core_bottom_z_m, sa.core_bottom_rate_mps, sb.core_bottom_z_m,
+                             sb.core_bottom_rate_mps);
+  st.core_bottom_rate_mps = value(sa.core_bottom_rate_mps, sa.core_bottom_accel_mps2,
+                                  sb.core_bottom_rate_mps, sb.core_bottom_accel_mps2);
+  st.core_bottom_accel_mps2 = rate(sa.core_bottom_rate_mps, sa.core_bottom_accel_mps2,
+                                   sb.core_bottom_rate_mps, sb.core_bottom_accel_mps2);
+  st.stored_fraction = st.stored_fraction_rate_ps = nan;
+  st.store.arrived_kg = out.stored_mass_kg;
+  st.discard.arrived_kg = out.discarded_mass_kg;
+  st.store.transit_kg = st.discard.transit_kg = nan;
+  st.mouth_segment = sa.mouth_segment;
+}
+
+void ResampledMassProps::evaluate(double t_s, massprops::Side side,
+                                  massprops::ExtractionState& state,
+                                  massprops::MassProperties& out) {
+  if (started_ && (t_s < a_.t_s || (t_s == a_.t_s && side == massprops::Side::kBefore))) {
+    timeline_.evaluate(t_s, side, state, out);  // behind the interval: not on the plant's path
+    return;
+  }
+  seek(t_s, side);
+  const Node* n = t_s == a_.t_s ? &a_ : t_s == b_.t_s ? &b_ : nullptr;
+  if (n != nullptr) {  // a node: the exact values
+    state = n->state;
+    out = n->mp;
+    return;
+  }
+  interpolate(t_s, state, out);
+}
+
 Truth::Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_s, double t0_s,
-             plant::Midpoint midpoint)
+             plant::Midpoint midpoint, double resample_s)
     : timeline_(s),
       reference_(variant_inertia(variant, timeline_.at(0.0)), s.spin.omega0_radps),
       inertia0_(variant_inertia(variant, timeline_.at(0.0))),
@@ -36,11 +166,17 @@ Truth::Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_
   opt.midpoint = midpoint;
   opt.breakpoints = plant::profile_breakpoints(timeline_.profiles());
   for (double& b : opt.breakpoints) b += timeline_.profile_start_s();
+  if (resample_s > 0.0)
+    resampled_ = std::make_unique<ResampledMassProps>(timeline_, variant == PlantVariant::kThesis,
+                                                      resample_s);
   plant_ = std::make_unique<plant::Plant>(
       opt,
       [this](double t, massprops::Side side) {
         MassProperties mp;
-        timeline_.evaluate(t, side, state_, mp);
+        if (resampled_)
+          resampled_->evaluate(t, side, state_, mp);
+        else
+          timeline_.evaluate(t, side, state_, mp);
         state_t_s_ = t;
         return mp;
       },
