@@ -459,34 +459,55 @@ double dare_residual(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q, co
 
 // ---- the two designs -----------------------------------------------------------------------
 
-LoopShaping design_continuous(const StateSpace& gs, double factor) {
+namespace {
+
+// What both designs start from: the normalised coprime-factor design's two Riccati equations
+// for the shaped plant, control (X: A, B, C'C) and filter (Z: A', C', BB'), continuous or
+// discrete, solved by SLICOT SB02OD and checked (stabilisable and detectable first; residuals,
+// rcond and X, Z >= 0 after); then gamma_min = sqrt(1 + rho(XZ)), eps_max and gamma.
+LoopShaping riccati_stage(const StateSpace& gs, const double factor, const bool discrete) {
   LoopShaping ls;
   ls.gs = gs;
+  const MatrixXd& a = ls.gs.a;
+  const MatrixXd& b = ls.gs.b;
+  const MatrixXd& c = ls.gs.c;
+  const char* plant = discrete ? "discrete shaped plant" : "continuous shaped plant";
+  check_pbh(a, b, discrete, plant, "stabilisable");
+  check_pbh(a.transpose(), c.transpose(), discrete, plant, "detectable");
+  const MatrixXd q = c.transpose() * c;
+  const MatrixXd bb = b * b.transpose();
+  const auto solve = discrete ? slicot::dare : slicot::care;
+  const auto residual = discrete ? dare_residual : care_residual;
+  const auto xs = solve(a, b, q, discrete ? "discrete control Riccati equation (X)"
+                                          : "continuous control Riccati equation (X)");
+  const auto zs = solve(a.transpose(), c.transpose(), bb,
+                        discrete ? "discrete filter Riccati equation (Z)"
+                                 : "continuous filter Riccati equation (Z)");
+  ls.x = xs.x;
+  ls.z = zs.x;
+  ls.rcond_x = xs.rcond;
+  ls.rcond_z = zs.rcond;
+  ls.residual_x = residual(a, b, q, ls.x);
+  ls.residual_z = residual(a.transpose(), c.transpose(), bb, ls.z);
+  ls.min_eig_x = min_sym_eig(ls.x);
+  ls.min_eig_z = min_sym_eig(ls.z);
+  check_riccati(ls, discrete ? "discrete" : "continuous");
+  ls.gamma_min = std::sqrt(1.0 + rho(ls.x * ls.z));
+  ls.eps_max = 1.0 / ls.gamma_min;
+  ls.gamma = factor * ls.gamma_min;
+  return ls;
+}
+
+}  // namespace
+
+LoopShaping design_continuous(const StateSpace& gs, double factor) {
+  LoopShaping ls = riccati_stage(gs, factor, false);
   const MatrixXd& a = gs.a;
   const MatrixXd& b = gs.b;
   const MatrixXd& c = gs.c;
   const Index n = gs.order();
   const Index m = gs.inputs();
-  check_pbh(a, b, false, "continuous shaped plant", "stabilisable");
-  check_pbh(a.transpose(), c.transpose(), false, "continuous shaped plant", "detectable");
-  const MatrixXd q = c.transpose() * c;
-  const MatrixXd bb = b * b.transpose();
-  const auto xs = slicot::care(a, b, q, "continuous control Riccati equation (X)");
-  const auto zs = slicot::care(a.transpose(), c.transpose(), bb, "continuous filter Riccati equation (Z)");
-  ls.x = xs.x;
-  ls.z = zs.x;
-  ls.rcond_x = xs.rcond;
-  ls.rcond_z = zs.rcond;
-  ls.residual_x = care_residual(a, b, q, ls.x);
-  ls.residual_z = care_residual(a.transpose(), c.transpose(), bb, ls.z);
-  ls.min_eig_x = min_sym_eig(ls.x);
-  ls.min_eig_z = min_sym_eig(ls.z);
-  check_riccati(ls, "continuous");
-
   const MatrixXd xz = ls.x * ls.z;
-  ls.gamma_min = std::sqrt(1.0 + rho(xz));
-  ls.eps_max = 1.0 / ls.gamma_min;
-  ls.gamma = factor * ls.gamma_min;
   const double g2 = ls.gamma * ls.gamma;
   const MatrixXd eye = MatrixXd::Identity(n, n);
 
@@ -516,32 +537,12 @@ LoopShaping design_continuous(const StateSpace& gs, double factor) {
 }
 
 LoopShaping design_discrete(const StateSpace& gs, double factor) {
-  LoopShaping ls;
-  ls.gs = gs;
+  LoopShaping ls = riccati_stage(gs, factor, true);
   const MatrixXd& a = gs.a;
   const MatrixXd& b = gs.b;
   const MatrixXd& c = gs.c;
   const Index n = gs.order();
   const Index p = gs.outputs();
-  check_pbh(a, b, true, "discrete shaped plant", "stabilisable");
-  check_pbh(a.transpose(), c.transpose(), true, "discrete shaped plant", "detectable");
-  const MatrixXd q = c.transpose() * c;
-  const MatrixXd bb = b * b.transpose();
-  const auto xs = slicot::dare(a, b, q, "discrete control Riccati equation (X)");
-  const auto zs = slicot::dare(a.transpose(), c.transpose(), bb, "discrete filter Riccati equation (Z)");
-  ls.x = xs.x;
-  ls.z = zs.x;
-  ls.rcond_x = xs.rcond;
-  ls.rcond_z = zs.rcond;
-  ls.residual_x = dare_residual(a, b, q, ls.x);
-  ls.residual_z = dare_residual(a.transpose(), c.transpose(), bb, ls.z);
-  ls.min_eig_x = min_sym_eig(ls.x);
-  ls.min_eig_z = min_sym_eig(ls.z);
-  check_riccati(ls, "discrete");
-
-  ls.gamma_min = std::sqrt(1.0 + rho(ls.x * ls.z));
-  ls.eps_max = 1.0 / ls.gamma_min;
-  ls.gamma = factor * ls.gamma_min;
   const double g2 = ls.gamma * ls.gamma;
   const MatrixXd eye = MatrixXd::Identity(n, n);
 
