@@ -93,7 +93,7 @@ const Estimator::Entry& Estimator::back(int age) const {
 }
 
 ZoneVector Estimator::extracted_prior_mass_kg(double core_z_m) const {
-  ZoneVector a = ZoneVector::Zero();
+  ZoneVector a = zero_zones_;  // a copy, not a fill (which compiles to a slow rep stos)
   const double zeta_top = model_.core_bottom_min_z_m() - core_z_m;  // depth now at the mouth
   for (int c = 0; c < crossed_boxes_ && c < kBoxes; ++c) {
     const auto uc = static_cast<std::size_t>(c);
@@ -127,7 +127,7 @@ void Estimator::measurement_update(const DrillSample& s) {
   const double measured = s.stored_kg + s.discarded_kg;
   const int n = zones_;  // only the zones in use (<= kMaxBoxes): plain bounded loops
   double predicted = 0.0;
-  ZoneVector pa = ZoneVector::Zero();
+  ZoneVector pa = zero_zones_;
   for (int i = 0; i < n; ++i) {
     predicted += k_(i) * a(i);
     for (int j = 0; j < n; ++j) pa(i) += p_(i, j) * a(j);
@@ -266,7 +266,7 @@ Status Estimator::update(const DrillSample* sample) {
     // Map the drill bottom onto the core (the drill lifts nothing until it reaches material),
     // and keep the core inside its domain: the task's range check has already rejected
     // anything beyond the configured margin, what is left is sensor noise at the ends.
-    massprops::ExtractionState cs;
+    massprops::ExtractionState cs = blank_state_;
     model_.core_from_drill(sample->core_bottom_z_m, sample->core_bottom_rate_mps, 0.0, cs);
     z = cs.core_bottom_z_m;
     rate = cs.core_bottom_rate_mps;
@@ -305,7 +305,7 @@ Status Estimator::update(const DrillSample* sample) {
   // u of their mid-cycle age, split by the stored fraction of their time.
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, d0 = 0.0, d1 = 0.0, d2 = 0.0;
   transit_sums(s0, s1, s2, d0, d1, d2);
-  massprops::ExtractionState st;
+  massprops::ExtractionState st = blank_state_;
   model_.core_from_drill(z, rate, accel_mps2_, st);
   st.core_bottom_z_m = z;
   st.stored_fraction = split_at_age(0.0);

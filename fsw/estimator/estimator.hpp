@@ -127,6 +127,10 @@ class Estimator {
   std::array<int, massprops::kMaxBoxes> crossed_box_{};
   std::array<double, massprops::kMaxBoxes> crossed_top_m_{};     // min(box top, 0)
   std::array<double, massprops::kMaxBoxes> crossed_bottom_m_{};  // max(box bottom, zeta_low)
+  // All zeros, copied to start a zone vector: cheaper than filling one with zeros, which
+  // compiles to a string store with a long start-up on x86.
+  ZoneVector zero_zones_{ZoneVector::Zero()};
+  massprops::ExtractionState blank_state_{};  // likewise for the per-cycle extraction state
   ZoneVector k_{ZoneVector::Ones()};
   ZoneVector k_applied_{ZoneVector::Ones()};
   ZoneMatrix p_{ZoneMatrix::Zero()};
