@@ -11,18 +11,31 @@ namespace spinhold::simulator {
 class TruthReference {
  public:
   TruthReference(const Mat3& inertia0_kgm2, const Vec3& omega0_radps);
-  /// Advances by dt_s with classical RK4 on (H, q); dt_s is split so that no step turns the
-  /// body by more than 1e-3 rad (by the bound |w| <= |H| / I_min, |H| being conserved).
+  /// Advances by dt_s > 0. The motion is integrated by classical RK4 on (H, q) from node to
+  /// node, each step turning the body by at most 1e-3 rad (at the rate of its start); between
+  /// nodes H and q are the cubic Hermite interpolants of the nodes' values and rates (q then
+  /// normalised), which is within ~1e-15 of the motion for such turns (SIM-11).
   void advance(double dt_s);
   Vec3 omega_radps() const { return inv_ * h_; }
   const Eigen::Quaterniond& attitude() const { return q_; }
 
  private:
+  struct Node {
+    double step_s{0.0};  // time from the previous node
+    Vec3 h{Vec3::Zero()};
+    Vec3 dh{Vec3::Zero()};
+    Eigen::Vector4d q{1.0, 0.0, 0.0, 0.0};  // (w, x, y, z), unit
+    Eigen::Vector4d dq{Eigen::Vector4d::Zero()};
+  };
+  /// Fills n.dh, n.dq from n.h, n.q.
+  void rates(Node& n) const;
+  /// The next node after a (RK4 over the step a's rate allows), its rates filled.
+  Node next(const Node& a) const;
+
   Mat3 inv_;
+  double since_a_s_{0.0};  // time since node a_, in [0, b_.step_s]
+  Node a_, b_;             // the nodes around the current time
   Vec3 h_;
-  double rate_bound_radps_;  // |H0| / smallest principal inertia >= |w| at all times
-  double last_dt_s_{0.0};    // the split of the last step length (runs use one length)
-  int last_n_{1};
   Eigen::Quaterniond q_{Eigen::Quaterniond::Identity()};
 };
 

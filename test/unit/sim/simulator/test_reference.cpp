@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "sim/simulator/reference.hpp"
 
@@ -33,6 +34,49 @@ TEST(TruthReference, NutatingSpinConservesInertialMomentumAndEnergy) {
   EXPECT_LT((H_inertial - H0).norm() / H0.norm(), 1e-10);
   EXPECT_NEAR(0.5 * w.dot(I * w) / T0, 1.0, 1e-10);
   EXPECT_GT((w - w0).norm(), 1e-5);  // it did nutate
+}
+
+// SIM-11: the node-to-node RK4 with Hermite interpolation in between follows an independent
+// fine-step integration (RK4 at 0.01 s on the rate form and the quaternion) of a nutating
+// spin, sampled every 0.1 s over an hour: the rate to 1e-13 of |w0|, the attitude to 2e-12 rad
+// (measured 3e-14 and 5e-13, which is the fine route's own rounding: the former every-0.1 s
+// RK4 gave the same).
+TEST(TruthReference, FollowsFineStepIntegrationBetweenNodes) {
+  Mat3 I;
+  I << 1.6e8, 1.0e7, -2.0e7, 1.0e7, 5.5e8, 3.0e6, -2.0e7, 3.0e6, 5.7e8;
+  const Vec3 w0(6.114e-4, 4.442e-4, 4.363e-4);
+  sim::TruthReference r(I, w0);
+  const Mat3 inv = I.inverse();
+  Vec3 w = w0;
+  Eigen::Vector4d q(1.0, 0.0, 0.0, 0.0);
+  auto f = [&](const Vec3& x, const Eigen::Vector4d& p, Vec3& dx, Eigen::Vector4d& dp) {
+    dx = -(inv * x.cross(I * x));
+    dp = sim::quaternion_rate(p, x);
+  };
+  double worst_rate = 0.0, worst_angle = 0.0;
+  for (int k = 0; k < 36000; ++k) {
+    r.advance(0.1);
+    for (int j = 0; j < 10; ++j) {
+      const double h = 0.01;
+      Vec3 k1, k2, k3, k4;
+      Eigen::Vector4d l1, l2, l3, l4;
+      f(w, q, k1, l1);
+      f(w + 0.5 * h * k1, q + 0.5 * h * l1, k2, l2);
+      f(w + 0.5 * h * k2, q + 0.5 * h * l2, k3, l3);
+      f(w + h * k3, q + h * l3, k4, l4);
+      w += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      q += h / 6.0 * (l1 + 2.0 * l2 + 2.0 * l3 + l4);
+      q.normalize();
+    }
+    worst_rate = std::fmax(worst_rate, (r.omega_radps() - w).norm() / w0.norm());
+    worst_angle = std::fmax(
+        worst_angle, sim::attitude_angle_rad(r.attitude(), Eigen::Quaterniond(q[0], q[1], q[2], q[3])));
+  }
+  std::printf("VALIDATION truth_reference_vs_fine_rk4 rate_rel=%.2e angle_rad=%.2e\n",
+              worst_rate, worst_angle);
+  EXPECT_LT(worst_rate, 1e-13);
+  EXPECT_LT(worst_angle, 2e-12);
+  EXPECT_GT((w - w0).norm(), 1e-6);  // it nutated
 }
 
 TEST(AttitudeAngle, SmallAnglesStayAccurate) {
