@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "fsw/feedforward/feedforward.hpp"
 
@@ -74,6 +75,13 @@ std::uint8_t clamp_axes(Vec3& v, const Vec3& limit) {
 
 bool engaged(modes::Mode m) { return m == modes::Mode::kActive || m == modes::Mode::kSafe; }
 
+bool same_bits(const reference::TorqueFree& a, const reference::TorqueFree& b) {
+  return a.valid == b.valid &&
+         std::memcmp(a.momentum_Nms.data(), b.momentum_Nms.data(), sizeof(Vec3)) == 0 &&
+         std::memcmp(a.inertia_kgm2.data(), b.inertia_kgm2.data(), sizeof(Mat3)) == 0 &&
+         std::memcmp(a.inertia_inv_perkgm2.data(), b.inertia_inv_perkgm2.data(), sizeof(Mat3)) == 0;
+}
+
 }  // namespace
 
 InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
@@ -85,6 +93,7 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   s.reference = reference::TorqueFree{};
   s.reference_revision = 0;
   s.reference_ahead = reference::TorqueFree{};
+  s.reference_ahead_from = reference::TorqueFree{};
   s.reference_ahead_ok = false;
   s.reference_ahead_ready = false;
   s.controller = hinf::reset();
@@ -230,9 +239,9 @@ Outputs step(State& s, const Inputs& in) {
     s.controller = hinf::reset();
     s.torque_fb_Nm.setZero();
   } else if (engaged(before) && engaged(s.mode.mode)) {
-    // prepare_next ran propagate(s.reference, sample_time_s) on this very reference; nothing
-    // since has touched it (only the branches above do, and they exclude this one).
-    if (ahead_ready && elapsed_s == c.sample_time_s) {
+    // prepare_next ran propagate(reference_ahead_from, sample_time_s): the same call, if the
+    // reference is still that one (only the branches above change it, and they exclude this).
+    if (ahead_ready && elapsed_s == c.sample_time_s && same_bits(s.reference, s.reference_ahead_from)) {
       s.reference = s.reference_ahead;
       if (!s.reference_ahead_ok) s.reference.valid = false;
     } else if (!reference::propagate(s.reference, elapsed_s)) {
@@ -377,6 +386,7 @@ int transmit(State& s, const Outputs& out, std::array<can::CanFrame, kTxFrames>&
 void prepare_next(State& s) {
   s.reference_ahead_ready = false;
   if (!s.initialised || !engaged(s.mode.mode) || !s.reference.valid) return;
+  s.reference_ahead_from = s.reference;
   s.reference_ahead = s.reference;
   s.reference_ahead_ok = reference::propagate(s.reference_ahead, s.config.sample_time_s);
   s.reference_ahead_ready = true;

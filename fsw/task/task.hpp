@@ -98,9 +98,11 @@ struct State {
   estimator::SpinCapture capture{};
   reference::TorqueFree reference{};
   std::uint32_t reference_revision{0};  ///< estimator correction the reference was built on
-  /// prepare_next's result: `reference` propagated by one sample period, for the next step
-  /// (used there only if nothing changed the reference in between and no cycle was missed).
+  /// prepare_next's result: `reference_ahead_from` (the reference then) propagated by one
+  /// sample period, for the next step (used there only if the reference is still, bit for
+  /// bit, reference_ahead_from and no cycle was missed).
   reference::TorqueFree reference_ahead{};
+  reference::TorqueFree reference_ahead_from{};
   bool reference_ahead_ok{false};       ///< what propagate returned for it
   bool reference_ahead_ready{false};    ///< set by prepare_next, consumed by the next step
   hinf::State controller{};
@@ -145,7 +147,7 @@ int transmit_telemetry(State& state, const Outputs& out, can::CanFrame* tx);
 
 /// Work of the next cycle that needs none of its inputs, done now: the reference propagated
 /// by one sample period while engaged. The next step uses it if it would have computed the
-/// same thing (reference untouched since, no missed cycle), else it computes as before; so
+/// same thing (the same reference bit for bit, no missed cycle), else it computes as before; so
 /// calling this or not never changes a number (TSK-21). Bounded: one propagate.
 void prepare_next(State& state);
 

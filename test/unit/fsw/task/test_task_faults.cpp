@@ -256,8 +256,9 @@ TEST(TaskDeterminism, BitIdenticalForIdenticalInputs) {
 // cycles, a disarm / re-engagement and a safe-mode spell are replayed into two fresh states:
 // one through task::cycle (which does the next cycle's reference propagation ahead), one
 // through receive + step + transmit alone (which propagates inline, as before). Commands,
-// telemetry and frames agree bit for bit in every cycle, and the prepared reference was
-// really used in the engaged cycles without a missed cycle.
+// telemetry and frames agree bit for bit in every cycle (also after the reference was changed
+// between two cycles), and the prepared reference was really used in the engaged cycles
+// without a missed cycle.
 TEST(TaskDeterminism, ReferencePreparedAheadChangesNothing) {
   ClosedLoop loop(LoopOptions{}, reference_fsw_config(), hinf::generated::kReference);
   loop.record(true);
@@ -288,7 +289,14 @@ TEST(TaskDeterminism, ReferencePreparedAheadChangesNothing) {
     const int n = static_cast<int>(r.frames.size());
     const auto cyc = static_cast<std::uint32_t>(k);
     const bool was_engaged = ahead->mode.mode == Mode::kActive || ahead->mode.mode == Mode::kSafe;
-    const bool ready = ahead->reference_ahead_ready;
+    if (k == 300) {
+      // Someone changes the reference between two cycles (both states alike): the prepared
+      // value no longer fits and must not be used.
+      ASSERT_TRUE(was_engaged && ahead->reference_ahead_ready);
+      ahead->reference.momentum_Nms *= 1.0 + 1e-9;
+      inline_only->reference.momentum_Nms *= 1.0 + 1e-9;
+    }
+    const bool ready = ahead->reference_ahead_ready && k != 300;
     std::array<can::CanFrame, task::kTxFrames> tx_a{}, tx_b{};
     int na = 0;
     const task::Outputs a = task::cycle(*ahead, r.frames.data(), n, cyc, r.missed, r.bus_off, tx_a, na);
