@@ -31,6 +31,17 @@ OpenResult fail(OpenStatus s, int err, const char* what, const char* iface) {
   return r;
 }
 
+// The kernel stamps arrivals on CLOCK_REALTIME; moved onto CLOCK_MONOTONIC by the two clocks'
+// offset read now (mono_now_ns was read just before). Both advance at the same rate unless the
+// real-time clock is stepped between arrival and now.
+std::int64_t monotonic_from_realtime(const timespec& stamp, const std::int64_t mono_now_ns) {
+  timespec real_now{};
+  if (::clock_gettime(CLOCK_REALTIME, &real_now) != 0) return mono_now_ns;
+  const std::int64_t age_ns = (static_cast<std::int64_t>(real_now.tv_sec) - stamp.tv_sec) * 1'000'000'000 +
+                              (real_now.tv_nsec - stamp.tv_nsec);
+  return age_ns >= 0 ? mono_now_ns - age_ns : mono_now_ns;  // never later than the dequeue
+}
+
 }  // namespace
 
 SocketCanPort::~SocketCanPort() { close(); }
@@ -47,6 +58,7 @@ OpenResult SocketCanPort::open(const SocketCanConfig& cfg) {
   counters_ = PortCounters{};
   bus_ = BusState{};
   last_ovfl_ = 0;
+  arrival_time_ = false;
   const char* name = cfg.iface != nullptr ? cfg.iface : "";
   if (name[0] == '\0' || std::strlen(name) >= IFNAMSIZ || cfg.id_count > kMaxFilterIds ||
       (cfg.id_count > 0 && cfg.ids == nullptr)) {
@@ -104,6 +116,12 @@ OpenResult SocketCanPort::open(const SocketCanConfig& cfg) {
     close();
     return fail(OpenStatus::kError, e, "setsockopt(SO_RXQ_OVFL)", name);
   }
+  if (cfg.arrival_time && ::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) {
+    const int e = errno;
+    close();
+    return fail(OpenStatus::kError, e, "setsockopt(SO_TIMESTAMPNS)", name);
+  }
+  arrival_time_ = cfg.arrival_time;
   if (cfg.rcvbuf_bytes > 0 &&
       ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &cfg.rcvbuf_bytes, sizeof cfg.rcvbuf_bytes) != 0) {
     const int e = errno;
@@ -189,7 +207,7 @@ RxStatus SocketCanPort::receive(can::CanFrame& out) {
   for (int i = 0; i < kMaxErrorFramesPerReceive; ++i) {
     canfd_frame in{};
     iovec iov{&in, sizeof in};
-    alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(std::uint32_t))];
+    alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(std::uint32_t)) + CMSG_SPACE(sizeof(timespec))];
     msghdr msg{};
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
@@ -202,13 +220,19 @@ RxStatus SocketCanPort::receive(can::CanFrame& out) {
       return RxStatus::kError;
     }
     const std::int64_t t = monotonic_ns();
+    std::int64_t arrived_ns = t;
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+      if (c->cmsg_level != SOL_SOCKET) continue;
+      if (c->cmsg_type == SO_RXQ_OVFL) {
         std::uint32_t total = 0;
         std::memcpy(&total, CMSG_DATA(c), sizeof total);
         // The kernel reports the socket's cumulative drop count (wrapping at 2^32).
         counters_.rx_dropped += static_cast<std::uint32_t>(total - last_ovfl_);
         last_ovfl_ = total;
+      } else if (arrival_time_ && c->cmsg_type == SCM_TIMESTAMPNS) {
+        timespec stamp{};
+        std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+        arrived_ns = monotonic_from_realtime(stamp, t);
       }
     }
     if (n != static_cast<ssize_t>(CAN_MTU) && n != static_cast<ssize_t>(CANFD_MTU)) {
@@ -232,7 +256,7 @@ RxStatus SocketCanPort::receive(can::CanFrame& out) {
                                           ((fd && (in.flags & CANFD_BRS)) ? can::kFlagBrs : 0) |
                                           ((fd && (in.flags & CANFD_ESI)) ? can::kFlagEsi : 0));
     std::memcpy(out.data.data(), in.data, out.len);
-    out.time_ns = t;
+    out.time_ns = arrived_ns;
     ++counters_.rx_frames;
     return RxStatus::kFrame;
   }

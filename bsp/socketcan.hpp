@@ -18,6 +18,9 @@ struct SocketCanConfig {
   std::size_t id_count{0};
   bool fd{true};                 ///< enable CAN_RAW_FD_FRAMES
   int rcvbuf_bytes{0};           ///< SO_RCVBUF; 0 = kernel default
+  /// time_ns = when the frame reached the socket (the kernel's SO_TIMESTAMPNS stamp, moved
+  /// onto CLOCK_MONOTONIC) instead of when receive() took it from the queue (BSP-27).
+  bool arrival_time{false};
 };
 
 enum class OpenStatus : std::uint8_t {
@@ -58,6 +61,7 @@ class SocketCanPort final : public CanPort {
 
   int fd_{-1};
   bool fd_frames_{false};
+  bool arrival_time_{false};
   std::uint32_t last_ovfl_{0};
   PortCounters counters_{};
   BusState bus_{};

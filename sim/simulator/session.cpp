@@ -65,6 +65,7 @@ nlohmann::json run_session(const SessionOptions& o) {
     pc.id_count = 4;
     pc.fd = true;
     pc.rcvbuf_bytes = 1 << 20;
+    pc.arrival_time = true;  // real time: command arrival as the bus saw it (jitter figures)
     bsp::SocketCanPort port;
     const bsp::OpenResult r = port.open(pc);
     if (!r.ok()) throw SessionError("cannot open CAN interface " + o.iface + ": " + r.message);

@@ -291,7 +291,12 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     }
     if (!lockstep && id == can::kIdTorqueCommand) {
       ++commands_received;
-      const std::int64_t now = wall_ns();
+      // When the command reached our socket (the port's arrival stamp, on the same monotonic
+      // clock as Clock), not when this loop got round to reading it.
+      const std::int64_t now =
+          f.time_ns > 0 ? f.time_ns - std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                          wall0.time_since_epoch()).count()
+                        : wall_ns();
       const std::uint32_t c = rx.torque().cycle;
       if (first_arrival_ns < 0) {
         first_arrival_ns = now;

@@ -50,7 +50,7 @@ CanFrame frame(std::uint32_t id, std::uint8_t len, bool fd, std::uint8_t seed = 
 struct Ports : ::testing::Test {
   SocketCanPort tx, rx;
   std::string iface = hil::can_iface();
-  void open_pair(std::initializer_list<std::uint32_t> ids, int rcvbuf = 0) {
+  void open_pair(std::initializer_list<std::uint32_t> ids, int rcvbuf = 0, bool arrival = false) {
     SocketCanConfig t;
     t.iface = iface.c_str();
     const OpenResult a = tx.open(t);
@@ -61,6 +61,7 @@ struct Ports : ::testing::Test {
     r.ids = v.data();
     r.id_count = v.size();
     r.rcvbuf_bytes = rcvbuf;
+    r.arrival_time = arrival;
     const OpenResult b = rx.open(r);
     ASSERT_TRUE(b.ok()) << b.message;
   }
@@ -121,6 +122,27 @@ TEST_F(Ports, ClassicAndFdFramesArriveIntactWithMonotonicReceiveTime) {  // BSP-
     last = got[i].time_ns;
   }
   EXPECT_EQ(rx.counters().rx_frames, sent.size());
+}
+
+// With arrival_time, time_ns is when the frame reached the socket: two frames sent 20 ms
+// apart and read together are stamped at least 20 ms apart (their dequeue times would be
+// microseconds apart), in order, inside the send-to-drain window. A lower bound from a sleep
+// the test itself makes, not a timing figure.
+TEST_F(Ports, ArrivalTimeIsWhenTheFrameReachedTheSocket) {  // BSP-27
+  REQUIRE_CAN();
+  open_pair({kA}, 0, true);
+  MonotonicClock clock;
+  const std::int64_t t0 = monotonic_ns();
+  ASSERT_EQ(tx.send(frame(kA, 8, false, 1)), TxStatus::kOk);
+  const std::int64_t gap_ns = 20'000'000;
+  ASSERT_TRUE(clock.sleep_until_ns(monotonic_ns() + gap_ns));
+  ASSERT_EQ(tx.send(frame(kA, 8, false, 2)), TxStatus::kOk);
+  const auto got = drain();
+  const std::int64_t t1 = monotonic_ns();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_GE(got[0].time_ns, t0);
+  EXPECT_GE(got[1].time_ns - got[0].time_ns, gap_ns);
+  EXPECT_LE(got[1].time_ns, t1);
 }
 
 TEST_F(Ports, DictionaryFramesPassEndToEnd) {  // BSP-22

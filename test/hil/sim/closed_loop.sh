@@ -16,7 +16,9 @@
 #             as a rig with its own CPU would, not when the FSW next blocks
 #   realtime  60 s simulated (15 s standby + 45 s extraction) at --speed 1 with spinhold-fsw free-running; must complete with
 #             every FSW release accounted for (a command received, or a reported overrun);
-#             command-arrival jitter beside the cyclictest baseline of CYCLICTEST_JSON
+#             command-arrival jitter (arrival stamped by the kernel at the simulator's
+#             socket) beside the cyclictest baseline of CYCLICTEST_JSON. As root spinhold-fsw
+#             runs at SCHED_FIFO 80, the baseline's priority
 # Exit: 0 pass; 1 fail; 77 skipped (no CAN here and SPINHOLD_HIL_REQUIRE_CAN not set); 2 usage.
 set -euo pipefail
 me="hil-sim"
@@ -117,7 +119,11 @@ lockstep)
     "$ratio" "$thread_ratio" >"$out/figures.json"
   ;;
 realtime)
-  start_fsw
+  # As a flight task: SCHED_FIFO (as root), at the cyclictest baseline's priority, so that the
+  # two wake-up latencies compare; the simulator stays at normal priority.
+  fsw_rt=0
+  [ "$(id -u)" = 0 ] && fsw_rt=80
+  start_fsw --rt-priority "$fsw_rt"
   "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --realtime --speed 1 \
     --duration 45 --out "$out/rt" --no-plots || fail "spinhold sim --realtime exited with $?"
   stop_fsw
@@ -146,9 +152,9 @@ realtime)
     c99=$(awk -F'[:,]' '/"p99_us"/ { gsub(/ /, "", $2); print $2; exit }' "$baseline")
     cmax=$(awk -F'[:,]' '/"max_us"/ { gsub(/ /, "", $2); print $2; exit }' "$baseline")
   fi
-  echo "$me: FSW cycle-start jitter at the bus p50 $j50 us, p99 $j99 us, max $jmax us; cyclictest p50 $c50 us, p99 $c99 us, max $cmax us"
-  printf '{"iface": "%s", "fsw_jitter_us": {"p50": %s, "p99": %s, "max": %s}, "cyclictest_us": {"p50": %s, "p99": %s, "max": %s}, "overruns": %s, "late_events": %s}\n' \
-    "$iface" "$j50" "$j99" "$jmax" "${c50:-null}" "${c99:-null}" "${cmax:-null}" "$overruns" "$late" >"$out/figures.json"
+  echo "$me: FSW cycle-start jitter at the bus p50 $j50 us, p99 $j99 us, max $jmax us (FSW SCHED_FIFO priority $fsw_rt); cyclictest p50 $c50 us, p99 $c99 us, max $cmax us"
+  printf '{"iface": "%s", "fsw_rt_priority": %s, "fsw_jitter_us": {"p50": %s, "p99": %s, "max": %s}, "cyclictest_us": {"p50": %s, "p99": %s, "max": %s}, "overruns": %s, "late_events": %s}\n' \
+    "$iface" "$fsw_rt" "$j50" "$j99" "$jmax" "${c50:-null}" "${c99:-null}" "${cmax:-null}" "$overruns" "$late" >"$out/figures.json"
   ;;
 *) echo "$me: unknown mode '$mode' (lockstep or realtime)" >&2; exit 2 ;;
 esac
