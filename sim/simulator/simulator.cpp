@@ -110,10 +110,8 @@ class FswReceiver {
     if constexpr (std::is_same_v<M, can::TorqueCommand>) have_torque_ = true;
     return true;
   }
-  void fuse() {
-    can::MassPropsEstimate e;
-    if (can::fuse(a_, b_, e)) estimate_ = e;
-  }
+  // can::fuse writes its output only when A and B are of one cycle: straight into the latest.
+  void fuse() { (void)can::fuse(a_, b_, estimate_); }
 
   can::E2eP01CheckState torque_state_{}, status_state_{}, a_state_{}, b_state_{};
   can::TorqueCommand torque_{};

@@ -84,7 +84,7 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
   const massprops::MassProperties& a = a_.mp;
   const massprops::MassProperties& b = b_.mp;
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  out = massprops::MassProperties{};
+  // Every field is written below (a value or NaN): no reset first.
   out.core_mass_kg = out.transit_mass_kg = out.bookkeeping_residual_kg = out.outflow_kgps = nan;
   out.barycenter_acceleration_mps2.setConstant(nan);
   out.about_D.m_kg = nan;
@@ -121,7 +121,6 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
 
   const massprops::ExtractionState& sa = a_.state;
   const massprops::ExtractionState& sb = b_.state;
-  st = massprops::ExtractionState{};
   st.core_bottom_z_m = value(sa.core_bottom_z_m, sa.core_bottom_rate_mps, sb.core_bottom_z_m,
                              sb.core_bottom_rate_mps);
   st.core_bottom_rate_mps = value(sa.core_bottom_rate_mps, sa.core_bottom_accel_mps2,
@@ -131,7 +130,9 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
   st.stored_fraction = st.stored_fraction_rate_ps = nan;
   st.store.arrived_kg = out.stored_mass_kg;
   st.discard.arrived_kg = out.discarded_mass_kg;
-  st.store.transit_kg = st.discard.transit_kg = nan;
+  for (massprops::PathState* p : {&st.store, &st.discard})
+    p->transit_kg = p->transit_u1_kg = p->transit_u2_kg = p->arrival_kgps =
+        p->arrival_rate_kgps2 = nan;
   st.mouth_segment = sa.mouth_segment;
 }
 
