@@ -63,6 +63,14 @@ std::vector<double> profile_breakpoints(const massprops::Profiles& profiles) {
 
 Plant::Plant(PlantOptions options, MassPropsSource source, const double t0_s,
              const Vec3& omega0_radps, const Eigen::Quaterniond& q0)
+    : Plant(std::move(options),
+            MassPropsInto([s = std::move(source)](double t, Side side, MassProperties& out) {
+              out = s(t, side);
+            }),
+            t0_s, omega0_radps, q0) {}
+
+Plant::Plant(PlantOptions options, MassPropsInto source, const double t0_s,
+             const Vec3& omega0_radps, const Eigen::Quaterniond& q0)
     : opt_(std::move(options)), source_(std::move(source)), t_s_(t0_s), q_(q0.normalized()) {
   if (!(opt_.max_step_s > 0.0) || !std::isfinite(opt_.max_step_s)) {
     throw std::invalid_argument("plant: max_step_s must be a finite number > 0");
@@ -87,7 +95,7 @@ Vec3 Plant::variant_h(const MassProperties& mp) const {
 }
 
 void Plant::evaluate(const double t, const Side side, Point& out) const {
-  out.mp = source_(t, side);
+  source_(t, side, out.mp);
   invert(variant_inertia(out.mp), t, out);
   out.h_rel = variant_h(out.mp);
 }

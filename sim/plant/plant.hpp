@@ -38,6 +38,10 @@ const char* variant_name(Variant v);
 using MassPropsSource =
     std::function<massprops::MassProperties(double t_s, massprops::Side side)>;
 
+/// The same, writing the mass properties into `out` (no copy of the result on the way).
+using MassPropsInto =
+    std::function<void(double t_s, massprops::Side side, massprops::MassProperties& out)>;
+
 /// A source that evaluates `model` along `profiles` (both copied into the closure).
 /// Throws std::runtime_error if an evaluation fails.
 MassPropsSource profile_source(const massprops::Model& model, const massprops::Profiles& profiles);
@@ -92,6 +96,9 @@ class Plant {
   /// H = I(t0) omega0 + h(t0) with the variant's I and h (I_D for kThesis).
   /// Throws std::invalid_argument on a non-positive max_step_s or non-finite input.
   Plant(PlantOptions options, MassPropsSource source, double t0_s, const Vec3& omega0_radps,
+        const Eigen::Quaterniond& q0 = Eigen::Quaterniond::Identity());
+  /// The same with a source that writes in place.
+  Plant(PlantOptions options, MassPropsInto source, double t0_s, const Vec3& omega0_radps,
         const Eigen::Quaterniond& q0 = Eigen::Quaterniond::Identity());
 
   /// Advances by dt_s > 0 with a torque held constant over the interval (zero-order hold).
@@ -155,7 +162,7 @@ class Plant {
   const Point& now() const { return points_[now_]; }
 
   PlantOptions opt_;
-  MassPropsSource source_;
+  MassPropsInto source_;
   double t_s_{0.0};
   Vec3 h_body_{Vec3::Zero()};
   Eigen::Quaterniond q_{Eigen::Quaterniond::Identity()};

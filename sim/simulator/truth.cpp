@@ -172,15 +172,13 @@ Truth::Truth(const scenario::Scenario& s, PlantVariant variant, double max_step_
                                                       resample_s);
   plant_ = std::make_unique<plant::Plant>(
       opt,
-      [this](double t, massprops::Side side) {
-        MassProperties mp;
+      plant::MassPropsInto([this](double t, massprops::Side side, MassProperties& mp) {
         if (resampled_)
           resampled_->evaluate(t, side, state_, mp);
         else
           timeline_.evaluate(t, side, state_, mp);
         state_t_s_ = t;
-        return mp;
-      },
+      }),
       t0_s, s.spin.omega0_radps);
 }
 
