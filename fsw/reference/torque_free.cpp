@@ -22,14 +22,17 @@ bool is_spd(const Mat3& m) {
 // `change` the fixed point is within lip / (1 - lip) * change of it: once that is below a
 // quarter of an ulp of the largest component the iterate is accepted, without the extra
 // iteration that would only confirm it. inv_norm bounds ||I^-1|| (2-norm) from above.
-Vec3 midpoint_step(const Mat3& inv, double inv_norm, const Vec3& h0, double h) {
+// `guess`: a first iterate (the previous substep's increment, scaled to this one's length,
+// is as close as an Euler step and costs no evaluation); null: the Euler step.
+Vec3 midpoint_step(const Mat3& inv, double inv_norm, const Vec3& h0, double h,
+                   const Vec3* guess) {
   const double scale = h0.cwiseAbs().maxCoeff();
   // |Hm| <= sqrt(3) max|Hm_i| and Hm stays within a fraction lip of H0: 1.75 covers both.
   const double lip = std::abs(h) * inv_norm * 1.75 * scale;
   // lip / (1 - lip) <= 2 lip while lip <= 1/2; beyond that only the exact test applies.
   const double gain = lip <= 0.5 ? 2.0 * 1.75 * lip : HUGE_VAL;  // 1.75 >= sqrt(3): 2- to max-norm
   const double quarter_ulp = 0x1.0p-55 * scale;
-  Vec3 h1 = h0 - h * (inv * h0).cross(h0);
+  Vec3 h1 = guess != nullptr ? Vec3(h0 + *guess) : Vec3(h0 - h * (inv * h0).cross(h0));
   for (int i = 0; i < kMaxIterations; ++i) {
     const Vec3 hm = 0.5 * (h0 + h1);
     const Vec3 next = h0 - h * (inv * hm).cross(hm);
@@ -67,10 +70,14 @@ bool propagate(TorqueFree& ref, double dt_s) {
   const double w1 = 1.0 / (2.0 - cbrt2);
   const double w0 = -cbrt2 * w1;
   const double inv_norm = norm_bound(ref.inertia_inv_perkgm2);
-  Vec3 h = ref.momentum_Nms;
-  h = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h, w1 * dt_s);
-  h = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h, w0 * dt_s);
-  h = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h, w1 * dt_s);
+  // The increments of the three substeps are nearly proportional to their lengths (the body
+  // turns by ~dt|w| in all of them): each one guesses the next.
+  const Vec3 h0 = ref.momentum_Nms;
+  const Vec3 h1 = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h0, w1 * dt_s, nullptr);
+  const Vec3 g1 = (w0 / w1) * (h1 - h0);
+  const Vec3 h2 = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h1, w0 * dt_s, &g1);
+  const Vec3 g2 = (w1 / w0) * (h2 - h1);
+  const Vec3 h = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h2, w1 * dt_s, &g2);
   if (!h.allFinite()) return false;
   ref.momentum_Nms = h;
   return true;
