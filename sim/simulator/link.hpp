@@ -23,6 +23,9 @@ class FswLink {
   virtual bool receive(can::CanFrame& out, std::int64_t timeout_ns) = 0;
   /// Receive-side drops the port counted (queue overflow), for "frames lost".
   virtual std::uint64_t rx_dropped() const = 0;
+  /// True if the FSW's answer to a tick is queued by the time send() returns (in process):
+  /// receive never waits, and the lockstep loop needs no clock for the time left.
+  virtual bool answers_within_send() const { return false; }
 };
 
 /// A CAN port shared with an FSW on the other end (another process on vcan0, or a thread on
@@ -49,6 +52,7 @@ class InprocLink final : public FswLink {
   bool send(const can::CanFrame& frame) override;
   bool receive(can::CanFrame& out, std::int64_t timeout_ns) override;
   std::uint64_t rx_dropped() const override { return dropped_; }
+  bool answers_within_send() const override { return true; }
   /// Runs one task::cycle on the frames sent since the previous one (what a tick does).
   void run_cycle(std::uint32_t cycle, std::uint32_t missed_cycles);
   const task::State& state() const { return *state_; }

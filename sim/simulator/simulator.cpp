@@ -246,9 +246,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   const auto cycles =
       static_cast<std::int64_t>(std::ceil((duration - t0) / opt.cycle_s - 1e-9));
   const bool lockstep = opt.time == TimeMode::kLockstep;
-  // In process the FSW's frames are queued by the time the tick's send() returns: receiving
-  // never waits, so the lockstep loop needs no clock for the time left.
-  const bool in_process = dynamic_cast<const InprocLink*>(&link) != nullptr;
+  const bool in_process = link.answers_within_send();
 
   Truth truth(scenario, params.plant, opt.cycle_s, t0, plant::Midpoint::kHermite, kTruthResample_s);
   SensorSide sensors(params);
