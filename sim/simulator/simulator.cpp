@@ -246,7 +246,10 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   const auto cycles =
       static_cast<std::int64_t>(std::ceil((duration - t0) / opt.cycle_s - 1e-9));
   const bool lockstep = opt.time == TimeMode::kLockstep;
+  // In process the answer is there when send() returns: no waiting, so no clock for the time
+  // left, and no round trip to report (it would be the flight cycle's CPU time).
   const bool in_process = link.answers_within_send();
+  const bool round_trip = lockstep && !in_process;
 
   Truth truth(scenario, params.plant, opt.cycle_s, t0, plant::Midpoint::kHermite, kTruthResample_s);
   SensorSide sensors(params);
@@ -259,7 +262,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   std::vector<can::CanFrame> outbox;
   outbox.reserve(16);
   std::vector<double> rtt_us, arrival_jitter_us;
-  rtt_us.reserve(lockstep ? static_cast<std::size_t>(cycles) : 0);
+  rtt_us.reserve(round_trip ? static_cast<std::size_t>(cycles) : 0);
   std::uint64_t late_events = 0, tx_refused = 0;
   double max_lateness_s = 0.0;
   std::int64_t first_arrival_ns = -1;  // real time: arrival of the first torque command
@@ -349,7 +352,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
       // The round trip runs from the tick's write to the command's read: logging and
       // decoding on this side stay outside it.
       log.write(f, log_time(t_ns));
-      const auto sent = Clock::now();
+      const auto sent = round_trip ? Clock::now() : Clock::time_point{};
       if (!link.send(f)) ++tx_refused;
       // The four frames of this cycle: torque command, status, mass properties A and B.
       bool done[4] = {false, false, false, false};
@@ -357,7 +360,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
       can::CanFrame in;
       while (got < 4) {
         const std::int64_t left =
-            in_process ? opt.timeout_ns
+            !round_trip ? opt.timeout_ns
                        : opt.timeout_ns - std::chrono::duration_cast<std::chrono::nanoseconds>(
                                               Clock::now() - sent)
                                               .count();
@@ -365,11 +368,11 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
           throw std::runtime_error("lockstep: the FSW did not answer tick " + std::to_string(k) +
                                    " within " + std::to_string(opt.timeout_ns / 1000000) +
                                    " ms (" + std::to_string(got) + " of its 4 frames arrived)");
-        const auto arrived_at = in.id == can::kIdTorqueCommand ? Clock::now() : sent;
+        const auto arrived_at = round_trip && in.id == can::kIdTorqueCommand ? Clock::now() : sent;
         const std::uint32_t id = on_frame(in, t_ns);
         const int slot = FswReceiver::slot_of(id);
         if (slot < 0 || done[slot] || rx.cycle_of(id) != tick.step) continue;
-        if (id == can::kIdTorqueCommand)
+        if (round_trip && id == can::kIdTorqueCommand)
           rtt_us.push_back(std::chrono::duration<double, std::micro>(arrived_at - sent).count());
         done[slot] = true;
         ++got;
@@ -435,7 +438,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   extra["wall_time_s"] = wall_s;
   extra["realtime_factor"] = wall_s > 0.0 ? duration / wall_s : 0.0;
   if (lockstep) {
-    extra["round_trip_us"] = to_json(percentiles(rtt_us));
+    if (round_trip) extra["round_trip_us"] = to_json(percentiles(rtt_us));
   } else {
     extra["speed"] = opt.speed;
     extra["late_events"] = static_cast<long long>(late_events);
