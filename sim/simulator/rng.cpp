@@ -14,6 +14,10 @@ constexpr int kLayers = 128;
 constexpr double kR = 3.442619855899;
 constexpr double kArea = 9.91256303526217e-3;
 
+}  // namespace
+
+namespace detail {
+
 struct Ziggurat {
   std::array<double, kLayers + 1> x{};
   std::array<double, kLayers> ratio{};  // x_{i+1} / x_i: |u| below it is inside the box
@@ -36,22 +40,31 @@ const Ziggurat& ziggurat() {
   return z;
 }
 
-}  // namespace
+}  // namespace detail
 
 double Rng::uniform01() {
   return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
 }
 
 double Rng::normal() {
-  const Ziggurat& z = ziggurat();
+  // Top 53 bits: u uniform in [-1, 1); low 7 bits (disjoint from them): the layer. Inside the
+  // layer's box (~98.5 % of draws) the deviate is u x_i.
+  const std::uint64_t bits = engine_();
+  const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;
+  const auto i = static_cast<std::size_t>(bits & (kLayers - 1));
+  if (std::fabs(u) < zig_->ratio[i]) return u * zig_->x[i];
+  return normal_outside_box(bits);
+}
+
+double Rng::normal_outside_box(std::uint64_t bits) {
+  const detail::Ziggurat& z = *zig_;
   // Rejection: each pass accepts with probability > 0.98, so the loop ends after a few passes
   // with overwhelming probability.
-  for (;;) {
-    const std::uint64_t bits = engine_();
-    // Top 53 bits: u uniform in [-1, 1); low 7 bits (disjoint from them): the layer.
+  for (bool first = true;; first = false) {
+    if (!first) bits = engine_();
     const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;
     const auto i = static_cast<std::size_t>(bits & (kLayers - 1));
-    if (std::fabs(u) < z.ratio[i]) return u * z.x[i];  // inside the layer's box
+    if (!first && std::fabs(u) < z.ratio[i]) return u * z.x[i];  // inside the layer's box
     if (i == 0) {
       // The tail beyond r (Marsaglia 1964): exact.
       double t, y;

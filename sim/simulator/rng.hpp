@@ -10,9 +10,15 @@
 
 namespace spinhold::simulator {
 
+namespace detail {
+/// The ziggurat's layer table (rng.cpp), built on first use.
+struct Ziggurat;
+const Ziggurat& ziggurat();
+}  // namespace detail
+
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  explicit Rng(std::uint64_t seed) : engine_(seed), zig_(&detail::ziggurat()) {}
 
   /// Uniform on [0, 1): the top 53 bits of one engine output, exactly representable.
   double uniform01();
@@ -25,7 +31,10 @@ class Rng {
   std::uint64_t next_u64() { return engine_(); }
 
  private:
+  /// normal() for a draw outside its layer's box: the tail or wedge test, then new draws.
+  double normal_outside_box(std::uint64_t bits);
   std::mt19937_64 engine_;
+  const detail::Ziggurat* zig_;
 };
 
 /// Seed of an independent stream `stream` derived from a scenario seed (SplitMix64 finaliser),
