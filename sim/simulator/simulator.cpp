@@ -148,25 +148,25 @@ class SensorSide {
     if (t_ns == next_gyro_ns_) {
       next_gyro_ns_ += gyro_period_ns_;
       const double dt = gyro_samples_ == 0 ? 0.0 : seconds(gyro_period_ns_);
-      can::RateTelemetry m;
+      // Built where it is kept (copying a just-written message reads it back before its
+      // stores have landed, a store-forwarding stall).
+      can::RateTelemetry& m = last_rate_;
       m.sample = gyro_samples_++;
       m.sensor_ok = true;
       m.rate_radps = gyro_.sample(truth.omega_radps, dt);
-      last_rate_ = m;
       push(m, rate_tx_, out);
       rate_in_cycle_ = true;
     }
     if (t_ns == next_drill_ns_) {
       next_drill_ns_ += drill_period_ns_;
       const DrillTruth d = drill_.sample(truth.drill);
-      can::DrillTelemetry m;
+      can::DrillTelemetry& m = last_drill_;
       m.sample = drill_samples_++;
       m.state = truth.drill_state;
       m.core_bottom_pos_m = d.bottom_z_m;
       m.core_bottom_rate_mps = d.bottom_rate_mps;
       m.stored_mass_kg = d.stored_kg;
       m.discarded_mass_kg = d.discarded_kg;
-      last_drill_ = m;
       push(m, drill_tx_, out);
       drill_in_cycle_ = true;
     }
@@ -185,13 +185,14 @@ class SensorSide {
  private:
   template <class M>
   void push(const M& m, can::E2eP01ProtectState& st, std::vector<can::CanFrame>& out) {
-    can::CanFrame f;
-    // A value the dictionary cannot carry (e.g. a rate beyond the gyro frame's range) is not
-    // sent: the FSW sees the sample missing, as it would a sensor that stopped.
-    if (can::encode_protected(m, st, f).ok())
-      out.push_back(f);
-    else
+    // Encoded in place at the end of the outbox. A value the dictionary cannot carry (e.g. a
+    // rate beyond the gyro frame's range) is not sent: the FSW sees the sample missing, as it
+    // would a sensor that stopped.
+    out.emplace_back();
+    if (!can::encode_protected(m, st, out.back()).ok()) {
+      out.pop_back();
       ++encode_errors_;
+    }
   }
 
   Gyro gyro_;
