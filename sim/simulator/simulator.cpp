@@ -413,7 +413,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
       truth.advance_to(t0 + seconds(t_event), applied);
       t_ns = t_event;
       const bool sampling = sensors.is_sample_time(t_ns);
-      if (sampling || t_ns == t_next) now = truth.sample();
+      if (sampling || t_ns == t_next) truth.sample(now);
       if (!sampling) continue;
       sensors.sample(t_ns, now, outbox);
       if (!lockstep && t_ns < t_next) {

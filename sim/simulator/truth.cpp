@@ -191,6 +191,11 @@ void Truth::advance_to(double t_end_s, const Vec3& torque_Nm) {
 
 TruthSample Truth::sample() const {
   TruthSample s;
+  sample(s);
+  return s;
+}
+
+void Truth::sample(TruthSample& s) const {
   s.t_s = plant_->t_s();
   // The plant's latest evaluation was at its current time (plant.hpp), and with it the
   // extraction state for the drill sensors.
@@ -225,7 +230,6 @@ TruthSample Truth::sample() const {
   s.drill_state = tp < 0.0 ? can::DrillState::kIdle
                   : tp < duration_s_ ? can::DrillState::kExtracting
                                      : can::DrillState::kDone;
-  return s;
 }
 
 }  // namespace spinhold::simulator

@@ -92,6 +92,8 @@ class Truth {
   /// The truth now. Evaluates nothing: the plant's mass properties at t_s() and the extraction
   /// state they came from serve it.
   TruthSample sample() const;
+  /// The same, written into `out` (every field).
+  void sample(TruthSample& out) const;
   /// Norm of the initial spin (for relative errors).
   double omega0_norm() const { return omega0_norm_; }
 
