@@ -339,6 +339,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   std::int64_t t_ns = 0;
   can::E2eP01ProtectState tick_tx{};
   TruthSample now = truth.sample();  // the truth at t_ns, computed once per instant
+  CycleRecord r;                      // the row of the cycle, rewritten each cycle
   sensors.sample(0, now, outbox);
   for (std::int64_t k = 0; k < cycles; ++k) {
     sensors.complete_cycle(outbox);
@@ -384,8 +385,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     const TruthSample& ts = now;
     const Vec3 command = rx.have_torque() ? rx.torque().torque_Nm : Vec3::Zero();
     const Vec3 applied = thrusters.step(command);
-    CycleRecord r;
-    r.t_s = ts.t_s;
+    r.t_s = ts.t_s;  // every field of r is written here each cycle
     r.omega_radps = ts.omega_radps;
     r.omega_ref_radps = ts.omega_ref_radps;
     r.attitude_error_rad = ts.attitude_error_rad;
