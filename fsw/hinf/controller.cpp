@@ -44,7 +44,12 @@ template <int N>
   const auto mul3 = [&](const std::array<double, kAxes * kAxes>& m, const Vec3& v, const int i) {
     return (at(m, kAxes, i, 0) * v[0] + at(m, kAxes, i, 1) * v[1]) + at(m, kAxes, i, 2) * v[2];
   };
-  const std::array<double, kMaxOrder>& xhat = state.observer;
+  // The state is read once, into locals, before anything is stored: loads from it that
+  // follow the stores into the new state can otherwise collide with them in the store
+  // buffer's address check (4 KiB aliasing, depending on where the two happen to lie).
+  std::array<double, static_cast<std::size_t>(n)> xhat;
+  for (std::size_t j = 0; j < xhat.size(); ++j) xhat[j] = state.observer[j];
+  const Vec3 w1_state = state.w1;
   const auto x = [&](const int j) { return xhat[static_cast<std::size_t>(j)]; };
   Vec3 innovation;
   Vec3 u_s;
@@ -59,7 +64,7 @@ template <int N>
     for (int j = 0; j < n; ++j) fx += at(d.fb_f, kMaxOrder, i, j) * x(j);
     u_s[i] = fx + mul3(d.fb_l, innovation, i);
   }
-  for (int i = 0; i < kAxes; ++i) torque[i] = mul3(d.w1_c, state.w1, i) + mul3(d.w1_d, u_s, i);
+  for (int i = 0; i < kAxes; ++i) torque[i] = mul3(d.w1_c, w1_state, i) + mul3(d.w1_d, u_s, i);
 
   Vec3 torque_sat = torque;
   std::uint8_t mask = 0;
@@ -76,7 +81,7 @@ template <int N>
 
   // Anti-windup: the observer and W1 see what was actually applied.
   Vec3 achieved;  // tau_sat - W1c x_w
-  for (int i = 0; i < kAxes; ++i) achieved[i] = torque_sat[i] - mul3(d.w1_c, state.w1, i);
+  for (int i = 0; i < kAxes; ++i) achieved[i] = torque_sat[i] - mul3(d.w1_c, w1_state, i);
   Vec3 u_s_applied;
   for (int i = 0; i < kAxes; ++i) u_s_applied[i] = mul3(d.w1_d_inv, achieved, i);
   State s{};  // states beyond the order stay zero
@@ -92,7 +97,7 @@ template <int N>
     s.observer[static_cast<std::size_t>(i)] = (ax + bu) + hr;
   }
   for (int i = 0; i < kAxes; ++i) {
-    s.w1[i] = mul3(d.hanus_a, state.w1, i) + mul3(d.hanus_b, torque_sat, i);
+    s.w1[i] = mul3(d.hanus_a, w1_state, i) + mul3(d.hanus_b, torque_sat, i);
   }
 
   next = s;
