@@ -478,7 +478,9 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   // Written element by element without temporaries. Second moments and inertias are
   // symmetric: their upper triangle (i <= j) is formed and mirrored (MP-40). Sums that start
   // from zero keep the explicit 0.0 + x so that signed zeros come out as before.
-  Moments sys;
+  // Built where they are reported (copying locals that were just written element by element
+  // stalls on store forwarding).
+  Moments& sys = out.about_D;
   sys.m_kg = fixed_.m_kg + core.m_kg;
   for (int i = 0; i < 3; ++i) sys.s_kgm(i) = fixed_.s_kgm(i) + core.s_kgm(i);
   for_upper([&](const int i, const int j) {
@@ -535,9 +537,9 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   });
 
   const double mass = sys.m_kg;
-  Vec3 dg;
-  Vec3 dg_d;
-  Vec3 dg_dd;
+  Vec3& dg = out.barycenter_m;
+  Vec3& dg_d = out.barycenter_velocity_mps;
+  Vec3& dg_dd = out.barycenter_acceleration_mps2;
   for (int i = 0; i < 3; ++i) {
     dg(i) = sys.s_kgm(i) / mass;
     dg_d(i) = s_d(i) / mass;
@@ -550,10 +552,10 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   const double tr_pd = p_d(0, 0) + (p_d(1, 1) + p_d(2, 2));
   const double dg2 = (dg(0) * dg(0) + dg(1) * dg(1)) + dg(2) * dg(2);
   const double two_dgdgd = 2.0 * ((dg(0) * dg_d(0) + dg(1) * dg_d(1)) + dg(2) * dg_d(2));
-  Mat3 id;
-  Mat3 id_d;
-  Mat3 ig;
-  Mat3 ig_d;
+  Mat3& id = out.inertia_D_kgm2;
+  Mat3& id_d = out.inertia_D_rate_kgm2ps;
+  Mat3& ig = out.inertia_G_kgm2;
+  Mat3& ig_d = out.inertia_G_rate_kgm2ps;
   for_upper([&](const int i, const int j) {
     const double e = i == j ? 1.0 : 0.0;
     // The lander's inertia is symmetric only to 1e-12 (validated): both of its elements.
@@ -586,14 +588,6 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   out.bookkeeping_residual_kg =
       core0_.m_kg - (core.m_kg + transit_m + st.store.arrived_kg + st.discard.arrived_kg);
   out.outflow_kgps = outflow;
-  out.barycenter_m = dg;
-  out.barycenter_velocity_mps = dg_d;
-  out.barycenter_acceleration_mps2 = dg_dd;
-  out.about_D = sys;
-  out.inertia_D_kgm2 = id;
-  out.inertia_D_rate_kgm2ps = id_d;
-  out.inertia_G_kgm2 = ig;
-  out.inertia_G_rate_kgm2ps = ig_d;
   out.h_core_Nms = h_core;
   out.h_transit_Nms = h_tr;
   out.h_rel_Nms = h_core + h_tr;
