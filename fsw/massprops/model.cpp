@@ -400,19 +400,6 @@ double Model::core_mass_at_kg(const double core_bottom_z_m) const {
   return cumulative_at(zeta_top, segment_at(zeta_top)).m0;
 }
 
-void Model::core_from_drill(const double drill_z_m, const double drill_rate_mps,
-                            const double drill_accel_mps2, ExtractionState& out) const {
-  if (drill_z_m >= zeta_[0]) {
-    out.core_bottom_z_m = drill_z_m;
-    out.core_bottom_rate_mps = drill_rate_mps;
-    out.core_bottom_accel_mps2 = drill_accel_mps2;
-  } else {
-    out.core_bottom_z_m = zeta_[0];
-    out.core_bottom_rate_mps = 0.0;
-    out.core_bottom_accel_mps2 = 0.0;
-  }
-}
-
 Status Model::evaluate(const ExtractionState& st, MassProperties& out) const {
   if (!initialised_) return Status::kNotInitialised;
   const double zlow = zeta_[0];

@@ -125,7 +125,12 @@ class Model {
   /// reaches the lowest material (thesis's -25 m case); below it the core is at rest at
   /// zeta_low. The stored fraction and path fields of `out` are left unchanged.
   void core_from_drill(double drill_z_m, double drill_rate_mps, double drill_accel_mps2,
-                       ExtractionState& out) const;
+                       ExtractionState& out) const {  // inline: called every cycle, twice
+    const bool lifting = drill_z_m >= zeta_[0];
+    out.core_bottom_z_m = lifting ? drill_z_m : zeta_[0];
+    out.core_bottom_rate_mps = lifting ? drill_rate_mps : 0.0;
+    out.core_bottom_accel_mps2 = lifting ? drill_accel_mps2 : 0.0;
+  }
 
   // --- Derived constants -----------------------------------------------------------------
   double core_bottom_min_z_m() const { return zeta_[0]; }  // zeta_low
