@@ -83,12 +83,6 @@ bool propagate(TorqueFree& ref, double dt_s) {
   return true;
 }
 
-Vec3 rate_radps(const TorqueFree& ref) { return ref.inertia_inv_perkgm2 * ref.momentum_Nms; }
-
-Vec3 acceleration_radps2(const TorqueFree& ref) {
-  const Vec3 w = rate_radps(ref);
-  return -(ref.inertia_inv_perkgm2 * w.cross(ref.momentum_Nms));
-}
 
 double kinetic_energy_J(const TorqueFree& ref) {
   return 0.5 * ref.momentum_Nms.dot(ref.inertia_inv_perkgm2 * ref.momentum_Nms);

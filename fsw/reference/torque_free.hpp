@@ -26,11 +26,17 @@ TorqueFree make_reference(const Mat3& inertia_kgm2, const Vec3& rate_radps);
 /// outside that range or the reference is invalid.
 bool propagate(TorqueFree& ref, double dt_s);
 
-/// Reference rate w_r = I0^-1 H_r [rad/s].
-Vec3 rate_radps(const TorqueFree& ref);
+/// Reference rate w_r = I0^-1 H_r [rad/s]. (Inline: the task asks for it several times a
+/// cycle.)
+inline Vec3 rate_radps(const TorqueFree& ref) {
+  return ref.inertia_inv_perkgm2 * ref.momentum_Nms;
+}
 
 /// Reference angular acceleration w_r' = -I0^-1 (w_r x I0 w_r) [rad/s^2].
-Vec3 acceleration_radps2(const TorqueFree& ref);
+inline Vec3 acceleration_radps2(const TorqueFree& ref) {
+  const Vec3 w = rate_radps(ref);
+  return -(ref.inertia_inv_perkgm2 * w.cross(ref.momentum_Nms));
+}
 
 /// Kinetic energy 1/2 H_r.I0^-1.H_r [J] (a conserved quantity, for tests and telemetry).
 double kinetic_energy_J(const TorqueFree& ref);
