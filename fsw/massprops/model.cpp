@@ -403,18 +403,16 @@ double Model::core_mass_at_kg(const double core_bottom_z_m) const {
 Status Model::evaluate(const ExtractionState& st, MassProperties& out) const {
   if (!initialised_) return Status::kNotInitialised;
   const double zlow = zeta_[0];
-  const std::array<const PathState*, 2> paths{&st.store, &st.discard};
-  if (!finite(st.core_bottom_z_m) || !finite(st.core_bottom_rate_mps) ||
-      !finite(st.core_bottom_accel_mps2) || !finite(st.stored_fraction) ||
-      !finite(st.stored_fraction_rate_ps)) {
-    return Status::kNonFinite;
+  // x * 0 is NaN exactly when x is infinite or NaN: the sum of the products is 0 exactly when
+  // every input is finite (one pass, no branch per value).
+  double probe = st.core_bottom_z_m * 0.0 + st.core_bottom_rate_mps * 0.0 +
+                 st.core_bottom_accel_mps2 * 0.0 + st.stored_fraction * 0.0 +
+                 st.stored_fraction_rate_ps * 0.0;
+  for (const PathState* p : {&st.store, &st.discard}) {
+    probe += p->arrived_kg * 0.0 + p->transit_kg * 0.0 + p->transit_u1_kg * 0.0 +
+             p->transit_u2_kg * 0.0 + p->arrival_kgps * 0.0 + p->arrival_rate_kgps2 * 0.0;
   }
-  for (const PathState* p : paths) {
-    if (!finite(p->arrived_kg) || !finite(p->transit_kg) || !finite(p->transit_u1_kg) ||
-        !finite(p->transit_u2_kg) || !finite(p->arrival_kgps) || !finite(p->arrival_rate_kgps2)) {
-      return Status::kNonFinite;
-    }
-  }
+  if (probe != 0.0) return Status::kNonFinite;
   const double ztol = kStateTol * (1.0 - zlow);
   if (st.core_bottom_z_m < zlow - ztol || st.core_bottom_z_m > ztol) return Status::kStateOutOfRange;
   if (st.stored_fraction < -kStateTol || st.stored_fraction > 1.0 + kStateTol) {

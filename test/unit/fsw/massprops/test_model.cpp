@@ -169,6 +169,26 @@ TEST(ModelEvaluate, RejectsOutOfRangeState) {
   EXPECT_EQ(m.evaluate(s, p), Status::kNonFinite);
   s.core_bottom_rate_mps = 0.0;
   EXPECT_EQ(m.evaluate(s, p), Status::kOk);
+  // Every input, one at a time, as NaN and as either infinity (evaluate checks them all in
+  // one pass).
+  double* const fields[] = {&s.core_bottom_z_m, &s.core_bottom_rate_mps,
+                            &s.core_bottom_accel_mps2, &s.stored_fraction,
+                            &s.stored_fraction_rate_ps, &s.store.arrived_kg,
+                            &s.store.transit_kg, &s.store.transit_u1_kg,
+                            &s.store.transit_u2_kg, &s.store.arrival_kgps,
+                            &s.store.arrival_rate_kgps2, &s.discard.arrived_kg,
+                            &s.discard.transit_kg, &s.discard.transit_u1_kg,
+                            &s.discard.transit_u2_kg, &s.discard.arrival_kgps,
+                            &s.discard.arrival_rate_kgps2};
+  for (std::size_t i = 0; i < std::size(fields); ++i) {
+    const double keep = *fields[i];
+    for (const double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+      *fields[i] = bad;
+      EXPECT_EQ(m.evaluate(s, p), Status::kNonFinite) << "field " << i << " = " << bad;
+    }
+    *fields[i] = keep;
+  }
+  EXPECT_EQ(m.evaluate(s, p), Status::kOk);
 }
 
 // MP-05: density scale factors rebuild the tables: scaling every box by k scales all masses.
