@@ -139,11 +139,15 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
 void ResampledMassProps::evaluate(double t_s, massprops::Side side,
                                   massprops::ExtractionState& state,
                                   massprops::MassProperties& out) {
-  if (started_ && (t_s < a_.t_s || (t_s == a_.t_s && side == massprops::Side::kBefore))) {
+  if (started_ && t_s < a_.t_s) {
     timeline_.evaluate(t_s, side, state, out);  // behind the interval: not on the plant's path
     return;
   }
   seek(t_s, side);
+  if (t_s == a_.t_s && side == massprops::Side::kBefore) {
+    timeline_.evaluate(t_s, side, state, out);  // a_ holds the limit from after
+    return;
+  }
   const Node* n = t_s == a_.t_s ? &a_ : t_s == b_.t_s ? &b_ : nullptr;
   if (n != nullptr) {  // a node: the exact values
     state = n->state;

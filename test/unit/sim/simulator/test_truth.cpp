@@ -171,4 +171,9 @@ TEST(ResampledMassProps, NodesAreExactAndTheRestIsMarked) {
   line.evaluate(t_if, Side::kBefore, st_exact, before);
   line.evaluate(t_if, Side::kAfter, st_exact, after);
   EXPECT_NE(before.inertia_G_rate_kgm2ps, after.inertia_G_rate_kgm2ps);
+  // A first query from before a breakpoint gets that limit, not the one its interval starts
+  // with.
+  sim::ResampledMassProps fresh(line, false, 0.5);
+  fresh.evaluate(t_if, Side::kBefore, st, mp);
+  EXPECT_EQ(mp.inertia_G_rate_kgm2ps, before.inertia_G_rate_kgm2ps);
 }
