@@ -21,7 +21,54 @@ void write_all(int fd, const char* text) {
   }
 }
 
+// Writes everything to fd and closes it.
+FileResult write_fd(const int fd, const char* path, const char* data, std::size_t length) {
+  FileResult r;
+  while (length > 0) {
+    const ssize_t w = ::write(fd, data, length);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      r.err = w < 0 ? errno : 0;
+      std::snprintf(r.message, sizeof r.message, "cannot write %s: %s", path,
+                    w < 0 ? std::strerror(r.err) : "no progress");
+      ::close(fd);
+      return r;
+    }
+    data += w;
+    length -= static_cast<std::size_t>(w);
+  }
+  if (::close(fd) != 0) {
+    r.err = errno;
+    std::snprintf(r.message, sizeof r.message, "cannot write %s: %s", path, std::strerror(r.err));
+    return r;
+  }
+  r.ok = true;
+  return r;
+}
+
 }  // namespace
+
+FileResult write_file(const char* path, const char* data, std::size_t length) {
+  const int fd = ::open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    FileResult r;
+    r.err = errno;
+    std::snprintf(r.message, sizeof r.message, "cannot create %s: %s", path, std::strerror(r.err));
+    return r;
+  }
+  return write_fd(fd, path, data, length);
+}
+
+FileResult append_file(const char* path, const char* data, std::size_t length) {
+  const int fd = ::open(path, O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) {
+    FileResult r;
+    r.err = errno;
+    std::snprintf(r.message, sizeof r.message, "cannot open %s: %s", path, std::strerror(r.err));
+    return r;
+  }
+  return write_fd(fd, path, data, length);
+}
 
 FileResult read_file(const char* path, char* buf, std::size_t cap, std::size_t& length) {
   FileResult r;

@@ -2,10 +2,12 @@
 // rate group) and bsp/ (file, CAN port, clock, real-time setup); docs/fsw.md describes the
 // cycle, the modes and the lockstep protocol.
 //
-//   spinhold-fsw --can IFACE --config FILE [--lockstep] [--rt-priority N]
+//   spinhold-fsw --can IFACE --config FILE [--lockstep] [--rt-priority N] [--timing-log FILE]
 //
-// Exit status: 2 for bad arguments or configuration, 1 if the CAN interface or the required
-// real-time setup fails; otherwise it runs until killed.
+// Exit status: 2 for bad arguments or configuration (or a timing log that cannot be
+// created), 1 if the CAN interface or the required real-time setup fails, or the timing log
+// cannot be written at the end; otherwise it runs until SIGTERM or SIGINT, ends after the
+// cycle in progress and exits 0.
 #include <array>
 #include <charconv>
 #include <cstdint>
@@ -15,6 +17,7 @@
 #include "bsp/file.hpp"
 #include "bsp/realtime.hpp"
 #include "bsp/socketcan.hpp"
+#include "bsp/stop.hpp"
 #include "fsw/can/dictionary.hpp"
 #include "fsw/hinf/generated/reference_controller.hpp"
 #include "fsw/rategroup/rategroup.hpp"
@@ -44,10 +47,13 @@ struct Msg {
 
 constexpr const char* kUsage =
     "usage: spinhold-fsw --can IFACE --config FILE [--lockstep] [--rt-priority N]\n"
+    "                    [--timing-log FILE]\n"
     "  --can IFACE        SocketCAN interface (CAN FD), e.g. vcan0\n"
     "  --config FILE      flight configuration (key = value lines, docs/fsw.md)\n"
     "  --lockstep         run one cycle per lockstep tick frame from the simulator\n"
-    "  --rt-priority N    SCHED_FIFO priority 1..99 and locked memory (0: none, default)\n";
+    "  --rt-priority N    SCHED_FIFO priority 1..99 and locked memory (0: none, default)\n"
+    "  --timing-log FILE  free-running: each cycle's start and command latency from its\n"
+    "                     release, written to FILE when stopped (SIGTERM or SIGINT)\n";
 
 int usage_error(const char* what) {
   bsp::write_stderr(Msg().add("spinhold-fsw: ").add(what).add("\n").text);
@@ -60,6 +66,7 @@ struct Args {
   const char* config{nullptr};
   bool lockstep{false};
   int rt_priority{0};
+  const char* timing_log{nullptr};
 };
 
 int parse_args(int argc, char** argv, Args& a) {
@@ -78,6 +85,8 @@ int parse_args(int argc, char** argv, Args& a) {
       const auto r = std::from_chars(v, end, a.rt_priority);
       if (r.ec != std::errc{} || r.ptr != end || a.rt_priority < 0 || a.rt_priority > 99)
         return usage_error("--rt-priority: expected an integer in [0, 99]");
+    } else if (std::strcmp(s, "--timing-log") == 0 && has_value) {
+      a.timing_log = argv[++i];
     } else if (std::strcmp(s, "--help") == 0 || std::strcmp(s, "-h") == 0) {
       bsp::write_stdout(kUsage);
       return 0;
@@ -134,6 +143,62 @@ int load(const Args& a) {
   return -1;
 }
 
+// Timing of the free-running cycles, for --timing-log: how long after its release each cycle
+// started and sent its command (the cycle-start latency is what cyclictest measures for a
+// bare thread). The first kTimingCapacity cycles are kept (6.8 min at 10 Hz), the rest counted.
+constexpr std::size_t kTimingCapacity = 4096;
+struct CycleTiming {
+  std::uint64_t release_index{0};
+  std::int64_t start_latency_ns{0};
+  std::int64_t command_latency_ns{0};
+};
+std::array<CycleTiming, kTimingCapacity> g_timing;
+std::size_t g_timing_count = 0;  // cycles run
+
+constexpr const char* kTimingHeader =
+    "# spinhold-fsw cycle timing: release_index start_latency_ns command_latency_ns (from the "
+    "release, CLOCK_MONOTONIC)\n";
+
+// Text written in pieces of at most 128 lines (64 bytes each at most).
+struct TextChunk {
+  char text[128 * 64];
+  std::size_t n{0};
+  void add(long long v, char end) {
+    const auto r = std::to_chars(text + n, text + sizeof text - 1, v);
+    if (r.ec != std::errc{}) return;  // cannot happen: the caller flushes at 128 lines
+    n = static_cast<std::size_t>(r.ptr - text);
+    text[n++] = end;
+  }
+};
+TextChunk g_chunk;
+
+// Appends the kept timings to path (created with its header at start-up), one cycle a line,
+// then a line with the counts.
+bool write_timing_log(const char* path) {
+  const std::size_t kept = g_timing_count < kTimingCapacity ? g_timing_count : kTimingCapacity;
+  bool ok = true;
+  const auto flush = [&] {
+    if (g_chunk.n == 0 || !ok) return;
+    const bsp::FileResult w = bsp::append_file(path, g_chunk.text, g_chunk.n);
+    if (!w.ok) {
+      bsp::write_stderr(Msg().add("spinhold-fsw: --timing-log: ").add(w.message).add("\n").text);
+      ok = false;
+    }
+    g_chunk.n = 0;
+  };
+  for (std::size_t i = 0; i < kept; ++i) {
+    g_chunk.add(static_cast<long long>(g_timing[i].release_index), ' ');
+    g_chunk.add(g_timing[i].start_latency_ns, ' ');
+    g_chunk.add(g_timing[i].command_latency_ns, '\n');
+    if ((i + 1) % 128 == 0) flush();
+  }
+  flush();
+  const Msg counts = Msg().add("# cycles ").add(static_cast<long>(g_timing_count)).add(", kept ")
+                         .add(static_cast<long>(kept)).add("\n");
+  const bsp::FileResult w = ok ? bsp::append_file(path, counts.text, counts.n) : bsp::FileResult{};
+  return ok && w.ok;
+}
+
 // Sends tx[0..n); a refused frame is counted by the port.
 void send_all(bsp::CanPort& port, const can::CanFrame* tx, int n) {
   for (int i = 0; i < n; ++i) (void)port.send(tx[i]);
@@ -143,22 +208,26 @@ void send_all(bsp::CanPort& port, const can::CanFrame* tx, int n) {
 // cycle's input-free work and the telemetry (task::cycle's order and numbers). A lockstep
 // simulator reads the command while the rest is computed, and it waits for all four frames
 // before its next tick, so nothing moves onto the tick-to-command path.
-void run_cycle(bsp::CanPort& port, int n, std::uint32_t cycle, std::uint32_t missed) {
+// command_sent_ns (if given) gets the time the command was handed to the port.
+void run_cycle(bsp::CanPort& port, int n, std::uint32_t cycle, std::uint32_t missed,
+               std::int64_t* command_sent_ns = nullptr) {
   std::array<can::CanFrame, task::kTxFrames> tx{};
   const task::Inputs in = task::receive(g_state, g_rx.data(), n, cycle, missed, port.bus_state().bus_off);
   const task::Outputs out = task::step(g_state, in);
   send_all(port, tx.data(), task::transmit_command(g_state, out, tx.data()));
+  if (command_sent_ns != nullptr) *command_sent_ns = bsp::monotonic_ns();
   task::prepare_next(g_state);
   send_all(port, tx.data(), task::transmit_telemetry(g_state, out, tx.data()));
 }
 
 // Lockstep: collect frames until a tick arrives, run the cycle numbered by the tick, reply.
-[[noreturn]] void run_lockstep(bsp::CanPort& port) {
+// Returns when a stop was requested.
+void run_lockstep(bsp::CanPort& port) {
   can::E2eP01CheckState tick_e2e{};
   bsp::MonotonicClock clock;
   int n = 0;  // frames seen since the last tick; the first kMaxRxFrames are kept, the rest
               // are counted as dropped by task::receive
-  for (;;) {
+  while (!bsp::stop_requested()) {
     const bsp::WaitStatus w = port.wait_readable(1'000'000'000);
     if (w == bsp::WaitStatus::kError) (void)clock.sleep_until_ns(clock.now_ns() + 10'000'000);
     if (w != bsp::WaitStatus::kReadable) continue;
@@ -181,8 +250,8 @@ void run_cycle(bsp::CanPort& port, int n, std::uint32_t cycle, std::uint32_t mis
 }
 
 // Free-running: absolute releases on the monotonic clock; skipped releases are reported to
-// the task as missed cycles.
-[[noreturn]] void run_free(bsp::CanPort& port, double period_s) {
+// the task as missed cycles. Returns when a stop was requested.
+void run_free(bsp::CanPort& port, double period_s, bool keep_timing) {
   bsp::MonotonicClock clock;
   rategroup::Config rc;
   rc.period_ns = static_cast<std::int64_t>(period_s * 1e9 + 0.5);
@@ -190,6 +259,7 @@ void run_cycle(bsp::CanPort& port, int n, std::uint32_t cycle, std::uint32_t mis
   std::uint64_t skipped_seen = 0;
   for (;;) {
     (void)clock.sleep_until_ns(rg.next_release_ns());
+    if (bsp::stop_requested()) return;
     const rategroup::CycleInfo info = rg.begin_cycle(clock.now_ns());
     int n = 0;
     can::CanFrame f;
@@ -197,7 +267,13 @@ void run_cycle(bsp::CanPort& port, int n, std::uint32_t cycle, std::uint32_t mis
       g_rx[static_cast<std::size_t>(n++)] = f;
     const auto missed = static_cast<std::uint32_t>(rg.skipped() - skipped_seen);
     skipped_seen = rg.skipped();
-    run_cycle(port, n, static_cast<std::uint32_t>(info.release_index), missed);
+    std::int64_t sent_ns = 0;
+    run_cycle(port, n, static_cast<std::uint32_t>(info.release_index), missed, &sent_ns);
+    if (keep_timing) {
+      if (g_timing_count < kTimingCapacity)
+        g_timing[g_timing_count] = {info.release_index, info.latency_ns, sent_ns - info.release_ns};
+      ++g_timing_count;
+    }
     (void)rg.end_cycle(clock.now_ns());
   }
 }
@@ -208,6 +284,15 @@ int main(int argc, char** argv) {
   Args args;
   if (const int rc = parse_args(argc, argv, args); rc >= 0) return rc;
   if (const int rc = load(args); rc >= 0) return rc;
+
+  if (args.timing_log != nullptr) {  // a path that cannot be written fails now, not at the end
+    const bsp::FileResult w = bsp::write_file(args.timing_log, kTimingHeader, std::strlen(kTimingHeader));
+    if (!w.ok) return usage_error(Msg().add("--timing-log: ").add(w.message).text);
+  }
+  if (!bsp::install_stop_handler()) {
+    bsp::write_stderr("spinhold-fsw: cannot install the SIGTERM/SIGINT handler\n");
+    return 1;
+  }
 
   static const std::array<std::uint32_t, 4> kRxIds = {
       can::kIdLockstepTick, can::kIdRateTelemetry, can::kIdDrillTelemetry, can::kIdGroundCommand};
@@ -231,6 +316,10 @@ int main(int argc, char** argv) {
     bsp::write_stderr(Msg().add("spinhold-fsw: real-time setup: ").add(r.message).add("\n").text);
     return 1;
   }
-  if (args.lockstep) run_lockstep(port);
-  run_free(port, g_state.config.sample_time_s);
+  if (args.lockstep) {
+    run_lockstep(port);
+    return 0;
+  }
+  run_free(port, g_state.config.sample_time_s, args.timing_log != nullptr);
+  return args.timing_log != nullptr && !write_timing_log(args.timing_log) ? 1 : 0;
 }

@@ -12,6 +12,15 @@ add_test(NAME hil_cyclictest_baseline
                  ${SPINHOLD_HIL_CYCLICTEST_JSON} 10)
 set_tests_properties(hil_cyclictest_baseline PROPERTIES
   LABELS hil RUN_SERIAL TRUE SKIP_RETURN_CODE 77 FIXTURES_SETUP hil_rt_baseline)
+# The same at the flight task's period (100 ms): in this VM a wake-up after a long idle costs
+# more than one after 1 ms, so the flight task's cycle-start latency is compared with both.
+set(SPINHOLD_HIL_CYCLICTEST_TASK_JSON ${CMAKE_CURRENT_BINARY_DIR}/cyclictest_100ms.json
+    CACHE INTERNAL "cyclictest baseline at the flight task's period")
+add_test(NAME hil_cyclictest_baseline_task_period
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/cyclictest-baseline.sh
+                 ${SPINHOLD_HIL_CYCLICTEST_TASK_JSON} 20 100000)
+set_tests_properties(hil_cyclictest_baseline_task_period PROPERTIES
+  LABELS hil RUN_SERIAL TRUE SKIP_RETURN_CODE 77 FIXTURES_SETUP hil_rt_baseline)
 
 # HIL-03, HIL-08: what a command sees inside the VM (skipped outside it).
 add_test(NAME hil_vm_guest COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/test-guest.sh ${CMAKE_BINARY_DIR})

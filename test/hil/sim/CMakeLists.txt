@@ -13,7 +13,8 @@ if(SPINHOLD_GROUND AND TARGET spinhold-fsw)
     FIXTURES_REQUIRED hil_echo_baseline)
   add_test(NAME hil_sim_realtime_60s
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop.sh realtime ${_sim_hil}
-                   ${CMAKE_CURRENT_BINARY_DIR}/realtime ${SPINHOLD_HIL_CYCLICTEST_JSON})
+                   ${CMAKE_CURRENT_BINARY_DIR}/realtime ${SPINHOLD_HIL_CYCLICTEST_JSON}
+                   ${SPINHOLD_HIL_CYCLICTEST_TASK_JSON})
   set_tests_properties(hil_sim_realtime_60s PROPERTIES
     LABELS hil RUN_SERIAL TRUE SKIP_RETURN_CODE 77 TIMEOUT 300
     FIXTURES_REQUIRED hil_rt_baseline)

@@ -5,7 +5,8 @@
 #
 # Usage: closed_loop.sh lockstep SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR
 #                       [ECHO_JSON [THREAD_ECHO_JSON]]
-#        closed_loop.sh realtime SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR [CYCLICTEST_JSON]
+#        closed_loop.sh realtime SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR [CYCLICTEST_JSON
+#                       [CYCLICTEST_TASK_PERIOD_JSON]]
 #   lockstep  full reference extraction in lockstep over CAN; must meet peak |w - w_ref|/|w0|
 #             <= 1e-3, equal the --inproc run bit for bit (CSV and bus log), replay bit for bit,
 #             and its log must play back through canplayer; tick-to-command round trip beside
@@ -24,7 +25,7 @@ set -euo pipefail
 me="hil-sim"
 [ $# -ge 6 ] || { echo "usage: $me lockstep|realtime SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR [JSON]" >&2; exit 2; }
 mode="$1"; spinhold="$2"; fsw="$3"; scenario="$4"; cfg="$5"; out="$6"; baseline="${7:-}"
-thread_echo="${8:-}"
+baseline2="${8:-}"  # lockstep: the thread echo; realtime: cyclictest at the task's period
 iface="${SPINHOLD_CAN_IFACE:-vcan0}"   # the same variable as the C++ HIL tests
 fail() { echo "$me: FAILED: $*" >&2; exit 1; }
 
@@ -42,6 +43,15 @@ json_in() {  # value of key $3 inside the object named $2
   awk -v o="\"$2\":" -v k="\"$3\":" '$1 == o { inside = 1 } inside && $1 == k { gsub(/,$/, "", $2); print $2; exit }' "$1"
 }
 
+# {"p50": .., "p99": .., "max": ..} of a figures file with p50_us, p99_us, max_us (an echo or
+# cyclictest baseline), or null.
+json_stats() {
+  [ -n "$1" ] && [ -f "$1" ] || { echo null; return; }
+  awk -F'[:,]' '/"p50_us"/ { gsub(/ /, "", $2); a = $2 } /"p99_us"/ { gsub(/ /, "", $2); b = $2 }
+                /"max_us"/ { gsub(/ /, "", $2); c = $2 }
+                END { printf "{\"p50\": %s, \"p99\": %s, \"max\": %s}", a, b, c }' "$1"
+}
+
 fsw_pid=""
 cleanup() { [ -z "$fsw_pid" ] || kill "$fsw_pid" 2>/dev/null || true; }
 trap cleanup EXIT
@@ -51,7 +61,14 @@ start_fsw() {
   sleep 0.3
   kill -0 "$fsw_pid" 2>/dev/null || { cat "$out/fsw.log" >&2; fail "spinhold-fsw did not start"; }
 }
-stop_fsw() { kill "$fsw_pid" 2>/dev/null || true; wait "$fsw_pid" 2>/dev/null || true; fsw_pid=""; }
+# SIGTERM: spinhold-fsw ends after the cycle in progress and exits 0 (writing its timing log).
+stop_fsw() {
+  kill "$fsw_pid" 2>/dev/null || true
+  local rc=0
+  wait "$fsw_pid" 2>/dev/null || rc=$?
+  fsw_pid=""
+  [ "$rc" = 0 ] || { cat "$out/fsw.log" >&2; fail "spinhold-fsw did not stop cleanly on SIGTERM (exit $rc)"; }
+}
 
 case "$mode" in lockstep|realtime) ;; *) echo "$me: unknown mode '$mode' (lockstep or realtime)" >&2; exit 2 ;; esac
 mkdir -p "$out"
@@ -99,23 +116,16 @@ lockstep)
   rtt_p50=$(json_in "$out/can/summary.json" round_trip_us p50)
   rtt_p99=$(json_in "$out/can/summary.json" round_trip_us p99)
   rtt_max=$(json_in "$out/can/summary.json" round_trip_us max)
-  # {"p50": .., "p99": .., "max": ..} of an echo figures file, or null.
-  echo_stats() {
-    [ -n "$1" ] && [ -f "$1" ] || { echo null; return; }
-    awk -F'[:,]' '/"p50_us"/ { gsub(/ /, "", $2); a = $2 } /"p99_us"/ { gsub(/ /, "", $2); b = $2 }
-                  /"max_us"/ { gsub(/ /, "", $2); c = $2 }
-                  END { printf "{\"p50\": %s, \"p99\": %s, \"max\": %s}", a, b, c }' "$1"
-  }
   p99_of() { [ -n "$1" ] && [ -f "$1" ] && awk -F'[:,]' '/"p99_us"/ { gsub(/ /, "", $2); print $2; exit }' "$1"; }
   ratio_to() { awk -v a="$rtt_p99" -v b="${1:-0}" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "null" }'; }
   echo_p99=$(p99_of "$baseline" || true)
-  thread_p99=$(p99_of "$thread_echo" || true)
+  thread_p99=$(p99_of "$baseline2" || true)
   ratio=$(ratio_to "$echo_p99")
   thread_ratio=$(ratio_to "$thread_p99")
   echo "$me: tick-to-command round trip p50 $rtt_p50 us, p99 $rtt_p99 us, max $rtt_max us (simulator SCHED_FIFO priority $sim_rt)"
   echo "$me: bare echo p99: two processes ${echo_p99:-n/a} us (ratio $ratio), two threads ${thread_p99:-n/a} us (ratio $thread_ratio)"
   printf '{"iface": "%s", "sim_rt_priority": %s, "round_trip_us": {"p50": %s, "p99": %s, "max": %s}, "echo_process_us": %s, "echo_thread_us": %s, "p99_ratio_to_echo": %s, "p99_ratio_to_thread_echo": %s}\n' \
-    "$iface" "$sim_rt" "$rtt_p50" "$rtt_p99" "$rtt_max" "$(echo_stats "$baseline")" "$(echo_stats "$thread_echo")" \
+    "$iface" "$sim_rt" "$rtt_p50" "$rtt_p99" "$rtt_max" "$(json_stats "$baseline")" "$(json_stats "$baseline2")" \
     "$ratio" "$thread_ratio" >"$out/figures.json"
   ;;
 realtime)
@@ -123,7 +133,7 @@ realtime)
   # two wake-up latencies compare; the simulator stays at normal priority.
   fsw_rt=0
   [ "$(id -u)" = 0 ] && fsw_rt=80
-  start_fsw --rt-priority "$fsw_rt"
+  start_fsw --rt-priority "$fsw_rt" --timing-log "$out/fsw_timing.txt"
   "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --realtime --speed 1 \
     --duration 45 --out "$out/rt" --no-plots || fail "spinhold sim --realtime exited with $?"
   stop_fsw
@@ -143,18 +153,28 @@ realtime)
   if [ "$unaccounted" -gt 0 ] && [ "$overruns" -eq 0 ]; then
     fail "$unaccounted FSW releases without a command, and no overrun reported"
   fi
+  # Cycle-start latency from the FSW's own log (release to start of the cycle, the quantity
+  # cyclictest measures), nearest rank like the other figures; and the command latency.
+  timing_stats() {  # column -> {"p50": .., "p99": .., "max": ..} in microseconds
+    grep -v '^#' "$out/fsw_timing.txt" | awk -v c="$1" '{ print $c / 1000 }' | sort -g |
+      awk '{ v[NR] = $1 } END { if (NR == 0) { print "null"; exit }
+             r50 = int(0.5 * NR); if (r50 < 0.5 * NR) r50++; r99 = int(0.99 * NR); if (r99 < 0.99 * NR) r99++
+             printf "{\"p50\": %s, \"p99\": %s, \"max\": %s}", v[r50], v[r99], v[NR] }'
+  }
+  logged=$(grep -vc '^#' "$out/fsw_timing.txt" || true)
+  [ "$logged" -ge "$span" ] || fail "the FSW's timing log holds $logged cycles, fewer than the $span releases seen"
+  start_lat=$(timing_stats 2)
+  cmd_lat=$(timing_stats 3)
+  echo "$me: FSW cycle-start latency (its own log, $logged cycles): $start_lat us; command latency $cmd_lat us"
   j50=$(json_in "$s" command_arrival_jitter_us p50)
   j99=$(json_in "$s" command_arrival_jitter_us p99)
   jmax=$(json_in "$s" command_arrival_jitter_us max)
-  c50=null; c99=null; cmax=null
-  if [ -n "$baseline" ] && [ -f "$baseline" ]; then
-    c50=$(awk -F'[:,]' '/"p50_us"/ { gsub(/ /, "", $2); print $2; exit }' "$baseline")
-    c99=$(awk -F'[:,]' '/"p99_us"/ { gsub(/ /, "", $2); print $2; exit }' "$baseline")
-    cmax=$(awk -F'[:,]' '/"max_us"/ { gsub(/ /, "", $2); print $2; exit }' "$baseline")
-  fi
-  echo "$me: FSW cycle-start jitter at the bus p50 $j50 us, p99 $j99 us, max $jmax us (FSW SCHED_FIFO priority $fsw_rt); cyclictest p50 $c50 us, p99 $c99 us, max $cmax us"
-  printf '{"iface": "%s", "fsw_rt_priority": %s, "fsw_jitter_us": {"p50": %s, "p99": %s, "max": %s}, "cyclictest_us": {"p50": %s, "p99": %s, "max": %s}, "overruns": %s, "late_events": %s}\n' \
-    "$iface" "$fsw_rt" "$j50" "$j99" "$jmax" "${c50:-null}" "${c99:-null}" "${cmax:-null}" "$overruns" "$late" >"$out/figures.json"
+  ct_1ms=$(json_stats "$baseline")
+  ct_task=$(json_stats "$baseline2")
+  echo "$me: cyclictest baseline, same VM run, SCHED_FIFO 80: 1 ms period $ct_1ms us; 100 ms period (the task's) $ct_task us"
+  echo "$me: command arrival at the bus (kernel stamp), from the earliest: p50 $j50 us, p99 $j99 us, max $jmax us"
+  printf '{"iface": "%s", "fsw_rt_priority": %s, "fsw_start_latency_us": %s, "fsw_command_latency_us": %s, "command_arrival_jitter_us": {"p50": %s, "p99": %s, "max": %s}, "cyclictest_1ms_us": %s, "cyclictest_task_period_us": %s, "overruns": %s, "late_events": %s}\n' \
+    "$iface" "$fsw_rt" "$start_lat" "$cmd_lat" "$j50" "$j99" "$jmax" "$ct_1ms" "$ct_task" "$overruns" "$late" >"$out/figures.json"
   ;;
 *) echo "$me: unknown mode '$mode' (lockstep or realtime)" >&2; exit 2 ;;
 esac

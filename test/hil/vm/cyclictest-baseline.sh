@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Scheduling-latency baseline of this machine (or HIL VM): cyclictest from rt-tests, one
-# SCHED_FIFO 80 thread waking every 1 ms for SECONDS, memory locked. Writes its wake-up
+# SCHED_FIFO 80 thread waking every INTERVAL_US (default 1000: 1 ms) for SECONDS, memory locked. Writes its wake-up
 # latency p50/p99/max (nearest rank over the histogram, microseconds) to OUT.json and one line
 # to stdout. docs/sdd/hil.md HIL-09; the real-time HIL test reports its jitter beside this.
-# Usage: cyclictest-baseline.sh OUT.json [SECONDS (default 10)]
+# Usage: cyclictest-baseline.sh OUT.json [SECONDS (default 10) [INTERVAL_US (default 1000)]]
 # Exit: 0 done; 77 no permission for real-time priority / mlock (ctest: skipped); 1 failed;
 # 2 bad usage.
 set -euo pipefail
 me="cyclictest-baseline"
-[ $# -ge 1 ] && [ $# -le 2 ] || { echo "usage: $me OUT.json [SECONDS]" >&2; exit 2; }
+[ $# -ge 1 ] && [ $# -le 3 ] || { echo "usage: $me OUT.json [SECONDS [INTERVAL_US]]" >&2; exit 2; }
 out="$1"
 seconds="${2:-10}"
 [[ "$seconds" =~ ^[1-9][0-9]*$ ]] || { echo "$me: SECONDS '$seconds' is not a whole number > 0" >&2; exit 2; }
@@ -16,7 +16,8 @@ command -v cyclictest >/dev/null || { echo "$me: FAILED: cyclictest missing (Deb
 
 # A fixed duration, not a loop count: a starved (TCG) guest wakes late and would stretch a
 # loop count far past its nominal time.
-interval_us=1000
+interval_us="${3:-1000}"
+[[ "$interval_us" =~ ^[1-9][0-9]*$ ]] || { echo "$me: INTERVAL_US '$interval_us' is not a whole number > 0" >&2; exit 2; }
 hist_us=20000
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
@@ -66,6 +67,7 @@ mkdir -p "$(dirname "$out")"
 cat >"$out" <<EOF
 {
   "what": "cyclictest",
+  "interval_us": $interval_us,
   "command": "${cmd[*]}",
   "kernel": "$(uname -r)",
   "in_vm": $in_vm,
@@ -77,4 +79,4 @@ cat >"$out" <<EOF
   "over_${hist_us}_us": $overflows
 }
 EOF
-echo "cyclictest baseline ($seconds s, 1 ms period, SCHED_FIFO 80): $((total + overflows)) wake-ups, latency p50 ${p50/null/>$hist_us} us, p99 ${p99/null/>$hist_us} us, max $max us -> $out"
+echo "cyclictest baseline ($seconds s, $interval_us us period, SCHED_FIFO 80): $((total + overflows)) wake-ups, latency p50 ${p50/null/>$hist_us} us, p99 ${p99/null/>$hist_us} us, max $max us -> $out"
