@@ -145,8 +145,8 @@ int load(const Args& a) {
 
 // Timing of the free-running cycles, for --timing-log: how long after its release each cycle
 // started and sent its command (the cycle-start latency is what cyclictest measures for a
-// bare thread). The first kTimingCapacity cycles are kept (6.8 min at 10 Hz), the rest counted.
-constexpr std::size_t kTimingCapacity = 4096;
+// bare thread). The first kTimingCapacity cycles are kept (3.4 min at 10 Hz), the rest counted.
+constexpr std::size_t kTimingCapacity = 2048;
 struct CycleTiming {
   std::uint64_t release_index{0};
   std::int64_t start_latency_ns{0};
