@@ -83,7 +83,6 @@ bool propagate(TorqueFree& ref, double dt_s) {
   return true;
 }
 
-
 double kinetic_energy_J(const TorqueFree& ref) {
   return 0.5 * ref.momentum_Nms.dot(ref.inertia_inv_perkgm2 * ref.momentum_Nms);
 }
