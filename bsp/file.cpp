@@ -46,28 +46,28 @@ FileResult write_fd(const int fd, const char* path, const char* data, std::size_
   return r;
 }
 
-}  // namespace
-
-FileResult write_file(const char* path, const char* data, std::size_t length) {
-  const int fd = ::open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+// Opens path with flags (creating it 0644 if asked) and writes data to it; `verb` names the
+// open in the error ("create", "open").
+FileResult open_and_write(const char* path, const int flags, const char* verb, const char* data,
+                          const std::size_t length) {
+  const int fd = ::open(path, flags | O_WRONLY | O_CLOEXEC, 0644);
   if (fd < 0) {
     FileResult r;
     r.err = errno;
-    std::snprintf(r.message, sizeof r.message, "cannot create %s: %s", path, std::strerror(r.err));
+    std::snprintf(r.message, sizeof r.message, "cannot %s %s: %s", verb, path, std::strerror(r.err));
     return r;
   }
   return write_fd(fd, path, data, length);
 }
 
+}  // namespace
+
+FileResult write_file(const char* path, const char* data, std::size_t length) {
+  return open_and_write(path, O_CREAT | O_TRUNC, "create", data, length);
+}
+
 FileResult append_file(const char* path, const char* data, std::size_t length) {
-  const int fd = ::open(path, O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (fd < 0) {
-    FileResult r;
-    r.err = errno;
-    std::snprintf(r.message, sizeof r.message, "cannot open %s: %s", path, std::strerror(r.err));
-    return r;
-  }
-  return write_fd(fd, path, data, length);
+  return open_and_write(path, O_APPEND, "open", data, length);
 }
 
 FileResult read_file(const char* path, char* buf, std::size_t cap, std::size_t& length) {
