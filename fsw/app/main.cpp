@@ -268,7 +268,8 @@ void run_free(bsp::CanPort& port, double period_s, bool keep_timing) {
     const auto missed = static_cast<std::uint32_t>(rg.skipped() - skipped_seen);
     skipped_seen = rg.skipped();
     std::int64_t sent_ns = 0;
-    run_cycle(port, n, static_cast<std::uint32_t>(info.release_index), missed, &sent_ns);
+    run_cycle(port, n, static_cast<std::uint32_t>(info.release_index), missed,
+              keep_timing ? &sent_ns : nullptr);
     if (keep_timing) {
       if (g_timing_count < kTimingCapacity)
         g_timing[g_timing_count] = {info.release_index, info.latency_ns, sent_ns - info.release_ns};
