@@ -216,17 +216,32 @@ void Estimator::transit_sums(double& s0, double& s1, double& s2, double& d0, dou
     s1 = a0 * m[1] - r_tau * m[2];
     s2 = a0 * m[2] - r_tau * m[3];
   } else {
+    // split_at_age(u tau) entry by entry, with its terms and the sums in locals: stores
+    // through the reference parameters could alias the members, which the loop would then
+    // reload every entry. The same operations in the same order as the plain form
+    // s0 += a m, s1 += a m u, s2 += a m u u (a m and a m u are shared subexpressions).
+    const bool seen = alpha_seen_ != 0;
+    const double a_fixed = cfg_.stored_fraction0;
+    const double a_arr = alpha_arrived_, a_rate = alpha_rate_ps_, lead = split_lead_s_;
+    const Entry* const hist = history_.data();
+    double t0 = s0, t1 = s1, t2 = s2;
     u = 0.5 * du;
     idx = head_;
     for (int j = 0; j < window; ++j) {  // bounded by kMaxHistory
-      const double mj = history_[static_cast<std::size_t>(idx)].out_kg;
-      const double a = split_at_age(u * tau_s);
-      s0 += a * mj;
-      s1 += a * mj * u;
-      s2 += a * mj * u * u;
+      const double mj = hist[idx].out_kg;
+      const double raw = seen ? a_arr + a_rate * (lead - u * tau_s) : a_fixed;
+      const double a = std::min(std::max(raw, 0.0), 1.0);
+      const double am = a * mj;
+      const double amu = am * u;
+      t0 += am;
+      t1 += amu;
+      t2 += amu * u;
       u += du;
       idx = idx == 0 ? kMaxHistory - 1 : idx - 1;
     }
+    s0 = t0;
+    s1 = t1;
+    s2 = t2;
   }
   d0 = m[0] - s0;
   d1 = m[1] - s1;

@@ -426,7 +426,6 @@ Status Model::evaluate(const ExtractionState& st, MassProperties& out) const {
 void Model::compute(const ExtractionState& st, MassProperties& out) const {
   const double zlow = zeta_[0];
   const double tau = cfg_.transfer.transit_time_s;
-  const std::array<const PathState*, 2> paths{&st.store, &st.discard};
 
   // Core: original depths [zeta_low, zeta_top] lifted by s (thesis 1.60; note section 3).
   const double lift = st.core_bottom_z_m - zlow;
@@ -443,127 +442,145 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   // Flow at the mouth and into each path (store, discard).
   const double outflow = sec.a * zd;
   const double outflow_d = sec.a * zdd;
-  const std::array<double, 2> in{alpha * outflow, (1.0 - alpha) * outflow};
-  const std::array<double, 2> in_d{alpha_d * outflow + alpha * outflow_d,
-                                   -alpha_d * outflow + (1.0 - alpha) * outflow_d};
-  const std::array<Vec3, 2> ends{cfg_.transfer.store_m, cfg_.transfer.discard_m};
 
   // Core rates (material leaves exactly at z = 0, so boundary terms cancel).
   const double core_m_d = -sec.a * zd;
   const Vec3 core_s_d(-sec.x * zd, -sec.y * zd, core.m_kg * zd);
   const Vec3 core_s_dd(-sec.x * zdd, -sec.y * zdd, core_m_d * zd + core.m_kg * zdd);
-  Mat3 core_p_d;
-  core_p_d << -sec.xx * zd, -sec.xy * zd, core.s_kgm.x() * zd,
-              -sec.xy * zd, -sec.yy * zd, core.s_kgm.y() * zd,
-              core.s_kgm.x() * zd, core.s_kgm.y() * zd, 2.0 * core.s_kgm.z() * zd;
 
   // Paths: end points, material in transit, and the path momentum
   // Pi = sum_k d_k w_k (w_k = m_k / tau, or the inflow for tau = 0), which is both the rate of
   // the paths' static moment and what enters h.
-  // Written element by element without temporaries. Second moments and inertias are
-  // symmetric: their upper triangle (i <= j) is formed and mirrored (MP-40). Sums that start
-  // from zero keep the explicit 0.0 + x so that signed zeros come out as before.
-  // Built where they are reported (copying locals that were just written element by element
-  // stalls on store forwarding).
-  Moments& sys = out.about_D;
-  sys.m_kg = fixed_.m_kg + core.m_kg;
-  for (int i = 0; i < 3; ++i) sys.s_kgm(i) = fixed_.s_kgm(i) + core.s_kgm(i);
+  // Second moments and inertias are symmetric: their upper triangle (i <= j) is formed and
+  // mirrored (MP-40). Sums that start from zero keep the explicit 0.0 + x so that signed
+  // zeros come out as before.
+  // The sums run in local scalars (upper triangles as 6-arrays, index kUp[i][j]) and each
+  // output is stored once at the end: accumulated in `out`, every term would be a load and a
+  // store, and the inputs read after it reloaded (out might alias them for all the compiler
+  // knows). The operations and their order are those of the element-wise formulas.
+  static constexpr int kUp[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  double sys_m = fixed_.m_kg + core.m_kg;
+  double sys_s[3];
+  for (int i = 0; i < 3; ++i) sys_s[i] = fixed_.s_kgm(i) + core.s_kgm(i);
+  double sys_p[6];
   for_upper([&](const int i, const int j) {
-    sys.p_kgm2(i, j) = fixed_.p_kgm2(i, j) + core.p_kgm2(i, j);
+    sys_p[kUp[i][j]] = fixed_.p_kgm2(i, j) + core.p_kgm2(i, j);
   });
-  Vec3 s_d = core_s_d;
-  Vec3 s_dd = core_s_dd;
-  Mat3 p_d = core_p_d;
-  Vec3 pi = Vec3::Zero();
-  Vec3 pi_d = Vec3::Zero();
+  // The core's dP/dt, upper triangle.
+  double p_d[6] = {-sec.xx * zd, -sec.xy * zd, core.s_kgm.x() * zd,
+                   -sec.yy * zd, core.s_kgm.y() * zd, 2.0 * core.s_kgm.z() * zd};
+  double s_d[3], s_dd[3];
+  for (int i = 0; i < 3; ++i) {
+    s_d[i] = core_s_d(i);
+    s_dd[i] = core_s_dd(i);
+  }
+  double pi[3] = {0.0, 0.0, 0.0};
+  double pi_d[3] = {0.0, 0.0, 0.0};
   double transit_m = 0.0;
-  for (std::size_t k = 0; k < 2; ++k) {
-    const PathState& p = *paths[k];
-    const Vec3& d = ends[k];
+  // One path (store, then discard): p its state, dv its end point, in_k and in_d_k its
+  // inflow and the inflow's rate.
+  const auto add_path = [&](const PathState& p, const Vec3& dv, const double in_k,
+                            const double in_d_k) {
+    const double d[3] = {dv(0), dv(1), dv(2)};
     // Arrived mass: a point mass at d.
     const double ma = p.arrived_kg;
-    sys.m_kg += ma;
-    for (int i = 0; i < 3; ++i) sys.s_kgm(i) += ma * d(i);
-    for_upper([&](const int i, const int j) { sys.p_kgm2(i, j) += d(j) * (ma * d(i)); });
+    sys_m += ma;
+    for (int i = 0; i < 3; ++i) sys_s[i] += ma * d[i];
+    for_upper([&](const int i, const int j) { sys_p[kUp[i][j]] += d[j] * (ma * d[i]); });
     if (tau > 0.0) {
-      sys.m_kg += p.transit_kg;
+      sys_m += p.transit_kg;
       const double u1 = p.transit_u1_kg;
       const double u2 = p.transit_u2_kg;
-      for (int i = 0; i < 3; ++i) sys.s_kgm(i) += u1 * d(i);
+      for (int i = 0; i < 3; ++i) sys_s[i] += u1 * d[i];
       transit_m += p.transit_kg;
       const double w = p.transit_kg / tau;
-      const double w_d = (in[k] - p.arrival_kgps) / tau;
+      const double w_d = (in_k - p.arrival_kgps) / tau;
       for (int i = 0; i < 3; ++i) {
-        pi(i) += w * d(i);
-        pi_d(i) += w_d * d(i);
+        pi[i] += w * d[i];
+        pi_d[i] += w_d * d[i];
       }
       // d/dt of the u^2 moment: -arrival + 2 u1 / tau; arrivals add d d^T.
       const double c = 2.0 * u1 / tau;
       for_upper([&](const int i, const int j) {
-        const double ddij = d(j) * d(i);
-        sys.p_kgm2(i, j) += u2 * ddij;
-        p_d(i, j) += c * ddij;
+        const double ddij = d[j] * d[i];
+        sys_p[kUp[i][j]] += u2 * ddij;
+        p_d[kUp[i][j]] += c * ddij;
       });
     } else {
       for (int i = 0; i < 3; ++i) {
-        pi(i) += in[k] * d(i);
-        pi_d(i) += in_d[k] * d(i);
+        pi[i] += in_k * d[i];
+        pi_d[i] += in_d_k * d[i];
       }
-      for_upper([&](const int i, const int j) { p_d(i, j) += in[k] * (d(j) * d(i)); });
+      for_upper([&](const int i, const int j) { p_d[kUp[i][j]] += in_k * (d[j] * d[i]); });
     }
-  }
+  };
+  add_path(st.store, cfg_.transfer.store_m, alpha * outflow, alpha_d * outflow + alpha * outflow_d);
+  add_path(st.discard, cfg_.transfer.discard_m, (1.0 - alpha) * outflow,
+           -alpha_d * outflow + (1.0 - alpha) * outflow_d);
   for (int i = 0; i < 3; ++i) {
-    s_d(i) += pi(i);
-    s_dd(i) += pi_d(i);
+    s_d[i] += pi[i];
+    s_dd[i] += pi_d[i];
   }
-  for_upper([&](const int i, const int j) {
-    sys.p_kgm2(j, i) = sys.p_kgm2(i, j);
-    p_d(j, i) = p_d(i, j);
-  });
 
-  const double mass = sys.m_kg;
-  Vec3& dg = out.barycenter_m;
-  Vec3& dg_d = out.barycenter_velocity_mps;
-  Vec3& dg_dd = out.barycenter_acceleration_mps2;
+  const double mass = sys_m;
+  double dg[3], dg_d[3];
   for (int i = 0; i < 3; ++i) {
-    dg(i) = sys.s_kgm(i) / mass;
-    dg_d(i) = s_d(i) / mass;
-    dg_dd(i) = s_dd(i) / mass;
+    dg[i] = sys_s[i] / mass;
+    dg_d[i] = s_d[i] / mass;
+    out.barycenter_acceleration_mps2(i) = s_dd[i] / mass;
   }
   // I_D = tr(P) 1 - P (+ lander), I_G = I_D - m (|d_G|^2 1 - d_G d_G^T) and their rates; the
   // identity is multiplied in (x * 0.0, not 0.0) so that signed zeros come out as before.
   const Mat3& lander = cfg_.lander.inertia_about_center_kgm2;
-  const double tr_p = sys.p_kgm2(0, 0) + (sys.p_kgm2(1, 1) + sys.p_kgm2(2, 2));  // trace()'s order
-  const double tr_pd = p_d(0, 0) + (p_d(1, 1) + p_d(2, 2));
-  const double dg2 = (dg(0) * dg(0) + dg(1) * dg(1)) + dg(2) * dg(2);
-  const double two_dgdgd = 2.0 * ((dg(0) * dg_d(0) + dg(1) * dg_d(1)) + dg(2) * dg_d(2));
+  const double tr_p = sys_p[0] + (sys_p[3] + sys_p[5]);  // trace()'s order
+  const double tr_pd = p_d[0] + (p_d[3] + p_d[5]);
+  const double dg2 = (dg[0] * dg[0] + dg[1] * dg[1]) + dg[2] * dg[2];
+  const double two_dgdgd = 2.0 * ((dg[0] * dg_d[0] + dg[1] * dg_d[1]) + dg[2] * dg_d[2]);
+  Moments& sys = out.about_D;
   Mat3& id = out.inertia_D_kgm2;
   Mat3& id_d = out.inertia_D_rate_kgm2ps;
   Mat3& ig = out.inertia_G_kgm2;
   Mat3& ig_d = out.inertia_G_rate_kgm2ps;
   for_upper([&](const int i, const int j) {
     const double e = i == j ? 1.0 : 0.0;
+    const double pij = sys_p[kUp[i][j]];
     // The lander's inertia is symmetric only to 1e-12 (validated): both of its elements.
-    const double id_rock = tr_p * e - sys.p_kgm2(i, j);
-    id(i, j) = id_rock + lander(i, j);
-    id(j, i) = id_rock + lander(j, i);
-    id_d(i, j) = tr_pd * e - p_d(i, j);
-    id_d(j, i) = id_d(i, j);
-    const double shift = mass * (dg2 * e - dg(j) * dg(i));
-    ig(i, j) = id(i, j) - shift;
-    ig(j, i) = id(j, i) - shift;
-    ig_d(i, j) = id_d(i, j) - mass * ((two_dgdgd * e - dg(j) * dg_d(i)) - dg_d(j) * dg(i));
-    ig_d(j, i) = ig_d(i, j);
+    const double id_rock = tr_p * e - pij;
+    const double id_ij = id_rock + lander(i, j);
+    const double id_ji = id_rock + lander(j, i);
+    const double idd = tr_pd * e - p_d[kUp[i][j]];
+    const double shift = mass * (dg2 * e - dg[j] * dg[i]);
+    const double igd = idd - mass * ((two_dgdgd * e - dg[j] * dg_d[i]) - dg_d[j] * dg[i]);
+    sys.p_kgm2(i, j) = pij;
+    sys.p_kgm2(j, i) = pij;
+    id(i, j) = id_ij;
+    id(j, i) = id_ji;
+    id_d(i, j) = idd;
+    id_d(j, i) = idd;
+    ig(i, j) = id_ij - shift;
+    ig(j, i) = id_ji - shift;
+    ig_d(i, j) = igd;
+    ig_d(j, i) = igd;
   });
+  sys.m_kg = mass;
+  for (int i = 0; i < 3; ++i) {
+    sys.s_kgm(i) = sys_s[i];
+    out.barycenter_m(i) = dg[i];
+    out.barycenter_velocity_mps(i) = dg_d[i];
+  }
 
   // Relative angular momentum about G of the moving mass (note section 3 / 3b).
   const Vec3 ez(0.0, 0.0, 1.0);
-  const Vec3 arm = core.s_kgm - core.m_kg * dg;  // integral (rho - d_G) dm over the core
-  const Vec3 arm_d = core_s_d - core_m_d * dg - core.m_kg * dg_d;
+  const Vec3 dgv(dg[0], dg[1], dg[2]);
+  const Vec3 dg_dv(dg_d[0], dg_d[1], dg_d[2]);
+  const Vec3 piv(pi[0], pi[1], pi[2]);
+  const Vec3 pi_dv(pi_d[0], pi_d[1], pi_d[2]);
+  const Vec3 arm = core.s_kgm - core.m_kg * dgv;  // integral (rho - d_G) dm over the core
+  const Vec3 arm_d = core_s_d - core_m_d * dgv - core.m_kg * dg_dv;
   const Vec3 h_core = arm.cross(zd * ez);
   const Vec3 h_core_d = arm_d.cross(zd * ez) + arm.cross(zdd * ez);
-  const Vec3 h_tr = pi.cross(dg);
-  const Vec3 h_tr_d = pi_d.cross(dg) + pi.cross(dg_d);
+  const Vec3 h_tr = piv.cross(dgv);
+  const Vec3 h_tr_d = pi_dv.cross(dgv) + piv.cross(dg_dv);
 
   out.mass_kg = mass;
   out.core_mass_kg = core.m_kg;

@@ -89,8 +89,12 @@ class FswReceiver {
     // tolerates.
     if (f.len >= 2) {
       const std::uint8_t c = can::e2e_p01_read_counter(can::def_of<M>().e2e, f.data.data());
-      if (seen_[slot] && c <= can::kE2eP01MaxCounter)
-        lost_ += static_cast<std::uint64_t>((c + 15 - last_counter_[slot] - 1) % 15);
+      if (seen_[slot] && c <= can::kE2eP01MaxCounter) {
+        // (c - last - 1) mod 15 for c, last in 0..14: the sum is in 0..28, one subtraction
+        // instead of a division.
+        const int gap = c + 15 - last_counter_[slot] - 1;
+        lost_ += static_cast<std::uint64_t>(gap >= 15 ? gap - 15 : gap);
+      }
       if (c <= can::kE2eP01MaxCounter) {
         last_counter_[slot] = c;
         seen_[slot] = true;
