@@ -10,7 +10,7 @@ namespace {
 // layers of equal area kArea: layer 0 is the base strip [0, x_1] x [0, f(r)] plus the tail
 // beyond r = x_1, layer i > 0 spans heights f(x_i) .. f(x_{i+1}), x_kLayers = 0 (Doornik,
 // "An improved ziggurat method to generate normal random samples", 2005).
-constexpr int kLayers = 128;
+constexpr int kLayers = detail::kZigguratLayers;
 constexpr double kR = 3.442619855899;
 constexpr double kArea = 9.91256303526217e-3;
 
@@ -18,22 +18,18 @@ constexpr double kArea = 9.91256303526217e-3;
 
 namespace detail {
 
-struct Ziggurat {
-  std::array<double, kLayers + 1> x{};
-  std::array<double, kLayers> ratio{};  // x_{i+1} / x_i: |u| below it is inside the box
-  Ziggurat() {
-    double f = std::exp(-0.5 * kR * kR);
-    x[0] = kArea / f;  // the base strip's width as if it were a box of area kArea
-    x[1] = kR;
-    x[kLayers] = 0.0;
-    for (int i = 2; i < kLayers; ++i) {
-      x[static_cast<std::size_t>(i)] =
-          std::sqrt(-2.0 * std::log(kArea / x[static_cast<std::size_t>(i - 1)] + f));
-      f = std::exp(-0.5 * x[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(i)]);
-    }
-    for (std::size_t i = 0; i < static_cast<std::size_t>(kLayers); ++i) ratio[i] = x[i + 1] / x[i];
+Ziggurat::Ziggurat() {
+  double f = std::exp(-0.5 * kR * kR);
+  x[0] = kArea / f;  // the base strip's width as if it were a box of area kArea
+  x[1] = kR;
+  x[kLayers] = 0.0;
+  for (int i = 2; i < kLayers; ++i) {
+    x[static_cast<std::size_t>(i)] =
+        std::sqrt(-2.0 * std::log(kArea / x[static_cast<std::size_t>(i - 1)] + f));
+    f = std::exp(-0.5 * x[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(i)]);
   }
-};
+  for (std::size_t i = 0; i < static_cast<std::size_t>(kLayers); ++i) ratio[i] = x[i + 1] / x[i];
+}
 
 const Ziggurat& ziggurat() {
   static const Ziggurat z;
@@ -44,16 +40,6 @@ const Ziggurat& ziggurat() {
 
 double Rng::uniform01() {
   return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-}
-
-double Rng::normal() {
-  // Top 53 bits: u uniform in [-1, 1); low 7 bits (disjoint from them): the layer. Inside the
-  // layer's box (~98.5 % of draws) the deviate is u x_i.
-  const std::uint64_t bits = engine_();
-  const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;
-  const auto i = static_cast<std::size_t>(bits & (kLayers - 1));
-  if (std::fabs(u) < zig_->ratio[i]) return u * zig_->x[i];
-  return normal_outside_box(bits);
 }
 
 double Rng::normal_outside_box(std::uint64_t bits) {

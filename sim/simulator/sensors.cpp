@@ -5,9 +5,21 @@
 
 namespace spinhold::simulator {
 
+double round_half_even(double y) {
+  // Below 2^52, adding 2^52 lands in [2^52, 2^53) where the spacing is 1: the addition itself
+  // rounds |y| to an integer, ties to even (round-to-nearest, the default mode, as
+  // std::nearbyint uses it), and taking 2^52 off again is exact. The sign goes back on with
+  // copysign, so -0.3 gives -0.0 as nearbyint does. From 2^52 on (and for inf and NaN) y is
+  // its own result. The same values as std::nearbyint without a library call per sample.
+  constexpr double kTwo52 = 0x1.0p52;
+  const double a = std::fabs(y);
+  if (!(a < kTwo52)) return y;
+  return std::copysign((a + kTwo52) - kTwo52, y);
+}
+
 double quantise(double x, double quantum) {
   if (quantum <= 0.0) return x;
-  return quantum * std::nearbyint(x / quantum);
+  return quantum * round_half_even(x / quantum);
 }
 
 Vec3 Gyro::sample(const Vec3& omega_true_radps, double dt_s) {

@@ -11,6 +11,9 @@ namespace spinhold::simulator {
 
 /// Rounds x to the nearest multiple of quantum (ties to even); quantum 0 leaves x as it is.
 double quantise(double x, double quantum);
+/// std::nearbyint in the default rounding mode (to nearest, ties to even), bit for bit,
+/// signed zeros, infinities and NaN included; inline arithmetic instead of a libm call.
+double round_half_even(double y);
 
 class Gyro {
  public:

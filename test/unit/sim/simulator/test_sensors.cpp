@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
 
 #include "sim/simulator/sensors.hpp"
 
@@ -14,6 +17,36 @@ TEST(Quantise, RoundsToNearestMultipleTiesToEven) {
   EXPECT_EQ(sim::quantise(0.25, 0.5), 0.0);  // tie -> even multiple
   EXPECT_EQ(sim::quantise(0.75, 0.5), 1.0);
   EXPECT_EQ(sim::quantise(1.234, 0.0), 1.234);
+}
+
+// SIM-06: quantise's rounding is std::nearbyint's, bit for bit (an independent route: the
+// library's rounding instruction), over ties, both signs, zeros, the 2^52 edge and non-finite
+// values, and over a million random magnitudes from 1e-3 to 1e17.
+TEST(Quantise, RoundHalfEvenIsNearbyintBitForBit) {
+  auto same = [](double y) {
+    const double want = std::nearbyint(y);
+    const double got = sim::round_half_even(y);
+    return std::memcmp(&want, &got, sizeof want) == 0 || (std::isnan(want) && std::isnan(got));
+  };
+  const double edge = 0x1.0p52;
+  for (double y : {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994,
+                   -0.49999999999999994, 0.3, -0.3, 1e-300, -1e-300, edge - 0.5, edge - 1.5,
+                   -(edge - 0.5), edge, edge + 1.0, -edge, 0x1.0p53 + 2.0, 1e300,
+                   std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::quiet_NaN(),
+                   std::numeric_limits<double>::denorm_min()}) {
+    EXPECT_TRUE(same(y)) << y;
+  }
+  for (int k = -1000; k <= 1000; ++k) EXPECT_TRUE(same(0.5 * k)) << 0.5 * k;  // all ties
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> expo(-3.0, 17.0);
+  int bad = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    const double y = std::pow(10.0, expo(gen)) * ((gen() & 1u) != 0 ? -1.0 : 1.0);
+    if (!same(y)) ++bad;
+  }
+  EXPECT_EQ(bad, 0);
 }
 
 TEST(Gyro, NoiselessGyroAddsBiasAndQuantises) {
