@@ -14,9 +14,8 @@ ctest --preset host-release -L 'unit|integration' -j "$(nproc)"
 
 # HIL: real SocketCAN on vcan0 — directly where the host has it, else one throw-away QEMU VM
 # for the whole label (docs/hil.md). A missing VM prerequisite fails here, it is never skipped.
-# --rig: simulator and spinhold-fsw on CPUs of their own, as on a rig with two computers.
 echo "==== hil: ctest -L hil on real SocketCAN (vcan0; in a QEMU VM when the host kernel has no CAN) ===="
-test/hil/vm/run-in-vm.sh --rig --share "$PWD" --timeout 1200 -- ctest --preset host-release -L hil
+test/hil/vm/run-in-vm.sh --share "$PWD" --timeout 1200 -- ctest --preset host-release -L hil
 
 # Cross stage (docs/flight-build.md): the flight code, board support, flight task and their
 # tests built for both lander targets and run under qemu-user.

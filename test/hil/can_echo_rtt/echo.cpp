@@ -4,7 +4,6 @@
 #include <linux/can/raw.h>
 #include <net/if.h>
 #include <poll.h>
-#include <sched.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/utsname.h>
@@ -39,24 +38,6 @@ constexpr std::array<std::uint8_t, 7> kFdLengths{12, 16, 20, 24, 32, 48, 64};
 
 std::string errno_text(const char* what) {
   return std::string(what) + ": " + std::strerror(errno);
-}
-
-// Pins the calling thread to `cpu` (cpu < 0: leaves it); false with errno set on failure.
-bool pin_to(const int cpu) {
-  if (cpu < 0) return true;
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(static_cast<unsigned>(cpu), &set);
-  return sched_setaffinity(0, sizeof set, &set) == 0;
-}
-
-// -1 when the variable is unset or empty; -2 when it is not a CPU number.
-int cpu_from_env(const char* name) {
-  const char* v = std::getenv(name);
-  if (v == nullptr || *v == '\0') return -1;
-  char* end = nullptr;
-  const long cpu = std::strtol(v, &end, 10);
-  return *end == '\0' && cpu >= 0 && cpu < CPU_SETSIZE ? static_cast<int>(cpu) : -2;
 }
 
 // A CAN_RAW socket bound to one interface, receiving only the given ids.
@@ -166,16 +147,6 @@ std::string can_unavailable_reason(const std::string& iface) {
   return {};
 }
 
-RigCpus rig_cpus() {
-  RigCpus r;
-  r.ground = cpu_from_env("SPINHOLD_HIL_SIM_CPU");
-  r.flight = cpu_from_env("SPINHOLD_HIL_FSW_CPU");
-  for (const char* name : {"SPINHOLD_HIL_SIM_CPU", "SPINHOLD_HIL_FSW_CPU"}) {
-    if (cpu_from_env(name) == -2) r.error += std::string(r.error.empty() ? "" : "; ") + name + " is not a CPU number";
-  }
-  return r;
-}
-
 LatencyStats summarize(std::vector<double> samples_us) {
   LatencyStats s;
   s.count = samples_us.size();
@@ -214,21 +185,6 @@ EchoRun run_echo(const std::string& iface, const EchoOptions& options) {
       if (!echoer.send(f, is_fd)) return 1;
     }
   };
-  // Pinning: the echo side inherits the CPU set of the thread that creates it, so this
-  // thread takes the echo's CPU first, then its own; its original set comes back at the end.
-  cpu_set_t original;
-  if (sched_getaffinity(0, sizeof original, &original) != 0) {
-    run.error = errno_text("sched_getaffinity");
-    return run;
-  }
-  struct Restore {
-    const cpu_set_t& set;
-    ~Restore() { (void)sched_setaffinity(0, sizeof set, &set); }
-  } restore{original};
-  if (!pin_to(options.echo_cpu)) {
-    run.error = errno_text(("pinning the echo side to CPU " + std::to_string(options.echo_cpu)).c_str());
-    return run;
-  }
   std::thread echo;
   pid_t child = -1;
   if (options.echo_in_child_process) {
@@ -241,10 +197,6 @@ EchoRun run_echo(const std::string& iface, const EchoOptions& options) {
   } else {
     echo = std::thread(echo_loop);
   }
-  const bool pinned = options.requester_cpu >= 0
-                          ? pin_to(options.requester_cpu)
-                          : sched_setaffinity(0, sizeof original, &original) == 0;
-  if (!pinned) run.error = errno_text(("pinning the requester to CPU " + std::to_string(options.requester_cpu)).c_str());
 
   const std::size_t window = std::max<std::size_t>(options.window, 1);
   std::vector<std::chrono::steady_clock::time_point> sent_at(options.frames);
@@ -300,8 +252,7 @@ EchoRun run_echo(const std::string& iface, const EchoOptions& options) {
 }
 
 bool write_stats_json(const std::string& path, const std::string& what, const std::string& iface,
-                      const LatencyStats& stats, const EchoOptions& options) {
-  const auto cpu = [](int c) { return c < 0 ? std::string("null") : std::to_string(c); };
+                      const LatencyStats& stats) {
   utsname u{};
   const std::string kernel = uname(&u) == 0 ? u.release : "unknown";
   const char* in_vm = std::getenv("SPINHOLD_HIL_VM");
@@ -310,8 +261,6 @@ bool write_stats_json(const std::string& path, const std::string& what, const st
       << "\",\n  \"kernel\": \"" << kernel << "\",\n  \"in_vm\": "
       << (in_vm != nullptr && std::string(in_vm) == "1" ? "true" : "false")
       << ",\n  \"cpus\": " << std::thread::hardware_concurrency()
-      << ",\n  \"requester_cpu\": " << cpu(options.requester_cpu)
-      << ",\n  \"echo_cpu\": " << cpu(options.echo_cpu)
       << ",\n  \"frames\": " << stats.count << ",\n  \"p50_us\": " << stats.p50_us
       << ",\n  \"p99_us\": " << stats.p99_us << ",\n  \"max_us\": " << stats.max_us << "\n}\n";
   return static_cast<bool>(out);

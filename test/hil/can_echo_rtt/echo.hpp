@@ -29,16 +29,6 @@ struct LatencyStats {
 };
 LatencyStats summarize(std::vector<double> samples_us);
 
-// The rig's CPUs ($SPINHOLD_HIL_SIM_CPU for the ground side, $SPINHOLD_HIL_FSW_CPU for the
-// flight side; test/hil/vm/run-in-vm.sh --rig sets 0 and 1), -1 where unset. `error` says
-// which variable holds something that is not a CPU number.
-struct RigCpus {
-  int ground = -1;
-  int flight = -1;
-  std::string error;
-};
-RigCpus rig_cpus();
-
 struct EchoOptions {
   std::size_t frames = 2000;  // frames sent
   bool fd = false;            // CAN FD frames (12..64 bytes, bit-rate switch) instead of classic
@@ -47,10 +37,6 @@ struct EchoOptions {
   // Echo side in a child process instead of a thread: the topology of the two-process HIL
   // loop (simulator and spinhold-fsw), where every hand-over also switches address space.
   bool echo_in_child_process = false;
-  // CPUs for the requesting thread and the echo side (-1: wherever the scheduler puts them);
-  // the rig's ground and flight CPUs give the echo the lockstep loop's topology.
-  int requester_cpu = -1;
-  int echo_cpu = -1;
 };
 
 // One echo run: this thread sends request frames (id 0x7A0) on one CAN_RAW socket, an echo
@@ -68,9 +54,7 @@ struct EchoRun {
 EchoRun run_echo(const std::string& iface, const EchoOptions& options);
 
 // Writes {"what":..., "iface":..., "frames":..., "p50_us":..., ...} to `path`; false on error.
-// The CPUs the two sides were pinned to are recorded as "requester_cpu" and "echo_cpu"
-// (null: not pinned).
 bool write_stats_json(const std::string& path, const std::string& what, const std::string& iface,
-                      const LatencyStats& stats, const EchoOptions& options);
+                      const LatencyStats& stats);
 
 }  // namespace spinhold::hil

@@ -10,9 +10,7 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
-#include <optional>
 #include <string>
 
 #include "test/hil/can_echo_rtt/echo.hpp"
@@ -54,11 +52,6 @@ void check_ping_pong(bool fd, bool child_process, const char* what, const char* 
   options.frames = 2000;
   options.fd = fd;
   options.echo_in_child_process = child_process;
-  // HIL-06: on the rig (run-in-vm.sh --rig) the two sides sit where simulator and FSW do.
-  const RigCpus rig = rig_cpus();
-  ASSERT_TRUE(rig.error.empty()) << rig.error;
-  options.requester_cpu = rig.ground;
-  options.echo_cpu = rig.flight;
   const EchoRun run = run_echo(iface, options);
   ASSERT_TRUE(run.error.empty()) << run.error;
   EXPECT_EQ(run.sent, options.frames);
@@ -68,12 +61,10 @@ void check_ping_pong(bool fd, bool child_process, const char* what, const char* 
   EXPECT_EQ(run.out_of_order, 0U);
 
   const LatencyStats stats = summarize(run.rtt_us);
-  std::printf("%s echo round trip on %s: %zu frames, p50 %.1f us, p99 %.1f us, max %.1f us"
-              " (requester on CPU %d, echo on CPU %d; -1: not pinned)\n",
-              what, iface.c_str(), stats.count, stats.p50_us, stats.p99_us, stats.max_us,
-              options.requester_cpu, options.echo_cpu);
+  std::printf("%s echo round trip on %s: %zu frames, p50 %.1f us, p99 %.1f us, max %.1f us\n",
+              what, iface.c_str(), stats.count, stats.p50_us, stats.p99_us, stats.max_us);
   const std::string path = std::string(SPINHOLD_HIL_OUT_DIR) + "/" + json_name;
-  EXPECT_TRUE(write_stats_json(path, what, iface, stats, options))
+  EXPECT_TRUE(write_stats_json(path, what, iface, stats))
       << "cannot write " << path << " (in the VM, share the build directory: --share)";
 }
 
@@ -109,32 +100,6 @@ TEST(CanEchoRtt, PipelinedStreamLosesNothing) {
   EXPECT_EQ(run.lost, 0U);
   EXPECT_EQ(run.corrupted, 0U);
   EXPECT_EQ(run.out_of_order, 0U);
-}
-
-// HIL-06: the rig's CPUs come from the harness's variables; anything but a CPU number is an
-// error that names the variable, never a silent "not pinned".
-TEST(RigCpus, ReadFromTheHarnessVariables) {
-  struct KeepEnv {  // puts the variable back as it was
-    const char* name;
-    std::optional<std::string> value;
-    explicit KeepEnv(const char* n) : name(n) { if (const char* v = std::getenv(n)) value = v; }
-    ~KeepEnv() { value ? (void)::setenv(name, value->c_str(), 1) : (void)::unsetenv(name); }
-  } keep_sim{"SPINHOLD_HIL_SIM_CPU"}, keep_fsw{"SPINHOLD_HIL_FSW_CPU"};
-  ::unsetenv("SPINHOLD_HIL_SIM_CPU");
-  ::setenv("SPINHOLD_HIL_FSW_CPU", "", 1);
-  RigCpus r = rig_cpus();
-  EXPECT_EQ(r.ground, -1);
-  EXPECT_EQ(r.flight, -1);
-  EXPECT_TRUE(r.error.empty()) << r.error;
-  ::setenv("SPINHOLD_HIL_SIM_CPU", "0", 1);
-  ::setenv("SPINHOLD_HIL_FSW_CPU", "1", 1);
-  r = rig_cpus();
-  EXPECT_EQ(r.ground, 0);
-  EXPECT_EQ(r.flight, 1);
-  EXPECT_TRUE(r.error.empty()) << r.error;
-  ::setenv("SPINHOLD_HIL_FSW_CPU", "1x", 1);
-  r = rig_cpus();
-  EXPECT_NE(r.error.find("SPINHOLD_HIL_FSW_CPU is not a CPU number"), std::string::npos) << r.error;
 }
 
 // The percentile rule the figures use (nearest rank), checked on a set with known ranks.

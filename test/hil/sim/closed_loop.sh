@@ -52,22 +52,11 @@ json_stats() {
                 END { printf "{\"p50\": %s, \"p99\": %s, \"max\": %s}", a, b, c }' "$1"
 }
 
-# The rig's topology (run-in-vm.sh --rig sets these): the simulator on one CPU, spinhold-fsw
-# on another, as two computers would be. Unset: the scheduler places them.
-sim_cpu="${SPINHOLD_HIL_SIM_CPU:-}"; fsw_cpu="${SPINHOLD_HIL_FSW_CPU:-}"
-for c in "$sim_cpu" "$fsw_cpu"; do
-  [[ -z "$c" || "$c" =~ ^[0-9]+$ ]] || fail "SPINHOLD_HIL_SIM_CPU/SPINHOLD_HIL_FSW_CPU must be CPU numbers, got '$c'"
-done
-# Command prefixes (taskset execs the program, so $! stays the program's pid).
-sim_on=(); [ -z "$sim_cpu" ] || sim_on=(taskset -c "$sim_cpu")
-fsw_on=(); [ -z "$fsw_cpu" ] || fsw_on=(taskset -c "$fsw_cpu")
-topology=$([ -n "$sim_cpu$fsw_cpu" ] && echo "simulator on CPU ${sim_cpu:-any}, spinhold-fsw on CPU ${fsw_cpu:-any}" || echo "one scheduler, no pinning")
-
 fsw_pid=""
 cleanup() { [ -z "$fsw_pid" ] || kill "$fsw_pid" 2>/dev/null || true; }
 trap cleanup EXIT
 start_fsw() {
-  "${fsw_on[@]}" "$fsw" --can "$iface" --config "$cfg" "$@" >"$out/fsw.log" 2>&1 &
+  "$fsw" --can "$iface" --config "$cfg" "$@" >"$out/fsw.log" 2>&1 &
   fsw_pid=$!
   sleep 0.3
   kill -0 "$fsw_pid" 2>/dev/null || { cat "$out/fsw.log" >&2; fail "spinhold-fsw did not start"; }
@@ -90,7 +79,7 @@ lockstep)
   start_fsw --lockstep
   sim_rt=0
   [ "$(id -u)" = 0 ] && sim_rt=20
-  "${sim_on[@]}" "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --lockstep --out "$out/can" \
+  "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --lockstep --out "$out/can" \
     --no-plots --timeout-ms 5000 --rt-priority "$sim_rt" || fail "spinhold sim over $iface exited with $?"
   stop_fsw
   "$spinhold" sim "$scenario" --fsw-config "$cfg" --inproc --out "$out/inproc" --no-plots \
@@ -111,17 +100,12 @@ lockstep)
   # them with candump; identifiers and payloads must come back unchanged.
   if command -v canplayer >/dev/null && command -v candump >/dev/null; then
     head -n 120 "$out/can/bus.log" >"$out/short.log"
-    # candump ends by itself after the 120 frames (-n): no guess of how long the kernel and a
-    # busy machine take to hand them over; 60 s is a hang, not a slow run.
-    timeout 60 candump -L -n 120 "$iface" >"$out/played.log" &
+    candump -L "$iface" >"$out/played.log" &
     dump_pid=$!
-    for _ in $(seq 100); do  # until candump (timeout's child) has its socket, bound right after
-      ls -l /proc/$(pgrep -P "$dump_pid" candump || echo none)/fd 2>/dev/null | grep -q 'socket:' && break
-      sleep 0.05
-    done
-    sleep 0.1
+    sleep 0.3
     canplayer -I "$out/short.log" -t -g 2 || { kill "$dump_pid"; fail "canplayer rejected the log"; }
-    wait "$dump_pid" || fail "candump did not record the 120 played frames within 60 s"
+    sleep 0.3
+    kill "$dump_pid"; wait "$dump_pid" 2>/dev/null || true
     diff <(awk '{ print $3 }' "$out/short.log") <(awk '{ print $3 }' "$out/played.log") ||
       fail "canplayer did not play the log as written"
     echo "$me: canplayer played $(wc -l <"$out/short.log") logged frames onto $iface unchanged"
@@ -138,10 +122,10 @@ lockstep)
   thread_p99=$(p99_of "$baseline2" || true)
   ratio=$(ratio_to "$echo_p99")
   thread_ratio=$(ratio_to "$thread_p99")
-  echo "$me: tick-to-command round trip p50 $rtt_p50 us, p99 $rtt_p99 us, max $rtt_max us (simulator SCHED_FIFO priority $sim_rt; $topology)"
+  echo "$me: tick-to-command round trip p50 $rtt_p50 us, p99 $rtt_p99 us, max $rtt_max us (simulator SCHED_FIFO priority $sim_rt)"
   echo "$me: bare echo p99: two processes ${echo_p99:-n/a} us (ratio $ratio), two threads ${thread_p99:-n/a} us (ratio $thread_ratio)"
-  printf '{"iface": "%s", "topology": "%s", "sim_rt_priority": %s, "round_trip_us": {"p50": %s, "p99": %s, "max": %s}, "echo_process_us": %s, "echo_thread_us": %s, "p99_ratio_to_echo": %s, "p99_ratio_to_thread_echo": %s}\n' \
-    "$iface" "$topology" "$sim_rt" "$rtt_p50" "$rtt_p99" "$rtt_max" "$(json_stats "$baseline")" "$(json_stats "$baseline2")" \
+  printf '{"iface": "%s", "sim_rt_priority": %s, "round_trip_us": {"p50": %s, "p99": %s, "max": %s}, "echo_process_us": %s, "echo_thread_us": %s, "p99_ratio_to_echo": %s, "p99_ratio_to_thread_echo": %s}\n' \
+    "$iface" "$sim_rt" "$rtt_p50" "$rtt_p99" "$rtt_max" "$(json_stats "$baseline")" "$(json_stats "$baseline2")" \
     "$ratio" "$thread_ratio" >"$out/figures.json"
   ;;
 realtime)
@@ -150,7 +134,7 @@ realtime)
   fsw_rt=0
   [ "$(id -u)" = 0 ] && fsw_rt=80
   start_fsw --rt-priority "$fsw_rt" --timing-log "$out/fsw_timing.txt"
-  "${sim_on[@]}" "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --realtime --speed 1 \
+  "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --realtime --speed 1 \
     --duration 45 --out "$out/rt" --no-plots || fail "spinhold sim --realtime exited with $?"
   stop_fsw
   s="$out/rt/summary.json"
@@ -189,8 +173,8 @@ realtime)
   ct_task=$(json_stats "$baseline2")
   echo "$me: cyclictest baseline, same VM run, SCHED_FIFO 80: 1 ms period $ct_1ms us; 100 ms period (the task's) $ct_task us"
   echo "$me: command arrival at the bus (kernel stamp), from the earliest: p50 $j50 us, p99 $j99 us, max $jmax us"
-  printf '{"iface": "%s", "topology": "%s", "fsw_rt_priority": %s, "fsw_start_latency_us": %s, "fsw_command_latency_us": %s, "command_arrival_jitter_us": {"p50": %s, "p99": %s, "max": %s}, "cyclictest_1ms_us": %s, "cyclictest_task_period_us": %s, "overruns": %s, "late_events": %s}\n' \
-    "$iface" "$topology" "$fsw_rt" "$start_lat" "$cmd_lat" "$j50" "$j99" "$jmax" "$ct_1ms" "$ct_task" "$overruns" "$late" >"$out/figures.json"
+  printf '{"iface": "%s", "fsw_rt_priority": %s, "fsw_start_latency_us": %s, "fsw_command_latency_us": %s, "command_arrival_jitter_us": {"p50": %s, "p99": %s, "max": %s}, "cyclictest_1ms_us": %s, "cyclictest_task_period_us": %s, "overruns": %s, "late_events": %s}\n' \
+    "$iface" "$fsw_rt" "$start_lat" "$cmd_lat" "$j50" "$j99" "$jmax" "$ct_1ms" "$ct_task" "$overruns" "$late" >"$out/figures.json"
   ;;
 *) echo "$me: unknown mode '$mode' (lockstep or realtime)" >&2; exit 2 ;;
 esac

@@ -3,8 +3,6 @@
 # SCHED_FIFO 80 thread waking every INTERVAL_US (default 1000: 1 ms) for SECONDS, memory locked. Writes its wake-up
 # latency p50/p99/max (nearest rank over the histogram, microseconds) to OUT.json and one line
 # to stdout. docs/sdd/hil.md HIL-09; the real-time HIL test reports its jitter beside this.
-# On the rig (run-in-vm.sh --rig) the thread runs on the flight side's CPU,
-# $SPINHOLD_HIL_FSW_CPU, where spinhold-fsw runs.
 # Usage: cyclictest-baseline.sh OUT.json [SECONDS (default 10) [INTERVAL_US (default 1000)]]
 # Exit: 0 done; 77 no permission for real-time priority / mlock (ctest: skipped); 1 failed;
 # 2 bad usage.
@@ -14,8 +12,6 @@ me="cyclictest-baseline"
 out="$1"
 seconds="${2:-10}"
 [[ "$seconds" =~ ^[1-9][0-9]*$ ]] || { echo "$me: SECONDS '$seconds' is not a whole number > 0" >&2; exit 2; }
-cpu="${SPINHOLD_HIL_FSW_CPU:-}"
-[[ -z "$cpu" || "$cpu" =~ ^[0-9]+$ ]] || { echo "$me: FAILED: SPINHOLD_HIL_FSW_CPU '$cpu' is not a CPU number" >&2; exit 1; }
 command -v cyclictest >/dev/null || { echo "$me: FAILED: cyclictest missing (Debian package rt-tests: toolchain/bootstrap-deps.sh hil)" >&2; exit 1; }
 
 # A fixed duration, not a loop count: a starved (TCG) guest wakes late and would stretch a
@@ -26,7 +22,6 @@ hist_us=20000
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 cmd=(cyclictest -m -p 80 -i "$interval_us" -D "$seconds" -q -h "$hist_us")
-[ -z "$cpu" ] || cmd+=(-a "$cpu")
 rc=0
 "${cmd[@]}" --histfile="$tmp/hist" --json="$tmp/json" >"$tmp/log" 2>&1 || rc=$?
 if [ "$rc" != 0 ]; then
@@ -84,4 +79,4 @@ cat >"$out" <<EOF
   "over_${hist_us}_us": $overflows
 }
 EOF
-echo "cyclictest baseline ($seconds s, $interval_us us period, SCHED_FIFO 80${cpu:+, CPU $cpu}): $((total + overflows)) wake-ups, latency p50 ${p50/null/>$hist_us} us, p99 ${p99/null/>$hist_us} us, max $max us -> $out"
+echo "cyclictest baseline ($seconds s, $interval_us us period, SCHED_FIFO 80): $((total + overflows)) wake-ups, latency p50 ${p50/null/>$hist_us} us, p99 ${p99/null/>$hist_us} us, max $max us -> $out"

@@ -14,13 +14,7 @@
 #                      SPINHOLD_HIL_REQUIRE_CAN=1 (also set in a direct run: no CAN = failure)
 #   --vm               always use the VM, even when the host has vcan0
 #   --timeout SECONDS  kill the VM after this long (default 600); exit status 124
-#   --smp N            virtual CPUs (default 1); --mem MIB (default 512)
-#   --rig              the HIL rig's topology: two virtual CPUs that never halt (guest
-#                      idle=poll), the ground side (simulator, echo requester) on CPU 0 and the
-#                      flight side (spinhold-fsw, echo responder, cyclictest) on CPU 1, told to
-#                      the tests by SPINHOLD_HIL_SIM_CPU=0 and SPINHOLD_HIL_FSW_CPU=1. Each
-#                      program keeps its CPU's address space, as on a rig with two computers
-#                      (docs/hil.md: under TCG every switch between processes flushes the TLB)
+#   --smp N            virtual CPUs (default 1: lowest latency); --mem MIB (default 512)
 #   --verbose          show the guest's console (kernel messages) and timings
 #   --prepare          only fetch the kernel and build the initramfs (cached), then exit
 # Exit status: the command's; 124 timeout; 125 the harness or VM failed; 2 bad usage.
@@ -41,7 +35,7 @@ say() { [ "$verbose" = 0 ] || echo "$me: $*" >&2; }
 now() { date +%s.%N; }
 elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
 
-shares=(); envs=(); force_vm=0; timeout_s=600; smp=1; mem=512; verbose=0; prepare_only=0; rig=0
+shares=(); envs=(); force_vm=0; timeout_s=600; smp=1; mem=512; verbose=0; prepare_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --share) [ $# -ge 2 ] || bad_usage "--share needs a directory"
@@ -58,7 +52,6 @@ while [ $# -gt 0 ]; do
                timeout_s="$2"; shift 2 ;;
     --smp) [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || bad_usage "--smp needs a CPU count > 0"
            smp="$2"; shift 2 ;;
-    --rig) rig=1; shift ;;
     --mem) [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || bad_usage "--mem needs MiB > 0"
            mem="$2"; shift 2 ;;
     --verbose) verbose=1; shift ;;
@@ -70,11 +63,6 @@ while [ $# -gt 0 ]; do
 done
 [ "$prepare_only" = 1 ] || [ $# -gt 0 ] || bad_usage "no command given after --"
 [ -n "${CI+x}" ] && envs=("CI=$CI" "${envs[@]}")
-if [ "$rig" = 1 ]; then
-  [ "$smp" = 1 ] || [ "$smp" = 2 ] || bad_usage "--rig is two CPUs: it cannot go with --smp $smp"
-  smp=2
-  envs=("SPINHOLD_HIL_SIM_CPU=0" "SPINHOLD_HIL_FSW_CPU=1" "${envs[@]}")
-fi
 
 # ---- Direct run where the host kernel has CAN -------------------------------------------
 host_vcan0() {
@@ -88,7 +76,6 @@ host_vcan0() {
 }
 if [ "$force_vm" = 0 ] && [ "$prepare_only" = 0 ] && host_vcan0; then
   echo "$me: the host has vcan0: running directly, no VM" >&2
-  [ "$rig" = 0 ] || [ "$(nproc)" -ge 2 ] || die "--rig needs two CPUs, this host has $(nproc)"
   export SPINHOLD_HIL_REQUIRE_CAN=1
   for e in "${envs[@]}"; do export "${e?}"; done
   exec "$@"
@@ -275,9 +262,6 @@ printf '%s\n' "${shares[@]}" >"$run/shares"
 # A throw-away test VM needs no hardening: every emulated instruction counts under TCG
 # (measured: echo round-trip median ~20 % lower, less QEMU CPU time per run).
 guest_tuning="mitigations=off init_on_alloc=0 lsm=capability audit=0"
-# The rig: a vCPU that halts is a host thread asleep, and each wake-up waits for the host's
-# scheduler (measured: p99 ~8 ms with the host loaded); one that polls answers at once.
-[ "$rig" = 0 ] || guest_tuning+=" idle=poll"
 args=(-nodefaults -no-user-config -display none -no-reboot -accel tcg -cpu max
       -m "$mem" -smp "$smp" -kernel "$kernel" -initrd "$initrd"
       -append "console=ttyS0 $([ "$verbose" = 1 ] || echo quiet) panic=-1 $guest_tuning ${SPINHOLD_VM_APPEND:-} spinhold.job=$run"

@@ -24,7 +24,6 @@ expect 2 "no command given" "$harness"
 expect 2 "unknown option '--bogus'" "$harness" --bogus -- true
 expect 2 "--timeout needs" "$harness" --timeout 0 -- true
 expect 2 "--smp needs" "$harness" --smp two -- true
-expect 2 "--rig is two CPUs" "$harness" --rig --smp 3 -- true
 expect 2 "not a directory" "$harness" --share "$tmp/none" -- true
 expect 2 "bad variable name" "$harness" --env 1X=2 -- true
 expect 0 "Usage: run-in-vm.sh" "$harness" --help
@@ -38,6 +37,5 @@ expect 125 "run: toolchain/bootstrap-deps.sh hil" env PATH="$tmp/bin" "$harness"
 
 expect 2 "usage: cyclictest-baseline" "$baseline"
 expect 2 "is not a whole number" "$baseline" "$tmp/x.json" 0
-expect 1 "SPINHOLD_HIL_FSW_CPU 'one' is not a CPU number" env SPINHOLD_HIL_FSW_CPU=one "$baseline" "$tmp/x.json"
 
 [ "$fails" = 0 ] && echo "harness command line checks passed" || { echo "$fails check(s) failed"; exit 1; }
