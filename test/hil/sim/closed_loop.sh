@@ -100,12 +100,18 @@ lockstep)
   # them with candump; identifiers and payloads must come back unchanged.
   if command -v canplayer >/dev/null && command -v candump >/dev/null; then
     head -n 120 "$out/can/bus.log" >"$out/short.log"
-    candump -L "$iface" >"$out/played.log" &
+    # candump ends by itself after the 120 frames (-n), however long a busy machine takes to
+    # hand them over (a fixed sleep lost the last 44 under load); 60 s is a hang.
+    receivers() { grep -cE "^ +$iface +[0-9A-Fa-f]+ " /proc/net/can/rcvlist_all 2>/dev/null || true; }
+    before=$(receivers)
+    timeout 60 candump -L -n 120 "$iface" >"$out/played.log" &
     dump_pid=$!
-    sleep 0.3
+    for _ in $(seq 200); do  # until candump's socket is bound: a new receiver on the interface
+      [ "$(receivers)" -gt "$before" ] && break
+      sleep 0.05
+    done
     canplayer -I "$out/short.log" -t -g 2 || { kill "$dump_pid"; fail "canplayer rejected the log"; }
-    sleep 0.3
-    kill "$dump_pid"; wait "$dump_pid" 2>/dev/null || true
+    wait "$dump_pid" || fail "candump did not record the 120 played frames within 60 s"
     diff <(awk '{ print $3 }' "$out/short.log") <(awk '{ print $3 }' "$out/played.log") ||
       fail "canplayer did not play the log as written"
     echo "$me: canplayer played $(wc -l <"$out/short.log") logged frames onto $iface unchanged"
