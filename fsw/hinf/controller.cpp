@@ -84,7 +84,9 @@ template <int N>
   for (int i = 0; i < kAxes; ++i) achieved[i] = torque_sat[i] - mul3(d.w1_c, w1_state, i);
   Vec3 u_s_applied;
   for (int i = 0; i < kAxes; ++i) u_s_applied[i] = mul3(d.w1_d_inv, achieved, i);
-  State s{};  // states beyond the order stay zero
+  // Written element by element straight into next and out (which may be the state read
+  // above): a local State copied at the end would be read back as packets right after its
+  // elements were stored one by one, a store-forwarding stall per packet.
   for (int i = 0; i < n; ++i) {
     double ax = 0.0;
     for (int j = 0; j < n; ++j) ax += at(d.obs_a, kMaxOrder, i, j) * x(j);
@@ -94,15 +96,16 @@ template <int N>
       bu += at(d.obs_b, kAxes, i, j) * u_s_applied[j];
       hr += at(d.obs_h, kAxes, i, j) * innovation[j];
     }
-    s.observer[static_cast<std::size_t>(i)] = (ax + bu) + hr;
+    next.observer[static_cast<std::size_t>(i)] = (ax + bu) + hr;
+  }
+  for (int i = n; i < kMaxOrder; ++i) next.observer[static_cast<std::size_t>(i)] = 0.0;  // HINF-11
+  for (int i = 0; i < kAxes; ++i) {
+    next.w1[i] = mul3(d.hanus_a, w1_state, i) + mul3(d.hanus_b, torque_sat, i);
   }
   for (int i = 0; i < kAxes; ++i) {
-    s.w1[i] = mul3(d.hanus_a, w1_state, i) + mul3(d.hanus_b, torque_sat, i);
+    out.torque_Nm[i] = torque_sat[i];
+    out.unsaturated_torque_Nm[i] = torque[i];
   }
-
-  next = s;
-  out.torque_Nm = torque_sat;
-  out.unsaturated_torque_Nm = torque;
   out.saturated_axes = mask;
 }
 
@@ -140,19 +143,23 @@ Status bumpless_init(const Design& d, const Vec3& torque_Nm, State& state) {
 
 Status step(const Design& d, const State& state, const Vec3& rate_error_radps,
             const Vec3& torque_limit_Nm, State& next, Output& out) {
-  out = Output{};
-  next = state;
+  // On a fault: the state unchanged, zero torque (step_order writes every field otherwise).
+  const auto fault = [&](const Status st) {
+    out = Output{};
+    next = state;  // a self-assignment when they are the same object
+    return st;
+  };
   // The design is checked by the caller at start-up (check_design); the cheap structural
   // part is repeated here so a corrupted order can never index past the arrays.
   if (d.order < 1 || d.order > kMaxOrder) {
-    return Status::kBadDesign;
+    return fault(Status::kBadDesign);
   }
   if (!finite3(rate_error_radps) || !finite3(state.w1) || !all_finite(state.observer)) {
-    return Status::kNonFiniteInput;
+    return fault(Status::kNonFiniteInput);
   }
   for (int i = 0; i < kAxes; ++i) {
     if (!std::isfinite(torque_limit_Nm[i]) || torque_limit_Nm[i] < 0.0) {
-      return Status::kBadLimit;
+      return fault(Status::kBadLimit);
     }
   }
 

@@ -52,6 +52,7 @@ struct Output {
 /// One sample. Inputs: δω = ω − ω_ref [rad/s], per-axis torque limit [N·m] (≥ 0; the
 /// output on axis i is clamped to ±limit_i). On kOk, `next` holds the new state and `out`
 /// the torque to add to the feed-forward. On a fault, `next` = `state` and `out` is zero.
+/// `next` may be `state` itself (updated in place): the state is read before next is written.
 [[nodiscard]] Status step(const Design& design, const State& state, const Vec3& rate_error_radps,
                           const Vec3& torque_limit_Nm, State& next, Output& out);
 

@@ -276,11 +276,11 @@ Outputs step(State& s, const Inputs& in) {
       if (obs.rate_valid) {
         // In safe mode the controller keeps running with a zero limit: its observer and W1
         // are conditioned on the zero torque actually applied, so the return is bumpless.
-        hinf::State next;
+        // In place (hinf::step allows it): no state copied in and out every cycle.
         hinf::Output o;
         const Vec3 lim = active ? fb_limit : Vec3::Zero();
-        if (hinf::step(*s.design, s.controller, rate - rate_ref, lim, next, o) == hinf::Status::kOk) {
-          s.controller = next;
+        if (hinf::step(*s.design, s.controller, rate - rate_ref, lim, s.controller, o) ==
+            hinf::Status::kOk) {
           s.torque_fb_Nm = o.torque_Nm;
           saturated = o.saturated_axes;
         } else {

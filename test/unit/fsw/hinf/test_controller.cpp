@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include "fsw/hinf/controller.hpp"
@@ -155,6 +156,33 @@ TEST(HinfRuntime, Deterministic) {
     b = nb;
   }
   EXPECT_EQ(a.observer, b.observer);
+}
+
+// HINF-09: stepping in place (next is the state itself) gives bit for bit what a separate
+// next state gives, through saturation, and on a fault leaves the state as it was.
+TEST(HinfRuntime, InPlaceStepEqualsSeparateNext) {
+  State sep = reset();
+  State inplace = reset();
+  for (int k = 0; k < 300; ++k) {
+    const Vec3 e(3e-5 * std::sin(0.1 * k), 2e-5 * std::cos(0.07 * k), -1e-5);
+    const Vec3 lim = k % 50 < 10 ? Vec3(1.0, 2.0, 0.5) : Vec3(1e3, 1e3, 1e3);
+    State next;
+    Output o_sep;
+    Output o_in;
+    ASSERT_EQ(step(ref(), sep, e, lim, next, o_sep), Status::kOk);
+    ASSERT_EQ(step(ref(), inplace, e, lim, inplace, o_in), Status::kOk);
+    sep = next;
+    ASSERT_EQ(std::memcmp(sep.observer.data(), inplace.observer.data(), sizeof sep.observer), 0);
+    ASSERT_EQ(std::memcmp(sep.w1.data(), inplace.w1.data(), sizeof sep.w1), 0);
+    ASSERT_EQ(std::memcmp(o_sep.torque_Nm.data(), o_in.torque_Nm.data(), sizeof(Vec3)), 0);
+    ASSERT_EQ(o_sep.saturated_axes, o_in.saturated_axes);
+  }
+  const State before = inplace;
+  Output o;
+  EXPECT_EQ(step(ref(), inplace, Vec3(NAN, 0, 0), Vec3(1, 1, 1), inplace, o),
+            Status::kNonFiniteInput);
+  EXPECT_EQ(std::memcmp(&before.observer, &inplace.observer, sizeof before.observer), 0);
+  EXPECT_EQ(o.torque_Nm, Vec3::Zero());
 }
 
 // HINF-11: the runtime's order-bounded sums against an independent evaluation of the design
