@@ -1,5 +1,8 @@
 #include "fsw/can/dictionary.hpp"
 
+#include <bit>
+#include <cstddef>
+
 
 namespace spinhold::can {
 namespace {
@@ -231,8 +234,11 @@ CodecResult check_frame(const CanFrame& f) {
 }
 
 // check() of the header, inline for the per-message receive below.
-inline E2eStatus check_inline(const MessageDef& def, E2eP01CheckState& state,
-                              const CanFrame* frame) {
+// Forced: GCC's heuristics may keep it out of line, and then the table entry is no longer a
+// compile-time constant (generic CRC loop, run-time configuration checks).
+[[gnu::always_inline]] inline E2eStatus check_inline(const MessageDef& def,
+                                                     E2eP01CheckState& state,
+                                                     const CanFrame* frame) {
   if (frame == nullptr) return e2e_p01_check(def.e2e, state, nullptr, false);
   if (frame->len < def.e2e.data_length_bits / 8) return E2eStatus::kBadArgument;
   return e2e_p01_check(def.e2e, state, frame->data.data(), true);
@@ -488,21 +494,38 @@ CodecResult encode_protected(const M& m, E2eP01ProtectState& state, CanFrame& ou
   return r;
 }
 
+namespace {
+// The result assembled in a register. Built field by field in memory, GCC returns it by a
+// 16-bit load over two byte stores, which the store buffer cannot forward: a stall of a dozen
+// cycles per frame received.
+RxResult rx_result(const E2eStatus e2e, const CodecResult codec) {
+  static_assert(sizeof(RxResult) == 4 && offsetof(RxResult, codec) == 1 &&
+                offsetof(CodecResult, signal) == 1);
+  const auto e = static_cast<std::uint32_t>(e2e);
+  const auto c = static_cast<std::uint32_t>(codec.error);
+  const auto g = static_cast<std::uint32_t>(static_cast<std::uint8_t>(codec.signal));
+  // Bytes e, c, g, 0 in memory order.
+  const std::uint32_t v = std::endian::native == std::endian::little
+                              ? e | (c << 8) | (g << 16)
+                              : (e << 24) | (c << 16) | (g << 8);
+  return std::bit_cast<RxResult>(v);
+}
+}  // namespace
+
 template <class M>
 RxResult receive(const CanFrame* frame, E2eP01CheckState& state, M& out) {
   constexpr const MessageDef& d = def<M>();
-  RxResult r;
   if (frame != nullptr && (frame->id != d.id || frame->len != d.len)) {
     // Not this message's frame: the cycle counts as one without new data.
-    r.codec.error = frame->id != d.id ? CodecError::kWrongId : CodecError::kWrongLength;
-    r.e2e = check_inline(d, state, nullptr);
-    return r;
+    const CodecError err = frame->id != d.id ? CodecError::kWrongId : CodecError::kWrongLength;
+    return rx_result(check_inline(d, state, nullptr), CodecResult{err, -1});
   }
-  r.e2e = check_inline(d, state, frame);
-  if (frame != nullptr && r.e2e != E2eStatus::kWrongCrc && r.e2e != E2eStatus::kBadArgument) {
-    r.codec = decode_message(*frame, out);
+  const E2eStatus e2e = check_inline(d, state, frame);
+  CodecResult codec{};
+  if (frame != nullptr && e2e != E2eStatus::kWrongCrc && e2e != E2eStatus::kBadArgument) {
+    codec = decode_message(*frame, out);
   }
-  return r;
+  return rx_result(e2e, codec);
 }
 
 #define SPINHOLD_CAN_INSTANTIATE(M)                                                        \

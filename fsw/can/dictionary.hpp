@@ -200,6 +200,7 @@ E2eStatus check(const MessageDef& def, E2eP01CheckState& state, const CanFrame* 
 struct RxResult {
   E2eStatus e2e{E2eStatus::kNoNewData};
   CodecResult codec{};
+  std::uint8_t unused{0};  ///< padding to 4 bytes, always 0 (receive assembles it in a register)
   /// True if out holds fresh, E2E-valid (OK or OK-SOME-LOST) and in-range data.
   [[nodiscard]] bool usable() const { return e2e_data_usable(e2e) && codec.ok(); }
 };
