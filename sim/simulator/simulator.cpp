@@ -214,8 +214,12 @@ class SensorSide {
 class BusLog {
  public:
   BusLog(std::ostream* out, const std::string& iface) : out_(out), iface_(iface) {}
-  void write(const can::CanFrame& f, std::int64_t t_ns) {
-    if (out_ == nullptr) return;
+  void write(const can::CanFrame& f, std::int64_t t_ns) {  // inline: 6 calls a cycle
+    if (out_ != nullptr) write_line(f, t_ns);
+  }
+
+ private:
+  [[gnu::noinline]] void write_line(const can::CanFrame& f, std::int64_t t_ns) {
     char line[can::kMaxCandumpLine + 1];
     if (can::format_candump_line(f, t_ns, iface_.c_str(), line, sizeof line) == 0)
       throw std::runtime_error("candump log: frame 0x" + std::to_string(f.id) +
@@ -223,7 +227,6 @@ class BusLog {
     *out_ << line << '\n';
   }
 
- private:
   std::ostream* out_;
   std::string iface_;
 };
