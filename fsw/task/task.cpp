@@ -267,7 +267,11 @@ Outputs step(State& s, const Inputs& in) {
       invalid = true;
     } else {
       rate_ref = reference::rate_radps(s.reference);
-      ff = feedforward::torque_Nm(s.estimator.mass_state(), rate_ref,
+      // From the estimate where it is kept: a MassState copy read back at once stalls on
+      // store forwarding (the copy's packets do not line up with the products' columns).
+      const massprops::MassProperties& mp = s.estimator.properties();
+      ff = feedforward::torque_Nm(mp.inertia_G_kgm2, mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
+                                  mp.h_rel_rate_Nm, rate_ref,
                                   reference::acceleration_radps2(s.reference));
       const Vec3& limit = c.limits.torque_limit_Nm;
       // Room left for feedback so that ff + fb stays within the actuator limit.

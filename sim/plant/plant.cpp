@@ -126,6 +126,21 @@ double Plant::kinetic_energy_J() const {
   return 0.5 * omega_.dot(variant_inertia(now().mp) * omega_);
 }
 
+namespace {
+// m v with scalar loads, each row summed in the order Eigen 3.4's SSE2 product used before
+// (rows 0 and 1 as one packet, (m0 v0 + m1 v1) + m2 v2; row 2 by its scalar reduction,
+// m0 v0 + (m1 v1 + m2 v2)), so the trajectory is the same bit for bit. The inverses it multiplies were just written element by element
+// (symmetric_inverse); Eigen's product reads them back as two-element packets, which the
+// store buffer cannot forward from two scalar stores (a stall on every load).
+Vec3 times(const Mat3& m, const Vec3& v) {
+  const double v0 = v(0), v1 = v(1), v2 = v(2);
+  const double r0 = (m(0, 0) * v0 + m(0, 1) * v1) + m(0, 2) * v2;
+  const double r1 = (m(1, 0) * v0 + m(1, 1) * v1) + m(1, 2) * v2;
+  const double r2 = m(2, 0) * v0 + (m(2, 1) * v1 + m(2, 2) * v2);
+  return Vec3(r0, r1, r2);
+}
+}  // namespace
+
 // Inline: four calls per sub-step, and the call costs as much as the arithmetic.
 inline Plant::Derivative Plant::rate(const Point& p, const double t, const Side side,
                                      const Vec3& h, const Eigen::Vector4d& q, const Vec3& w,
@@ -165,14 +180,14 @@ void Plant::substep(const double t_end, const bool end_is_breakpoint, const Torq
   }
   const Vec3 h2 = h0 + 0.5 * dt * k1.dh;
   const Derivative k2 = rate(mid, t_mid, Side::kAfter, h2, q0 + 0.5 * dt * k1.dq,
-                             mid.inertia_inv * (h2 - mid.h_rel), torque, hold);
+                             times(mid.inertia_inv, h2 - mid.h_rel), torque, hold);
   const Vec3 h3 = h0 + 0.5 * dt * k2.dh;
   const Derivative k3 = rate(mid, t_mid, Side::kAfter, h3, q0 + 0.5 * dt * k2.dq,
-                             mid.inertia_inv * (h3 - mid.h_rel), torque, hold);
+                             times(mid.inertia_inv, h3 - mid.h_rel), torque, hold);
   if (!hermite) evaluate(t_end, Side::kBefore, end);
   const Vec3 h4 = h0 + dt * k3.dh;
   const Derivative k4 = rate(end, t_end, Side::kBefore, h4, q0 + dt * k3.dq,
-                             end.inertia_inv * (h4 - end.h_rel), torque, hold);
+                             times(end.inertia_inv, h4 - end.h_rel), torque, hold);
   h_body_ = h0 + dt / 6.0 * (k1.dh + 2.0 * k2.dh + 2.0 * k3.dh + k4.dh);
   const Eigen::Vector4d q1 = q0 + dt / 6.0 * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
   q_ = Eigen::Quaterniond(q1(0), q1(1), q1(2), q1(3)).normalized();
@@ -180,7 +195,7 @@ void Plant::substep(const double t_end, const bool end_is_breakpoint, const Torq
   // Away from a breakpoint the limit from before is the value from after.
   if (end_is_breakpoint) evaluate(t_end, Side::kAfter, end);
   now_ = 1 - now_;
-  omega_ = now().inertia_inv * (h_body_ - now().h_rel);
+  omega_ = times(now().inertia_inv, h_body_ - now().h_rel);
 }
 
 void Plant::apply_impulse(const Vec3& impulse_Nms) {

@@ -218,9 +218,10 @@ void Truth::sample(TruthSample& s) const {
 
   // Exact feed-forward with the true quantities of the variant (physics note §6).
   const Vec3& wr = s.omega_ref_radps;
-  const Mat3 inertia_rate = plant_->variant() == plant::Variant::kThesis
-                                ? mp.inertia_D_rate_kgm2ps
-                                : mp.inertia_G_rate_kgm2ps;
+  // A reference, not a copy: products reading a just-copied matrix stall on store forwarding.
+  const Mat3& inertia_rate = plant_->variant() == plant::Variant::kThesis
+                                 ? mp.inertia_D_rate_kgm2ps
+                                 : mp.inertia_G_rate_kgm2ps;
   const bool full = plant_->variant() == plant::Variant::kFull;
   const Vec3 h_rate = full ? mp.h_rel_rate_Nm : Vec3::Zero();
   const Vec3 wr_dot = -inertia0_inv_ * wr.cross(inertia0_ * wr);
