@@ -92,16 +92,20 @@ const Estimator::Entry& Estimator::back(int age) const {
                   static_cast<std::size_t>(kMaxHistory)];
 }
 
-ZoneVector Estimator::extracted_prior_mass_kg(double core_z_m) const {
-  ZoneVector a = zero_zones_;  // a copy, not a fill (which compiles to a slow rep stos)
+void Estimator::add_extracted_prior_mass(double core_z_m, double* a) const {
   const double zeta_top = model_.core_bottom_min_z_m() - core_z_m;  // depth now at the mouth
   for (int c = 0; c < crossed_boxes_ && c < kBoxes; ++c) {
     const auto uc = static_cast<std::size_t>(c);
     const auto ub = static_cast<std::size_t>(crossed_box_[uc]);
     const double top = crossed_top_m_[uc];
     const double bottom = std::max(crossed_bottom_m_[uc], zeta_top);
-    if (top > bottom) a(zone_of_box_[ub]) += box_line_density_kgpm_[ub] * (top - bottom);
+    if (top > bottom) a[zone_of_box_[ub]] += box_line_density_kgpm_[ub] * (top - bottom);
   }
+}
+
+ZoneVector Estimator::extracted_prior_mass_kg(double core_z_m) const {
+  ZoneVector a = zero_zones_;  // a copy, not a fill (which compiles to a slow rep stos)
+  add_extracted_prior_mass(core_z_m, a.data());
   return a;
 }
 
@@ -123,17 +127,20 @@ feedforward::MassState Estimator::mass_state() const {
 
 void Estimator::measurement_update(const DrillSample& s) {
   // Mass on the load cells now left the mouth one transit time ago.
-  const ZoneVector a = extracted_prior_mass_kg(back(transit_cycles_).core_z_m);
-  const double measured = s.stored_kg + s.discarded_kg;
   const int n = zones_;  // only the zones in use (<= kMaxBoxes): plain bounded loops
+  // Zone arrays of the n zones in use only (no 16-element vectors copied in and out).
+  double a[kBoxes];
+  double pa[kBoxes];
+  for (int i = 0; i < n && i < kBoxes; ++i) a[i] = pa[i] = 0.0;
+  add_extracted_prior_mass(back(transit_cycles_).core_z_m, a);
+  const double measured = s.stored_kg + s.discarded_kg;
   double predicted = 0.0;
-  ZoneVector pa = zero_zones_;
   for (int i = 0; i < n; ++i) {
-    predicted += k_(i) * a(i);
-    for (int j = 0; j < n; ++j) pa(i) += p_(i, j) * a(j);
+    predicted += k_(i) * a[i];
+    for (int j = 0; j < n; ++j) pa[i] += p_(i, j) * a[j];
   }
   double apa = 0.0;
-  for (int i = 0; i < n; ++i) apa += a(i) * pa(i);
+  for (int i = 0; i < n; ++i) apa += a[i] * pa[i];
   const double lc = cfg_.load_cell_sigma_kg, mf = cfg_.model_sigma_fraction * predicted;
   const double spread2 = apa + 2.0 * lc * lc + mf * mf;
   innovation_kg_ = measured - predicted;
@@ -147,8 +154,8 @@ void Estimator::measurement_update(const DrillSample& s) {
   if (inconsistent_) return;
   // Kalman update with the symmetric form P - (P a)(P a)^T / S.
   for (int i = 0; i < n; ++i) {
-    k_(i) += pa(i) / spread2 * innovation_kg_;
-    for (int j = 0; j < n; ++j) p_(i, j) -= pa(i) * pa(j) / spread2;
+    k_(i) += pa[i] / spread2 * innovation_kg_;
+    for (int j = 0; j < n; ++j) p_(i, j) -= pa[i] * pa[j] / spread2;
   }
 }
 

@@ -105,6 +105,8 @@ class Estimator {
   };
   const Entry& back(int age) const;  // age 0: newest; clamped to the oldest kept
   void measurement_update(const DrillSample& s);
+  // Adds each crossed box's extracted prior-density mass to a[its zone] (a: zones_ entries).
+  void add_extracted_prior_mass(double core_z_m, double* a) const;
   void split_update();
   double split_at_age(double age_s) const;  // stored fraction at the mouth age_s ago
   double split_at_age_unclipped(double age_s) const;
