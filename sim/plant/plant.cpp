@@ -129,9 +129,10 @@ double Plant::kinetic_energy_J() const {
 namespace {
 // m v with scalar loads, each row summed in the order Eigen 3.4's SSE2 product used before
 // (rows 0 and 1 as one packet, (m0 v0 + m1 v1) + m2 v2; row 2 by its scalar reduction,
-// m0 v0 + (m1 v1 + m2 v2)), so the trajectory is the same bit for bit. The inverses it multiplies were just written element by element
-// (symmetric_inverse); Eigen's product reads them back as two-element packets, which the
-// store buffer cannot forward from two scalar stores (a stall on every load).
+// m0 v0 + (m1 v1 + m2 v2)), so the trajectory is the same bit for bit. The inverses it
+// multiplies were just written element by element (symmetric_inverse); Eigen's product reads
+// them back as two-element packets, which the store buffer cannot forward from two scalar
+// stores (a stall on every load).
 Vec3 times(const Mat3& m, const Vec3& v) {
   const double v0 = v(0), v1 = v(1), v2 = v(2);
   const double r0 = (m(0, 0) * v0 + m(0, 1) * v1) + m(0, 2) * v2;
