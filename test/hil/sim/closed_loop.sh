@@ -102,7 +102,11 @@ lockstep)
     head -n 120 "$out/can/bus.log" >"$out/short.log"
     # candump ends by itself after the 120 frames (-n), however long a busy machine takes to
     # hand them over (a fixed sleep lost the last 44 under load); 60 s is a hang.
-    receivers() { grep -cE "^ +$iface +[0-9A-Fa-f]+ " /proc/net/can/rcvlist_all 2>/dev/null || true; }
+    receivers() {  # CAN_RAW receivers bound to the interface (0 if the kernel lists none)
+      local n
+      n=$(grep -cE "^ +$iface +[0-9A-Fa-f]+ " /proc/net/can/rcvlist_all 2>/dev/null) || true
+      echo "${n:-0}"
+    }
     before=$(receivers)
     timeout 60 candump -L -n 120 "$iface" >"$out/played.log" &
     dump_pid=$!
