@@ -101,21 +101,15 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
                            b.barycenter_velocity_mps);
   out.barycenter_velocity_mps = rate(a.barycenter_m, a.barycenter_velocity_mps, b.barycenter_m,
                                      b.barycenter_velocity_mps);
-  if (thesis_) {
-    out.inertia_D_kgm2 = value(a.inertia_D_kgm2, a.inertia_D_rate_kgm2ps, b.inertia_D_kgm2,
-                               b.inertia_D_rate_kgm2ps);
-    out.inertia_D_rate_kgm2ps = rate(a.inertia_D_kgm2, a.inertia_D_rate_kgm2ps, b.inertia_D_kgm2,
-                                     b.inertia_D_rate_kgm2ps);
-    out.inertia_G_kgm2.setConstant(nan);
-    out.inertia_G_rate_kgm2ps.setConstant(nan);
-  } else {
-    out.inertia_G_kgm2 = value(a.inertia_G_kgm2, a.inertia_G_rate_kgm2ps, b.inertia_G_kgm2,
-                               b.inertia_G_rate_kgm2ps);
-    out.inertia_G_rate_kgm2ps = rate(a.inertia_G_kgm2, a.inertia_G_rate_kgm2ps, b.inertia_G_kgm2,
-                                     b.inertia_G_rate_kgm2ps);
-    out.inertia_D_kgm2.setConstant(nan);
-    out.inertia_D_rate_kgm2ps.setConstant(nan);
-  }
+  // The variant's inertia (about D for the thesis, about G otherwise) and its rate; the other
+  // pair is not interpolated.
+  using MP = massprops::MassProperties;
+  Mat3 MP::*const inertia = thesis_ ? &MP::inertia_D_kgm2 : &MP::inertia_G_kgm2;
+  Mat3 MP::*const inertia_rate = thesis_ ? &MP::inertia_D_rate_kgm2ps : &MP::inertia_G_rate_kgm2ps;
+  out.*inertia = value(a.*inertia, a.*inertia_rate, b.*inertia, b.*inertia_rate);
+  out.*inertia_rate = rate(a.*inertia, a.*inertia_rate, b.*inertia, b.*inertia_rate);
+  (thesis_ ? out.inertia_G_kgm2 : out.inertia_D_kgm2).setConstant(nan);
+  (thesis_ ? out.inertia_G_rate_kgm2ps : out.inertia_D_rate_kgm2ps).setConstant(nan);
   out.h_rel_Nms = value(a.h_rel_Nms, a.h_rel_rate_Nm, b.h_rel_Nms, b.h_rel_rate_Nm);
   out.h_rel_rate_Nm = rate(a.h_rel_Nms, a.h_rel_rate_Nm, b.h_rel_Nms, b.h_rel_rate_Nm);
 
