@@ -1,6 +1,7 @@
 #include "fsw/hinf/controller.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace spinhold::hinf {
 namespace {
@@ -29,10 +30,40 @@ bool finite3(const Vec3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
 
+// Two rows of a matrix-vector product side by side: each lane keeps its own row's sum, in
+// the same index order as the scalar form, so the results are the same bits (a GCC vector
+// extension: two doubles per register where the target has them, plain scalars elsewhere).
+using Pair = double __attribute__((vector_size(16)));
+
+// Rows i and i + 1 of m (row-major, `cols` columns) times x[0..len), each sum from 0.0 in
+// index order.
+template <int Len, std::size_t K>
+[[gnu::always_inline]] inline Pair rows2_times(const std::array<double, K>& m, const int cols,
+                                               const int i, const double* x) {
+  Pair acc = {0.0, 0.0};
+  for (int j = 0; j < Len; ++j) {
+    const Pair mij = {m[static_cast<std::size_t>(i * cols + j)],
+                      m[static_cast<std::size_t>((i + 1) * cols + j)]};
+    acc += mij * x[j];
+  }
+  return acc;
+}
+
+// Rows i and i + 1 of a 3 x 3 matrix times v, in mul3's form (m0 v0 + m1 v1) + m2 v2.
+[[gnu::always_inline]] inline Pair rows2_mul3(const std::array<double, kAxes * kAxes>& m,
+                                              const int i, const double* v) {
+  const auto u = static_cast<std::size_t>(i * kAxes);
+  const Pair c0 = {m[u], m[u + kAxes]};
+  const Pair c1 = {m[u + 1], m[u + kAxes + 1]};
+  const Pair c2 = {m[u + 2], m[u + kAxes + 2]};
+  return (c0 * v[0] + c1 * v[1]) + c2 * v[2];
+}
+
 // The arithmetic of one step for a design of order N: loops over the N states in use only
 // (the padding is zero, so it would only cost work), every sum in index order. One
 // instantiation per possible order, chosen at run time from Design::order (step), so the
-// compiler unrolls the short fixed-length sums.
+// compiler unrolls the short fixed-length sums. Rows go two at a time (rows2_times), which
+// halves the multiplications and additions issued without changing a bit.
 template <int N>
 [[gnu::noinline]] void step_order(const Design& d, const State& state,
                                   const Vec3& rate_error_radps, const Vec3& torque_limit_Nm,
@@ -44,27 +75,41 @@ template <int N>
   const auto mul3 = [&](const std::array<double, kAxes * kAxes>& m, const Vec3& v, const int i) {
     return (at(m, kAxes, i, 0) * v[0] + at(m, kAxes, i, 1) * v[1]) + at(m, kAxes, i, 2) * v[2];
   };
+  // Rows i of m (cols columns) times x[0..len), from 0.0 in index order: the odd row left over.
+  const auto row_times = [&](const auto& m, const int cols, const int i, const double* x,
+                             const int len) {
+    double acc = 0.0;
+    for (int j = 0; j < len; ++j) acc += at(m, cols, i, j) * x[j];
+    return acc;
+  };
   // The state is read once, into locals, before anything is stored: loads from it that
   // follow the stores into the new state can otherwise collide with them in the store
   // buffer's address check (4 KiB aliasing, depending on where the two happen to lie).
-  std::array<double, static_cast<std::size_t>(n)> xhat;
-  for (std::size_t j = 0; j < xhat.size(); ++j) xhat[j] = state.observer[j];
+  double xhat[n];
+  for (int j = 0; j < n; ++j) xhat[j] = state.observer[static_cast<std::size_t>(j)];
   const Vec3 w1_state = state.w1;
-  const auto x = [&](const int j) { return xhat[static_cast<std::size_t>(j)]; };
-  Vec3 innovation;
-  Vec3 u_s;
+  const double e[kAxes] = {rate_error_radps[0], rate_error_radps[1], rate_error_radps[2]};
+  // innovation = C x - W2 e; u_s = F x + L innovation (rows 0-1 as a pair, row 2 alone),
+  // each product in the form of the scalar code: sums over x from 0.0, 3 x 3 ones as mul3.
+  double innovation[kAxes];
+  {
+    const Pair cx = rows2_times<n>(d.obs_c, kMaxOrder, 0, xhat);
+    const Pair r = cx - rows2_mul3(d.w2, 0, e);
+    innovation[0] = r[0];
+    innovation[1] = r[1];
+    innovation[2] = row_times(d.obs_c, kMaxOrder, 2, xhat, n) - mul3(d.w2, rate_error_radps, 2);
+  }
+  double u_s[kAxes];
+  {
+    const Pair r = rows2_times<n>(d.fb_f, kMaxOrder, 0, xhat) + rows2_mul3(d.fb_l, 0, innovation);
+    u_s[0] = r[0];
+    u_s[1] = r[1];
+    const Vec3 inn(innovation[0], innovation[1], innovation[2]);
+    u_s[2] = row_times(d.fb_f, kMaxOrder, 2, xhat, n) + mul3(d.fb_l, inn, 2);
+  }
+  const Vec3 u_s_v(u_s[0], u_s[1], u_s[2]);
   Vec3 torque;
-  for (int i = 0; i < kAxes; ++i) {
-    double cx = 0.0;
-    for (int j = 0; j < n; ++j) cx += at(d.obs_c, kMaxOrder, i, j) * x(j);
-    innovation[i] = cx - mul3(d.w2, rate_error_radps, i);
-  }
-  for (int i = 0; i < kAxes; ++i) {
-    double fx = 0.0;
-    for (int j = 0; j < n; ++j) fx += at(d.fb_f, kMaxOrder, i, j) * x(j);
-    u_s[i] = fx + mul3(d.fb_l, innovation, i);
-  }
-  for (int i = 0; i < kAxes; ++i) torque[i] = mul3(d.w1_c, w1_state, i) + mul3(d.w1_d, u_s, i);
+  for (int i = 0; i < kAxes; ++i) torque[i] = mul3(d.w1_c, w1_state, i) + mul3(d.w1_d, u_s_v, i);
 
   Vec3 torque_sat = torque;
   std::uint8_t mask = 0;
@@ -82,29 +127,32 @@ template <int N>
   // Anti-windup: the observer and W1 see what was actually applied.
   Vec3 achieved;  // tau_sat - W1c x_w
   for (int i = 0; i < kAxes; ++i) achieved[i] = torque_sat[i] - mul3(d.w1_c, w1_state, i);
-  Vec3 u_s_applied;
+  double u_s_applied[kAxes];
   for (int i = 0; i < kAxes; ++i) u_s_applied[i] = mul3(d.w1_d_inv, achieved, i);
-  // Written element by element straight into next and out (which may be the state read
-  // above): a local State copied at the end would be read back as packets right after its
-  // elements were stored one by one, a store-forwarding stall per packet.
-  for (int i = 0; i < n; ++i) {
-    double ax = 0.0;
-    for (int j = 0; j < n; ++j) ax += at(d.obs_a, kMaxOrder, i, j) * x(j);
-    double bu = 0.0;
-    double hr = 0.0;
-    for (int j = 0; j < kAxes; ++j) {
-      bu += at(d.obs_b, kAxes, i, j) * u_s_applied[j];
-      hr += at(d.obs_h, kAxes, i, j) * innovation[j];
-    }
-    next.observer[static_cast<std::size_t>(i)] = (ax + bu) + hr;
+  // x+ = (A x + B u_s') + H innovation, written element by element straight into next (which
+  // may be the state read above): a local State copied at the end would be read back as
+  // packets right after its elements were stored one by one, a store-forwarding stall per
+  // packet.
+  int i = 0;
+  for (; i + 1 < n; i += 2) {
+    const Pair r = (rows2_times<n>(d.obs_a, kMaxOrder, i, xhat) +
+                    rows2_times<kAxes>(d.obs_b, kAxes, i, u_s_applied)) +
+                   rows2_times<kAxes>(d.obs_h, kAxes, i, innovation);
+    next.observer[static_cast<std::size_t>(i)] = r[0];
+    next.observer[static_cast<std::size_t>(i + 1)] = r[1];
   }
-  for (int i = n; i < kMaxOrder; ++i) next.observer[static_cast<std::size_t>(i)] = 0.0;  // HINF-11
-  for (int i = 0; i < kAxes; ++i) {
-    next.w1[i] = mul3(d.hanus_a, w1_state, i) + mul3(d.hanus_b, torque_sat, i);
+  if (i < n) {
+    next.observer[static_cast<std::size_t>(i)] =
+        (row_times(d.obs_a, kMaxOrder, i, xhat, n) + row_times(d.obs_b, kAxes, i, u_s_applied, kAxes)) +
+        row_times(d.obs_h, kAxes, i, innovation, kAxes);
   }
-  for (int i = 0; i < kAxes; ++i) {
-    out.torque_Nm[i] = torque_sat[i];
-    out.unsaturated_torque_Nm[i] = torque[i];
+  for (int k = n; k < kMaxOrder; ++k) next.observer[static_cast<std::size_t>(k)] = 0.0;  // HINF-11
+  for (int k = 0; k < kAxes; ++k) {
+    next.w1[k] = mul3(d.hanus_a, w1_state, k) + mul3(d.hanus_b, torque_sat, k);
+  }
+  for (int k = 0; k < kAxes; ++k) {
+    out.torque_Nm[k] = torque_sat[k];
+    out.unsaturated_torque_Nm[k] = torque[k];
   }
   out.saturated_axes = mask;
 }
@@ -154,11 +202,20 @@ Status step(const Design& d, const State& state, const Vec3& rate_error_radps,
   if (d.order < 1 || d.order > kMaxOrder) {
     return fault(Status::kBadDesign);
   }
-  if (!finite3(rate_error_radps) || !finite3(state.w1) || !all_finite(state.observer)) {
+  // x * 0 is NaN exactly when x is infinite or NaN: the sum of the products is 0 exactly when
+  // every input is finite (one pass, pairs side by side, no branch per value).
+  Pair probe = {rate_error_radps[0] * 0.0, state.w1[0] * 0.0};
+  probe += Pair{rate_error_radps[1], rate_error_radps[2]} * 0.0;
+  probe += Pair{state.w1[1], state.w1[2]} * 0.0;
+  static_assert(kMaxOrder % 2 == 0, "the observer goes in pairs");
+  for (std::size_t k = 0; k < kMaxOrder; k += 2)
+    probe += Pair{state.observer[k], state.observer[k + 1]} * 0.0;
+  if (probe[0] + probe[1] != 0.0) {
     return fault(Status::kNonFiniteInput);
   }
   for (int i = 0; i < kAxes; ++i) {
-    if (!std::isfinite(torque_limit_Nm[i]) || torque_limit_Nm[i] < 0.0) {
+    // Not (0 <= limit <= max): negative, infinite or NaN.
+    if (!(torque_limit_Nm[i] >= 0.0 && torque_limit_Nm[i] <= std::numeric_limits<double>::max())) {
       return fault(Status::kBadLimit);
     }
   }

@@ -139,6 +139,43 @@ TEST(HinfRuntime, FaultsOnBadInput) {
   EXPECT_EQ(step(bad, s, Vec3::Zero(), kBig, next, o), Status::kBadDesign);
 }
 
+// HINF-08: every input position, each non-finite value (the check runs over all of them at
+// once, so each one must be able to trip it), and every kind of bad limit on every axis.
+TEST(HinfRuntime, FaultsOnEveryNonFinitePosition) {
+  State s;
+  ASSERT_EQ(bumpless_init(ref(), Vec3(1.0, 2.0, 3.0), s), Status::kOk);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double bad_values[] = {std::numeric_limits<double>::quiet_NaN(), inf, -inf};
+  State next;
+  Output o;
+  for (const double v : bad_values) {
+    for (int i = 0; i < 3; ++i) {
+      Vec3 e = Vec3::Zero();
+      e[i] = v;
+      EXPECT_EQ(step(ref(), s, e, kBig, next, o), Status::kNonFiniteInput) << "rate " << i;
+      State w = s;
+      w.w1[i] = v;
+      EXPECT_EQ(step(ref(), w, Vec3::Zero(), kBig, next, o), Status::kNonFiniteInput) << "w1 " << i;
+      Vec3 lim = kBig;
+      lim[i] = v;
+      EXPECT_EQ(step(ref(), s, Vec3::Zero(), lim, next, o), Status::kBadLimit) << "limit " << i;
+      lim[i] = -1.0;
+      EXPECT_EQ(step(ref(), s, Vec3::Zero(), lim, next, o), Status::kBadLimit) << "limit " << i;
+    }
+    for (int j = 0; j < kMaxOrder; ++j) {  // the zero padding included
+      State x = s;
+      x.observer[static_cast<std::size_t>(j)] = v;
+      EXPECT_EQ(step(ref(), x, Vec3::Zero(), kBig, next, o), Status::kNonFiniteInput) << "x " << j;
+    }
+  }
+  // Finite extremes are not faults: the largest doubles and negative zeros pass.
+  State big = s;
+  big.observer[0] = -0.0;
+  EXPECT_EQ(step(ref(), big, Vec3(-0.0, 0.0, 0.0), Vec3(0.0, -0.0, 1e300), next, o), Status::kOk);
+  EXPECT_EQ(step(ref(), s, Vec3::Zero(), Vec3::Constant(std::numeric_limits<double>::max()), next, o),
+            Status::kOk);
+}
+
 // HINF-09: bit-identical for identical inputs.
 TEST(HinfRuntime, Deterministic) {
   State a = reset();
@@ -183,6 +220,77 @@ TEST(HinfRuntime, InPlaceStepEqualsSeparateNext) {
             Status::kNonFiniteInput);
   EXPECT_EQ(std::memcmp(&before.observer, &inplace.observer, sizeof before.observer), 0);
   EXPECT_EQ(o.torque_Nm, Vec3::Zero());
+}
+
+// HINF-09: the step's rows computed two at a time give bit for bit what the plain scalar
+// equations give, each sum in index order from 0.0 (3 x 3 products as (a0 + a1) + a2), on a
+// run that saturates and recovers, for the committed design and for every lower order.
+double mul3_plain(const std::array<double, 9>& m, const double* v, int i) {
+  const auto at = [&](int j) { return m[static_cast<std::size_t>(3 * i + j)]; };
+  return (at(0) * v[0] + at(1) * v[1]) + at(2) * v[2];
+}
+double row_plain(const double* row, const double* v, int n) {
+  double s = 0.0;
+  for (int j = 0; j < n; ++j) s += row[j] * v[j];
+  return s;
+}
+
+TEST(HinfRuntime, PairedRowsEqualPlainScalarSteps) {
+  for (int order = 1; order <= ref().order; ++order) {
+    Design d = ref();
+    d.order = order;
+    for (int i = 0; i < kMaxOrder; ++i) {  // a lower order: the states beyond it are padding
+      for (int j = 0; j < kMaxOrder; ++j)
+        if (i >= order || j >= order) d.obs_a[static_cast<std::size_t>(i * kMaxOrder + j)] = 0.0;
+      if (i >= order) {
+        for (int a = 0; a < 3; ++a) {
+          d.obs_b[static_cast<std::size_t>(i * 3 + a)] = d.obs_h[static_cast<std::size_t>(i * 3 + a)] = 0.0;
+          d.obs_c[static_cast<std::size_t>(a * kMaxOrder + i)] = d.fb_f[static_cast<std::size_t>(a * kMaxOrder + i)] = 0.0;
+        }
+      }
+    }
+    ASSERT_EQ(check_design(d), Status::kOk);
+    State s = reset();
+    for (int k = 0; k < 300; ++k) {
+      const Vec3 e(3e-5 * std::sin(0.05 * k), -2e-5 * std::cos(0.031 * k), 1e-5 * std::sin(0.2 * k));
+      const Vec3 limit = k % 100 < 30 ? Vec3(5.0, 0.5, 5.0) : kBig;
+      State next;
+      Output o;
+      ASSERT_EQ(step(d, s, e, limit, next, o), Status::kOk);
+      const int n = d.order;
+      const double ev[3] = {e[0], e[1], e[2]};
+      const double w1[3] = {s.w1[0], s.w1[1], s.w1[2]};
+      double r[3], us[3], tau[3], tsat[3], ach[3], usa[3];
+      for (int i = 0; i < 3; ++i)
+        r[i] = row_plain(&d.obs_c[static_cast<std::size_t>(i * kMaxOrder)], s.observer.data(), n) -
+               mul3_plain(d.w2, ev, i);
+      for (int i = 0; i < 3; ++i)
+        us[i] = row_plain(&d.fb_f[static_cast<std::size_t>(i * kMaxOrder)], s.observer.data(), n) +
+                mul3_plain(d.fb_l, r, i);
+      for (int i = 0; i < 3; ++i) {
+        tau[i] = mul3_plain(d.w1_c, w1, i) + mul3_plain(d.w1_d, us, i);
+        tsat[i] = tau[i] > limit[i] ? limit[i] : (tau[i] < -limit[i] ? -limit[i] : tau[i]);
+        ach[i] = tsat[i] - mul3_plain(d.w1_c, w1, i);
+      }
+      for (int i = 0; i < 3; ++i) usa[i] = mul3_plain(d.w1_d_inv, ach, i);
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(std::memcmp(&o.unsaturated_torque_Nm[i], &tau[i], sizeof(double)), 0) << k;
+        ASSERT_EQ(std::memcmp(&o.torque_Nm[i], &tsat[i], sizeof(double)), 0) << k;
+        const double w1n = mul3_plain(d.hanus_a, w1, i) + mul3_plain(d.hanus_b, tsat, i);
+        ASSERT_EQ(std::memcmp(&next.w1[i], &w1n, sizeof(double)), 0) << k;
+      }
+      for (int i = 0; i < kMaxOrder; ++i) {
+        const double xn =
+            i < n ? (row_plain(&d.obs_a[static_cast<std::size_t>(i * kMaxOrder)], s.observer.data(), n) +
+                     row_plain(&d.obs_b[static_cast<std::size_t>(i * 3)], usa, 3)) +
+                        row_plain(&d.obs_h[static_cast<std::size_t>(i * 3)], r, 3)
+                  : 0.0;
+        ASSERT_EQ(std::memcmp(&next.observer[static_cast<std::size_t>(i)], &xn, sizeof(double)), 0)
+            << "order " << order << " step " << k << " state " << i;
+      }
+      s = next;
+    }
+  }
 }
 
 // HINF-11: the runtime's order-bounded sums against an independent evaluation of the design
