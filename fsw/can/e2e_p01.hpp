@@ -168,7 +168,10 @@ constexpr void count_no_new_or_repeated(E2eP01CheckState& s) {
                          static_cast<std::uint8_t>((cfg.data_id >> 8) & 0x0Fu));
   }
   data[cfg.crc_offset_bits / 8] = e2e_p01_crc(cfg, state.counter, data);
-  state.counter = static_cast<std::uint8_t>((state.counter + 1u) % detail::kE2eP01CounterModulo);
+  // counter <= 14 here: the wrap is a compare, not a division by 15.
+  state.counter = state.counter == kE2eP01MaxCounter
+                      ? std::uint8_t{0}
+                      : static_cast<std::uint8_t>(state.counter + 1u);
   return true;
 }
 
