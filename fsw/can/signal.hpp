@@ -44,6 +44,18 @@ struct SignalDef {
   return rest >= 0.5 ? t + 1 : (rest <= -0.5 ? t - 1 : t);
 }
 
+/// The same as round_to_int64 in four instructions instead of eight, for the encoder (not
+/// constexpr: copysign). Precondition as there. trunc(v + copysign(h, v)) with h the double
+/// just below one half: for v >= 0 with fraction f, f >= 0.5 lifts the sum to at least the
+/// next integer (at 0.5 exactly, 1 - 2^-54 is a tie that rounds to the even 1.0), f < 0.5
+/// leaves it below (the sum's rounding cannot bridge the gap of at least one ulp of v plus
+/// 2^-54); the negative side is its mirror image. test_codec_equivalence checks it against
+/// std::llround.
+[[nodiscard, gnu::always_inline]] inline std::int64_t round_half_away(double v) {
+  constexpr double kBelowHalf = 0.49999999999999994;  // 0.5 - 2^-54
+  return static_cast<std::int64_t>(v + std::copysign(kBelowHalf, v));
+}
+
 /// A signal with its raw limits derived from the physical ones.
 [[nodiscard]] constexpr SignalDef make_signal(const char* name, std::uint16_t start_bit,
                                               std::uint8_t length, bool is_signed, double factor,
@@ -154,7 +166,7 @@ struct CodecResult {
     return std::isfinite(phys) ? CodecError::kOutOfRange : CodecError::kNotFinite;
   }
   // In range, so |raw_d| < 2^63: the rounding cannot overflow.
-  put_raw(data, s.start_bit, s.length, static_cast<std::uint64_t>(round_to_int64(raw_d)));
+  put_raw(data, s.start_bit, s.length, static_cast<std::uint64_t>(round_half_away(raw_d)));
   return CodecError::kNone;
 }
 

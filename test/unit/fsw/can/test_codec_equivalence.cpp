@@ -433,6 +433,7 @@ TEST(CodecEquivalence, RoundingIsLlroundExactly) {  // CAN-11
   for (double x : v) {
     ASSERT_LT(std::fabs(x), 9223372036854775808.0);
     ASSERT_EQ(round_to_int64(x), std::llround(x)) << std::hexfloat << x;
+    ASSERT_EQ(round_half_away(x), std::llround(x)) << std::hexfloat << x;  // the encoder's
   }
 }
 
