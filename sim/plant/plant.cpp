@@ -227,8 +227,14 @@ void Plant::advance(const double dt_s, const TorqueFn* torque, const Vec3& hold)
   // The list is sorted: breakpoints below lo can neither snap nor cut, nor can any from the
   // first one beyond t_end + 2 eps on (the margins keep rounding out of the comparisons).
   const double lo = std::min(t_s_, t_end - 2.0 * eps);
-  const auto last = opt_.breakpoints.end();
-  for (auto it = std::lower_bound(opt_.breakpoints.begin(), last, lo); it != last; ++it) {
+  // The first breakpoint not below lo (std::lower_bound's answer), found by moving the last
+  // step's answer: time advances, so it stays or moves on by a few places.
+  const std::vector<double>& bps = opt_.breakpoints;
+  std::size_t first = bp_first_;
+  while (first > 0 && bps[first - 1] >= lo) --first;
+  while (first < bps.size() && bps[first] < lo) ++first;
+  bp_first_ = first;
+  for (auto it = bps.begin() + static_cast<std::ptrdiff_t>(first); it != bps.end(); ++it) {
     const double b = *it;
     if (b > t_end + 2.0 * eps) break;
     if (std::fabs(b - t_end) <= eps) {
@@ -244,7 +250,9 @@ void Plant::advance(const double dt_s, const TorqueFn* torque, const Vec3& hold)
     const bool c_is_breakpoint = k + 1 < cuts_.size() || end_is_breakpoint;
     const double t0 = t_s_;
     const double span = c - t0;
-    const int n = std::max(1, static_cast<int>(std::ceil(span / opt_.max_step_s - 1e-9)));
+    // One sub-step when the span fits (ceil of at most 1 gives at most 1): no ceil call then.
+    const double steps = span / opt_.max_step_s - 1e-9;
+    const int n = steps <= 1.0 ? 1 : std::max(1, static_cast<int>(std::ceil(steps)));
     for (int i = 1; i <= n; ++i) {
       // The last sub-step ends exactly on the cut (no accumulated rounding).
       substep(i == n ? c : t0 + span * i / n, i == n && c_is_breakpoint, torque, hold);

@@ -171,6 +171,7 @@ class Plant {
   Point mid_;        // the middle of the sub-step being taken
   Vec3 omega_{Vec3::Zero()};  // body rate at t_s_
   std::vector<double> cuts_;  // scratch of step(), kept to reuse its storage
+  std::size_t bp_first_{0};   // index of the first breakpoint the last step looked at
 };
 
 }  // namespace spinhold::plant

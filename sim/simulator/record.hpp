@@ -48,6 +48,8 @@ struct ModeTransition {
 class SummaryBuilder {
  public:
   SummaryBuilder(double dt_s, double omega0_norm_radps) : dt_(dt_s), w0_(omega0_norm_radps) {}
+  /// Reads t_s, omega, omega_ref, attitude_error, applied, feedforward_ideal, saturated and
+  /// mode of r (the simulator fills only these when it writes no time series).
   void add(const CycleRecord& r);
 
   double peak_error_radps() const { return peak_err_; }

@@ -289,7 +289,9 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     return static_cast<std::int64_t>(static_cast<double>(sim_ns) / opt.speed);
   };
 
-  auto on_frame = [&](const can::CanFrame& f, std::int64_t sim_ns) {
+  // Inlined at its three call sites: four calls a cycle, each saving and restoring six
+  // registers around a few dozen instructions.
+  auto on_frame = [&](const can::CanFrame& f, std::int64_t sim_ns) __attribute__((always_inline)) {
     log.write(f, log_time(sim_ns));
     const std::uint32_t id = rx.take(f);
     if (id == can::kIdFswStatus && !have_first_status) {
@@ -392,25 +394,28 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     const TruthSample& ts = now;
     const Vec3 command = rx.have_torque() ? rx.torque().torque_Nm : Vec3::Zero();
     const Vec3 applied = thrusters.step(command);
-    r.t_s = ts.t_s;  // every field of r is written here each cycle
+    // The fields the summary reads, each cycle; the others only for a row that is written.
+    r.t_s = ts.t_s;
     r.omega_radps = ts.omega_radps;
     r.omega_ref_radps = ts.omega_ref_radps;
     r.attitude_error_rad = ts.attitude_error_rad;
-    r.command_Nm = command;
     r.applied_Nm = applied;
     r.feedforward_ideal_Nm = ts.feedforward_ideal_Nm;
     r.saturated = thrusters.saturated();
-    r.inertia_true_kgm2 = ts.inertia_kgm2;
-    r.cg_true_m = ts.cg_m;
-    r.mass_true_kg = ts.mass_kg;
-    r.inertia_est_kgm2 = rx.estimate().inertia_kgm2;
-    r.cg_est_m = rx.estimate().cg_m;
-    r.mass_est_kg = rx.estimate().mass_kg;
-    r.density_scale_est = rx.estimate().density_scale;
     r.mode = static_cast<int>(rx.torque().mode);
-    r.fault_bits = rx.status().faults;
     summary.add(r);
-    if (sinks.csv != nullptr) write_csv_row(*sinks.csv, r);
+    if (sinks.csv != nullptr) {
+      r.command_Nm = command;
+      r.inertia_true_kgm2 = ts.inertia_kgm2;
+      r.cg_true_m = ts.cg_m;
+      r.mass_true_kg = ts.mass_kg;
+      r.inertia_est_kgm2 = rx.estimate().inertia_kgm2;
+      r.cg_est_m = rx.estimate().cg_m;
+      r.mass_est_kg = rx.estimate().mass_kg;
+      r.density_scale_est = rx.estimate().density_scale;
+      r.fault_bits = rx.status().faults;
+      write_csv_row(*sinks.csv, r);
+    }
 
     // Advance to t_{k+1}, stopping at each sensor sample instant. Samples at t_{k+1} go out
     // with the next tick; in real time those between ticks go out when their time comes.
