@@ -142,56 +142,121 @@ Vec3 times(const Mat3& m, const Vec3& v) {
 }
 }  // namespace
 
-// Inline: four calls per sub-step, and the call costs as much as the arithmetic.
-inline Plant::Derivative Plant::rate(const Point& p, const double t, const Side side,
-                                     const Vec3& h, const Eigen::Vector4d& q, const Vec3& w,
-                                     const TorqueFn* torque, const Vec3& hold) const {
-  Vec3 tau = hold;
-  if (torque != nullptr) {
-    const Eigen::Quaterniond qq(q(0), q(1), q(2), q(3));
-    tau = *torque ? (*torque)(Stage{t, side, h, qq, w, p.mp}) : Vec3::Zero();
-  }
-  Derivative d;
-  d.dh = -w.cross(h) + tau;
-  // dq/dt = 1/2 q (x) (0, w), components (w, x, y, z).
-  const Vec3 qv(q(1), q(2), q(3));
-  d.dq(0) = -0.5 * qv.dot(w);
-  d.dq.tail<3>() = 0.5 * (q(0) * w + qv.cross(w));
+namespace {
+// The stages' values as plain scalars: a 3-vector and a quaternion (w, x, y, z), so that the
+// stages are straight-line scalar code (Eigen's two-element packets on three-element vectors
+// cost more in shuffles than they save). Every operation is the one the Eigen expressions
+// this replaced performed, in the same order: the trajectory is the same bit for bit.
+struct S3 {
+  double x, y, z;
+};
+struct S4 {
+  double w, x, y, z;
+};
+struct Rates {
+  S3 dh;
+  S4 dq;
+};
+
+// times() on scalars.
+inline S3 times(const Mat3& m, const S3& v) {
+  return {(m(0, 0) * v.x + m(0, 1) * v.y) + m(0, 2) * v.z,
+          (m(1, 0) * v.x + m(1, 1) * v.y) + m(1, 2) * v.z,
+          m(2, 0) * v.x + (m(2, 1) * v.y + m(2, 2) * v.z)};
+}
+
+// dh = tau - w x h, dq = 1/2 q (x) (0, w); the dot product summed as Eigen's reduction of
+// three elements does it.
+inline Rates rates(const S3& h, const S4& q, const S3& w, const S3& tau) {
+  Rates d;
+  d.dh.x = tau.x - (w.y * h.z - w.z * h.y);
+  d.dh.y = tau.y - (w.z * h.x - w.x * h.z);
+  d.dh.z = tau.z - (w.x * h.y - w.y * h.x);
+  d.dq.w = -0.5 * ((q.x * w.x + q.y * w.y) + q.z * w.z);
+  d.dq.x = 0.5 * (q.w * w.x + (q.y * w.z - q.z * w.y));
+  d.dq.y = 0.5 * (q.w * w.y + (q.z * w.x - q.x * w.z));
+  d.dq.z = 0.5 * (q.w * w.z + (q.x * w.y - q.y * w.x));
   return d;
+}
+
+// y + c k.
+inline S3 along(const S3& y, double c, const S3& k) {
+  return {y.x + c * k.x, y.y + c * k.y, y.z + c * k.z};
+}
+inline S4 along(const S4& y, double c, const S4& k) {
+  return {y.w + c * k.w, y.x + c * k.x, y.y + c * k.y, y.z + c * k.z};
+}
+// ((a + 2 b) + 2 c) + d: RK4's weights, summed left to right.
+inline double weigh(double a, double b, double c, double d) {
+  return ((a + 2.0 * b) + 2.0 * c) + d;
+}
+inline S3 minus(const S3& a, const Vec3& b) { return {a.x - b(0), a.y - b(1), a.z - b(2)}; }
+inline S3 scalars(const Vec3& v) { return {v(0), v(1), v(2)}; }
+}  // namespace
+
+template <class StageTorque>
+void Plant::rk4(const Point& mid, const double t_mid, const Point& end, const double t_end,
+                const double dt, const StageTorque& torque) {
+  const S4 q0{q_.w(), q_.x(), q_.y(), q_.z()};
+  const S3 h0 = scalars(h_body_);
+  const S3 w1 = scalars(omega_);
+  const Rates k1 = rates(h0, q0, w1, torque(now(), t_s_, Side::kAfter, h0, q0, w1));
+  const double half = 0.5 * dt;
+  const S3 h2 = along(h0, half, k1.dh);
+  const S4 q2 = along(q0, half, k1.dq);
+  const S3 w2 = times(mid.inertia_inv, minus(h2, mid.h_rel));
+  const Rates k2 = rates(h2, q2, w2, torque(mid, t_mid, Side::kAfter, h2, q2, w2));
+  const S3 h3 = along(h0, half, k2.dh);
+  const S4 q3 = along(q0, half, k2.dq);
+  const S3 w3 = times(mid.inertia_inv, minus(h3, mid.h_rel));
+  const Rates k3 = rates(h3, q3, w3, torque(mid, t_mid, Side::kAfter, h3, q3, w3));
+  const S3 h4 = along(h0, dt, k3.dh);
+  const S4 q4 = along(q0, dt, k3.dq);
+  const S3 w4 = times(end.inertia_inv, minus(h4, end.h_rel));
+  const Rates k4 = rates(h4, q4, w4, torque(end, t_end, Side::kBefore, h4, q4, w4));
+  const double sixth = dt / 6.0;
+  h_body_ = Vec3(h0.x + sixth * weigh(k1.dh.x, k2.dh.x, k3.dh.x, k4.dh.x),
+                 h0.y + sixth * weigh(k1.dh.y, k2.dh.y, k3.dh.y, k4.dh.y),
+                 h0.z + sixth * weigh(k1.dh.z, k2.dh.z, k3.dh.z, k4.dh.z));
+  const double w = q0.w + sixth * weigh(k1.dq.w, k2.dq.w, k3.dq.w, k4.dq.w);
+  const double x = q0.x + sixth * weigh(k1.dq.x, k2.dq.x, k3.dq.x, k4.dq.x);
+  const double y = q0.y + sixth * weigh(k1.dq.y, k2.dq.y, k3.dq.y, k4.dq.y);
+  const double z = q0.z + sixth * weigh(k1.dq.z, k2.dq.z, k3.dq.z, k4.dq.z);
+  // Quaterniond::normalized(): the squared norm of the coefficients (x, y, z, w) summed as
+  // two packets, then each divided by the root (> 0: a unit quaternion plus a small step).
+  const double n = std::sqrt((x * x + z * z) + (y * y + w * w));
+  q_ = Eigen::Quaterniond(w / n, x / n, y / n, z / n);
 }
 
 void Plant::substep(const double t_end, const bool end_is_breakpoint, const TorqueFn* torque,
                     const Vec3& hold) {
-  const double t = t_s_;
-  const double dt = t_end - t;
-  const double t_mid = t + 0.5 * dt;
-  const Eigen::Vector4d q0(q_.w(), q_.x(), q_.y(), q_.z());
-  const Vec3 h0 = h_body_;
-  const Derivative k1 = rate(now(), t, Side::kAfter, h0, q0, omega_, torque, hold);
+  const double dt = t_end - t_s_;
+  const double t_mid = t_s_ + 0.5 * dt;
   // Both middle stages are at the same instant and side: one evaluation (or interpolation)
-  // serves them.
+  // serves them. The source is called for the middle before the end.
   Point& mid = mid_;
   Point& end = points_[1 - now_];
-  const bool hermite = opt_.midpoint == Midpoint::kHermite && torque == nullptr;
-  if (hermite) {
+  if (opt_.midpoint == Midpoint::kHermite && torque == nullptr) {
     evaluate(t_end, Side::kBefore, end);
     interpolate_middle(now(), end, t_mid, dt, mid);
   } else {
     evaluate(t_mid, Side::kAfter, mid);
+    evaluate(t_end, Side::kBefore, end);
   }
-  const Vec3 h2 = h0 + 0.5 * dt * k1.dh;
-  const Derivative k2 = rate(mid, t_mid, Side::kAfter, h2, q0 + 0.5 * dt * k1.dq,
-                             times(mid.inertia_inv, h2 - mid.h_rel), torque, hold);
-  const Vec3 h3 = h0 + 0.5 * dt * k2.dh;
-  const Derivative k3 = rate(mid, t_mid, Side::kAfter, h3, q0 + 0.5 * dt * k2.dq,
-                             times(mid.inertia_inv, h3 - mid.h_rel), torque, hold);
-  if (!hermite) evaluate(t_end, Side::kBefore, end);
-  const Vec3 h4 = h0 + dt * k3.dh;
-  const Derivative k4 = rate(end, t_end, Side::kBefore, h4, q0 + dt * k3.dq,
-                             times(end.inertia_inv, h4 - end.h_rel), torque, hold);
-  h_body_ = h0 + dt / 6.0 * (k1.dh + 2.0 * k2.dh + 2.0 * k3.dh + k4.dh);
-  const Eigen::Vector4d q1 = q0 + dt / 6.0 * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
-  q_ = Eigen::Quaterniond(q1(0), q1(1), q1(2), q1(3)).normalized();
+  if (torque == nullptr) {
+    const S3 tau = scalars(hold);
+    rk4(mid, t_mid, end, t_end, dt,
+        [&tau](const Point&, double, Side, const S3&, const S4&, const S3&) { return tau; });
+  } else {
+    // The callback sees the stage as Eigen objects; an empty one is no torque.
+    rk4(mid, t_mid, end, t_end, dt,
+        [torque](const Point& p, double t, Side side, const S3& h, const S4& q, const S3& w) {
+          if (!*torque) return S3{0.0, 0.0, 0.0};
+          const Vec3 hv(h.x, h.y, h.z), wv(w.x, w.y, w.z);
+          const Eigen::Quaterniond qq(q.w, q.x, q.y, q.z);
+          return scalars((*torque)(Stage{t, side, hv, qq, wv, p.mp}));
+        });
+  }
   t_s_ = t_end;
   // Away from a breakpoint the limit from before is the value from after.
   if (end_is_breakpoint) evaluate(t_end, Side::kAfter, end);

@@ -132,10 +132,6 @@ class Plant {
   Vec3 variant_h(const massprops::MassProperties& mp) const;
 
  private:
-  struct Derivative {
-    Vec3 dh;
-    Eigen::Vector4d dq;
-  };
   /// The mass properties at one instant with what every RK stage there needs: the variant's
   /// inertia inverted once and its relative momentum.
   struct Point {
@@ -150,14 +146,14 @@ class Plant {
   /// not set: only step_with()'s callbacks read it, and they get evaluated middles).
   void interpolate_middle(const Point& a, const Point& b, double t_mid, double dt,
                           Point& out) const;
-  /// Rates at one stage with body rate w = I^-1 (h - h_rel). The torque is `*torque` at the
-  /// stage when `torque` is given (zero if it is empty), else `hold`.
-  Derivative rate(const Point& p, double t, massprops::Side side, const Vec3& h,
-                  const Eigen::Vector4d& q, const Vec3& w, const TorqueFn* torque,
-                  const Vec3& hold) const;
   /// One RK4 step from t_s_ to t_end; `end_is_breakpoint` asks for the limit from after to be
   /// evaluated there for what follows.
   void substep(double t_end, bool end_is_breakpoint, const TorqueFn* torque, const Vec3& hold);
+  /// The RK4 update of h_body_ and q_ over dt from now() through mid (at t_mid) to end (at
+  /// t_end); torque(point, t, side, h, q, w) is the torque at each stage.
+  template <class StageTorque>
+  void rk4(const Point& mid, double t_mid, const Point& end, double t_end, double dt,
+           const StageTorque& torque);
   void advance(double dt_s, const TorqueFn* torque, const Vec3& hold);
   const Point& now() const { return points_[now_]; }
 
