@@ -205,8 +205,8 @@ struct RxResult {
   [[nodiscard]] bool usable() const { return e2e_data_usable(e2e) && codec.ok(); }
 };
 
-// The two below exist for the eight message types of the dictionary (defined, with the
-// message's table entry as a compile-time constant, in dictionary.cpp).
+// The two below exist for the eight message types of the dictionary (defined inline, with the
+// message's table entry as a compile-time constant, in dictionary_codec.hpp).
 
 /// encode + protect. A failing protect (state out of range) is reported as kWrongId.
 template <class M>
@@ -221,3 +221,6 @@ template <class M>
 RxResult receive(const CanFrame* frame, E2eP01CheckState& state, M& out);
 
 }  // namespace spinhold::can
+
+// The definitions of receive and encode_protected, inline (with the tables they need).
+#include "fsw/can/dictionary_codec.hpp"

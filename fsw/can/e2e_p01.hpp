@@ -33,7 +33,9 @@ struct E2eP01Config {
 
 /// True if the configuration satisfies the P01 constraints (lengths and offsets aligned,
 /// CRC, counter and nibble inside the data and not overlapping, data length <= 240 bits).
-[[nodiscard]] constexpr bool e2e_p01_config_valid(const E2eP01Config& cfg) {
+// Forced inline: with the dictionary's configuration it folds to true, but GCC's heuristics
+// keep it out of line in large callers.
+[[nodiscard, gnu::always_inline]] constexpr bool e2e_p01_config_valid(const E2eP01Config& cfg) {
   const unsigned len = cfg.data_length_bits;
   if (len == 0 || len % 8 != 0 || len > kE2eP01MaxDataLenBits) return false;
   if (cfg.crc_offset_bits % 8 != 0 || cfg.crc_offset_bits + 8u > len) return false;
