@@ -6,6 +6,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <bit>
 
 #include "fsw/can/dictionary.hpp"
 
@@ -251,16 +253,14 @@ CodecResult check_frame(const CanFrame& f) {
 
 
 // ---- decode: into locals, committed to the struct only when all is well ----
-// (decode_message is inlined into receive() as well as into the public decode.)
-[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, LockstepTick& m) {
-  if (const CodecResult r = check_frame<LockstepTick>(f); !r.ok()) return r;
+// decode_fields: the signals of a frame whose identifier, length and format are checked.
+[[gnu::always_inline]] inline CodecResult decode_fields(const CanFrame& f, LockstepTick& m) {
   Unpacker<kTick> u(f.data.data());
   std::uint32_t step = 0;
   if (u.integer<2>(step)) m.step = step;
   return u.result();
 }
-[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, RateTelemetry& m) {
-  if (const CodecResult r = check_frame<RateTelemetry>(f); !r.ok()) return r;
+[[gnu::always_inline]] inline CodecResult decode_fields(const CanFrame& f, RateTelemetry& m) {
   Unpacker<kRate> u(f.data.data());
   std::uint8_t ok = 0;
   std::uint32_t sample = 0;
@@ -272,8 +272,7 @@ CodecResult check_frame(const CanFrame& f) {
   }
   return u.result();
 }
-[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, DrillTelemetry& m) {
-  if (const CodecResult r = check_frame<DrillTelemetry>(f); !r.ok()) return r;
+[[gnu::always_inline]] inline CodecResult decode_fields(const CanFrame& f, DrillTelemetry& m) {
   Unpacker<kDrill> u(f.data.data());
   std::uint8_t state = 0;
   std::uint32_t sample = 0;
@@ -289,8 +288,7 @@ CodecResult check_frame(const CanFrame& f) {
   }
   return u.result();
 }
-[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, TorqueCommand& m) {
-  if (const CodecResult r = check_frame<TorqueCommand>(f); !r.ok()) return r;
+[[gnu::always_inline]] inline CodecResult decode_fields(const CanFrame& f, TorqueCommand& m) {
   Unpacker<kTorque> u(f.data.data());
   std::uint8_t mode = 0, saturated = 0;
   std::uint32_t cycle = 0;
@@ -304,8 +302,7 @@ CodecResult check_frame(const CanFrame& f) {
   }
   return u.result();
 }
-[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, FswStatus& m) {
-  if (const CodecResult r = check_frame<FswStatus>(f); !r.ok()) return r;
+[[gnu::always_inline]] inline CodecResult decode_fields(const CanFrame& f, FswStatus& m) {
   Unpacker<kStatus> u(f.data.data());
   std::uint8_t mode = 0;
   std::uint32_t cycle = 0, overruns = 0, faults = 0;
@@ -318,8 +315,7 @@ CodecResult check_frame(const CanFrame& f) {
   }
   return u.result();
 }
-[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, MassPropsA& m) {
-  if (const CodecResult r = check_frame<MassPropsA>(f); !r.ok()) return r;
+[[gnu::always_inline]] inline CodecResult decode_fields(const CanFrame& f, MassPropsA& m) {
   Unpacker<kMassA> u(f.data.data());
   std::uint32_t cycle = 0;
   double mass = 0.0, x = 0.0, y = 0.0, z = 0.0, scale = 0.0;
@@ -332,8 +328,7 @@ CodecResult check_frame(const CanFrame& f) {
   }
   return u.result();
 }
-[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, MassPropsB& m) {
-  if (const CodecResult r = check_frame<MassPropsB>(f); !r.ok()) return r;
+[[gnu::always_inline]] inline CodecResult decode_fields(const CanFrame& f, MassPropsB& m) {
   Unpacker<kMassB> u(f.data.data());
   std::uint32_t cycle = 0;
   double xx = 0.0, yy = 0.0, zz = 0.0, xy = 0.0, xz = 0.0, yz = 0.0;
@@ -350,8 +345,7 @@ CodecResult check_frame(const CanFrame& f) {
   }
   return u.result();
 }
-[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, GroundCommand& m) {
-  if (const CodecResult r = check_frame<GroundCommand>(f); !r.ok()) return r;
+[[gnu::always_inline]] inline CodecResult decode_fields(const CanFrame& f, GroundCommand& m) {
   Unpacker<kGcmd> u(f.data.data());
   std::uint8_t command = 0;
   std::uint32_t sequence = 0;
@@ -362,6 +356,35 @@ CodecResult check_frame(const CanFrame& f) {
   return u.result();
 }
 
+
+/// Frame check, then the signals (inlined into receive() as well as into the public decode).
+template <class M>
+[[gnu::always_inline]] inline CodecResult decode_message(const CanFrame& f, M& m) {
+  if (const CodecResult r = check_frame<M>(f); !r.ok()) return r;
+  return decode_fields(f, m);
+}
+
+/// True if the frame has the message's identifier and length, is FD as the message is and has
+/// a standard identifier: all that check_frame and the E2E length check ask, in one compare
+/// of the frame's first 8 bytes (id, len, flags, and two data bytes masked off) where the
+/// host is little-endian.
+template <class M>
+[[gnu::always_inline]] inline bool header_is(const CanFrame& f) {
+  constexpr const MessageDef& d = def<M>();
+  constexpr std::uint8_t kFlags = d.fd ? std::uint8_t{kFlagFd} : std::uint8_t{0};
+  if constexpr (std::endian::native == std::endian::little && offsetof(CanFrame, len) == 4 &&
+                offsetof(CanFrame, flags) == 5) {
+    constexpr std::uint64_t kMask = 0xFFFFFFFFull | (0xFFull << 32) |
+                                    (std::uint64_t{kFlagFd | kFlagExtended} << 40);
+    constexpr std::uint64_t kWant = std::uint64_t{d.id} | (std::uint64_t{d.len} << 32) |
+                                    (std::uint64_t{kFlags} << 40);
+    std::uint64_t head = 0;
+    std::memcpy(&head, &f, sizeof head);
+    return (head & kMask) == kWant;
+  } else {
+    return f.id == d.id && f.len == d.len && (f.flags & (kFlagFd | kFlagExtended)) == kFlags;
+  }
+}
 
 }  // namespace dict
 
@@ -380,6 +403,15 @@ template <class M>
 [[gnu::always_inline]] inline RxResult receive(const CanFrame* frame, E2eP01CheckState& state,
                                                M& out) {
   constexpr const MessageDef& d = dict::def<M>();
+  static_assert(d.e2e.data_length_bits / 8u <= d.len);
+  if (frame != nullptr && dict::header_is<M>(*frame)) {  // the usual case, checked once
+    const E2eStatus e2e = e2e_p01_check(d.e2e, state, frame->data.data(), true);
+    CodecResult codec{};
+    if (e2e != E2eStatus::kWrongCrc && e2e != E2eStatus::kBadArgument) {
+      codec = dict::decode_fields(*frame, out);
+    }
+    return {e2e, codec, 0};
+  }
   if (frame != nullptr && (frame->id != d.id || frame->len != d.len)) {
     // Not this message's frame: the cycle counts as one without new data.
     const CodecError err = frame->id != d.id ? CodecError::kWrongId : CodecError::kWrongLength;
