@@ -49,8 +49,11 @@ class SummaryBuilder {
  public:
   SummaryBuilder(double dt_s, double omega0_norm_radps) : dt_(dt_s), w0_(omega0_norm_radps) {}
   /// Reads t_s, omega, omega_ref, attitude_error, applied, feedforward_ideal, saturated and
-  /// mode of r (the simulator fills only these when it writes no time series).
+  /// mode of r (the simulator fills only these when it writes no time series). An attitude
+  /// error of NaN counts as below the peak so far (the simulator leaves out the angles that
+  /// are, all but the last cycle's).
   void add(const CycleRecord& r);
+  double peak_attitude_error_rad() const { return peak_att_; }
 
   double peak_error_radps() const { return peak_err_; }
   double peak_error_rel() const { return peak_err_ / w0_; }

@@ -78,10 +78,18 @@ void TruthReference::advance(double dt_s) {
   q_ = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
 }
 
-double attitude_angle_rad(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  // atan2 of the relative rotation keeps small angles accurate (acos of the dot does not).
+AttitudeOffset attitude_offset(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   const Eigen::Quaterniond d = a.conjugate() * b;
-  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
+  return {d.vec().norm(), std::abs(d.w())};
+}
+
+double angle_rad(const AttitudeOffset& d) {
+  // atan2 of the relative rotation keeps small angles accurate (acos of the dot does not).
+  return 2.0 * std::atan2(d.vec_norm, d.w_abs);
+}
+
+double attitude_angle_rad(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return angle_rad(attitude_offset(a, b));
 }
 
 }  // namespace spinhold::simulator

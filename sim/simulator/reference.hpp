@@ -39,6 +39,21 @@ class TruthReference {
   Eigen::Quaterniond q_{Eigen::Quaterniond::Identity()};
 };
 
+/// The rotation from attitude a to attitude b, as the norm of the vector part and the absolute
+/// scalar part of a^-1 b (sine and cosine of half its angle).
+struct AttitudeOffset {
+  double vec_norm{0.0};
+  double w_abs{1.0};
+};
+AttitudeOffset attitude_offset(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+/// Angle of such a rotation, in [0, pi]: 2 atan2(vec_norm, w_abs).
+double angle_rad(const AttitudeOffset& d);
+/// An upper bound of angle_rad(d) without the atan2: atan z <= z for z >= 0, so 2 vec_norm /
+/// w_abs with a margin (1e-12 relative) for the rounding of the quotient and of atan2 itself.
+/// NaN when w_abs is 0 or an input is NaN.
+inline double angle_bound_rad(const AttitudeOffset& d) {
+  return 2.0 * (d.vec_norm / d.w_abs) * (1.0 + 1e-12);
+}
 /// Angle of the rotation between two attitudes, in [0, pi].
 double attitude_angle_rad(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -398,7 +399,13 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     r.t_s = ts.t_s;
     r.omega_radps = ts.omega_radps;
     r.omega_ref_radps = ts.omega_ref_radps;
-    r.attitude_error_rad = ts.attitude_error_rad;
+    // The attitude error costs an atan2. It is computed for a row that is written, for the
+    // last one (the summary's final value) and wherever its bound reaches the summary's peak so
+    // far; elsewhere it is below that peak and cannot change the summary, which gets NaN then.
+    const bool angle = sinks.csv != nullptr || k + 1 == cycles ||
+                       !(angle_bound_rad(ts.attitude_offset) < summary.peak_attitude_error_rad());
+    r.attitude_error_rad = angle ? angle_rad(ts.attitude_offset)
+                                 : std::numeric_limits<double>::quiet_NaN();
     r.applied_Nm = applied;
     r.feedforward_ideal_Nm = ts.feedforward_ideal_Nm;
     r.saturated = thrusters.saturated();

@@ -205,7 +205,7 @@ void Truth::sample(TruthSample& s) const {
   const Vec3 h_rel = plant_->variant_h(mp);
   s.omega_radps = plant_->omega_radps();
   s.omega_ref_radps = reference_.omega_radps();
-  s.attitude_error_rad = attitude_angle_rad(plant_->attitude(), reference_.attitude());
+  s.attitude_offset = attitude_offset(plant_->attitude(), reference_.attitude());
   s.inertia_kgm2 = inertia;
   s.cg_m = mp.barycenter_m;
   s.mass_kg = mp.mass_kg;

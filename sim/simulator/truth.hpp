@@ -25,7 +25,9 @@ struct TruthSample {
   double t_s{0.0};
   Vec3 omega_radps{Vec3::Zero()};
   Vec3 omega_ref_radps{Vec3::Zero()};
-  double attitude_error_rad{0.0};
+  /// From the true attitude to the reference one; the attitude error is angle_rad() of it
+  /// (left to the caller: it costs an atan2).
+  AttitudeOffset attitude_offset{};
   Mat3 inertia_kgm2{Mat3::Zero()};  ///< the variant's inertia (I_G; I_D for thesis)
   Vec3 cg_m{Vec3::Zero()};
   double mass_kg{0.0};               ///< total mass

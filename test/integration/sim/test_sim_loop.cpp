@@ -2,6 +2,7 @@
 // over the in-memory bus, determinism, replay (docs/sdd/sim.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -69,6 +70,44 @@ TEST(SimLoop, ReferenceExtractionInProcessMeetsControlTarget) {
     EXPECT_NE(t["to"].get<int>(), 2) << "safe mode at t = " << t["t_s"].get<double>();
   }
   EXPECT_TRUE(active);
+}
+
+// SIM-10: without a time series the loop leaves out the attitude angles its bound shows to be
+// below the peak so far (SummaryBuilder gets NaN for them): the summary is the same bit for bit
+// as that of a run that computes every angle for its CSV. Over these 300 s about 1200 of the
+// 3150 angles are left out.
+TEST(SimLoop, SummaryWithoutTimeSeriesEqualsSummaryWithIt) {
+  const auto s = st::reference_scenario();
+  const LoopRun with_csv = run_inproc(s, 300.0);
+  const auto cfg = st::reference_fsw_config();
+  sim::InprocLink link(cfg, st::reference_design());
+  sim::RunOptions o;
+  o.cycle_s = cfg.sample_time_s;
+  o.duration_s = 300.0;
+  nlohmann::json bare = sim::run_closed_loop(s, s.sim.params, link, o, {});
+  nlohmann::json full = with_csv.summary;
+  for (auto* j : {&bare, &full}) {
+    j->erase("wall_time_s");
+    j->erase("realtime_factor");
+  }
+  EXPECT_EQ(bare.dump(), full.dump());
+  // The case is exercised: many angles lie clearly below the peak before them (column 12 of
+  // the time series), where the bound (within 1e-12 + angle^2 / 12 of the angle) leaves them
+  // out.
+  std::istringstream rows(with_csv.csv);
+  std::string line;
+  std::getline(rows, line);  // header
+  double peak = 0.0;
+  int below = 0;
+  while (std::getline(rows, line)) {
+    std::istringstream fields(line);
+    std::string f;
+    for (int i = 0; i < 12; ++i) std::getline(fields, f, ',');
+    const double a = std::stod(f);
+    if (a * (1.0 + 1e-9) < peak) ++below;
+    peak = std::max(peak, a);
+  }
+  EXPECT_GT(below, 1000);
 }
 
 // SIM-03, SIM-05: two runs with the same seed are identical bit for bit; another seed differs.
