@@ -86,14 +86,6 @@ Plant::Plant(PlantOptions options, MassPropsInto source, const double t0_s,
   omega_ = p.inertia_inv * (h_body_ - p.h_rel);
 }
 
-const Mat3& Plant::variant_inertia(const MassProperties& mp) const {
-  return opt_.variant == Variant::kThesis ? mp.inertia_D_kgm2 : mp.inertia_G_kgm2;
-}
-
-Vec3 Plant::variant_h(const MassProperties& mp) const {
-  return opt_.variant == Variant::kFull ? mp.h_rel_Nms : Vec3::Zero();
-}
-
 void Plant::evaluate(const double t, const Side side, Point& out) const {
   source_(t, side, out.mp);
   invert(variant_inertia(out.mp), t, out);

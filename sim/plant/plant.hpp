@@ -128,8 +128,12 @@ class Plant {
   /// what its source computed alongside (e.g. the extraction state) can reuse it.
   const massprops::MassProperties& mass_properties() const { return now().mp; }
   /// The inertia and relative momentum the variant uses, from a MassProperties.
-  const Mat3& variant_inertia(const massprops::MassProperties& mp) const;
-  Vec3 variant_h(const massprops::MassProperties& mp) const;
+  const Mat3& variant_inertia(const massprops::MassProperties& mp) const {
+    return opt_.variant == Variant::kThesis ? mp.inertia_D_kgm2 : mp.inertia_G_kgm2;
+  }
+  Vec3 variant_h(const massprops::MassProperties& mp) const {
+    return opt_.variant == Variant::kFull ? mp.h_rel_Nms : Vec3::Zero();
+  }
 
  private:
   /// The mass properties at one instant with what every RK stage there needs: the variant's

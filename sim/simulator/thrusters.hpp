@@ -3,6 +3,8 @@
 // torque. Per-axis saturation at the actuator limit, a latency of whole FSW cycles, and
 // optional misalignment (a small fixed rotation) and per-axis scale error:
 //   applied(k) = R(misalignment) * diag(1 + scale_error) * sat(command(k - latency)).
+#include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "fsw/common/linalg.hpp"
@@ -26,5 +28,21 @@ class Thrusters {
   std::size_t next_{0};         // the oldest of them, due now
   bool saturated_{false};
 };
+
+// Inline: once a cycle, and about as long as a call into another unit.
+inline Vec3 Thrusters::step(const Vec3& command_Nm) {
+  Vec3 due = command_Nm;
+  if (!pipeline_.empty()) {
+    std::swap(due, pipeline_[next_]);  // the oldest goes out, this command takes its place
+    next_ = next_ + 1 == pipeline_.size() ? 0 : next_ + 1;
+  }
+  Vec3 limited;
+  saturated_ = false;
+  for (int i = 0; i < 3; ++i) {
+    limited[i] = std::clamp(due[i], -p_.limit_Nm[i], p_.limit_Nm[i]);
+    if (limited[i] != due[i]) saturated_ = true;
+  }
+  return gain_ * limited;
+}
 
 }  // namespace spinhold::simulator
