@@ -86,6 +86,7 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   // Every field is written below (a value or NaN): no reset first.
   out.core_mass_kg = out.transit_mass_kg = out.bookkeeping_residual_kg = out.outflow_kgps = nan;
+  out.barycenter_velocity_mps.setConstant(nan);
   out.barycenter_acceleration_mps2.setConstant(nan);
   out.about_D.m_kg = nan;
   out.about_D.s_kgm.setConstant(nan);
@@ -99,8 +100,6 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
                                 b.discarded_mass_kg, b_.state.discard.arrival_kgps);
   out.barycenter_m = value(a.barycenter_m, a.barycenter_velocity_mps, b.barycenter_m,
                            b.barycenter_velocity_mps);
-  out.barycenter_velocity_mps = rate(a.barycenter_m, a.barycenter_velocity_mps, b.barycenter_m,
-                                     b.barycenter_velocity_mps);
   // The variant's inertia (about D for the thesis, about G otherwise) and its rate; the other
   // pair is not interpolated.
   using MP = massprops::MassProperties;
@@ -119,9 +118,7 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
                              sb.core_bottom_rate_mps);
   st.core_bottom_rate_mps = value(sa.core_bottom_rate_mps, sa.core_bottom_accel_mps2,
                                   sb.core_bottom_rate_mps, sb.core_bottom_accel_mps2);
-  st.core_bottom_accel_mps2 = rate(sa.core_bottom_rate_mps, sa.core_bottom_accel_mps2,
-                                   sb.core_bottom_rate_mps, sb.core_bottom_accel_mps2);
-  st.stored_fraction = st.stored_fraction_rate_ps = nan;
+  st.core_bottom_accel_mps2 = st.stored_fraction = st.stored_fraction_rate_ps = nan;
   st.store.arrived_kg = out.stored_mass_kg;
   st.discard.arrived_kg = out.discarded_mass_kg;
   for (massprops::PathState* p : {&st.store, &st.discard})

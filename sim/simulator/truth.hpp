@@ -39,10 +39,11 @@ struct TruthSample {
 /// Mass properties of a timeline on a grid of exact evaluations, cubic Hermite in between
 /// (SIM-02). The nodes are the multiples of the spacing and every breakpoint (where the exact
 /// one-sided limits are used); between two nodes each quantity the simulator's truth uses is
-/// interpolated from its values and analytic rates at both ends, and its rate is the
-/// interpolant's derivative: I_G (or I_D for the thesis variant), h, d_G, the stored and
-/// discarded masses (rates: the arrival flows), the core bottom and its rate (rates: its rate
-/// and acceleration); the mass is interpolated linearly. Every other field is NaN between
+/// interpolated from its values and analytic rates at both ends: I_G (or I_D for the thesis
+/// variant) and h, with their rates as the interpolants' derivatives; d_G (not its rate), the
+/// stored and discarded masses (rates: the arrival flows), the core bottom and its rate (rates:
+/// its rate and acceleration; the acceleration itself is not given); the mass is interpolated
+/// linearly. Every other field is NaN between
 /// nodes. Queries must not go back in time by more than the current interval (the plant
 /// only advances); one exact evaluation per node, however many queries fall between.
 class ResampledMassProps {
