@@ -36,9 +36,10 @@ MassPropsSource constant_source(const MassProperties& mp) {
   return [mp](double, Side) { return mp; };
 }
 
-bool symmetric_inverse(const Mat3& a, Mat3& inv) {
-  const double a00 = a(0, 0), a10 = a(1, 0), a20 = a(2, 0);
-  const double a11 = a(1, 1), a21 = a(2, 1), a22 = a(2, 2);
+namespace {
+// symmetric_inverse() from the six elements of the lower triangle.
+bool symmetric_inverse_lower(const double a00, const double a10, const double a20,
+                             const double a11, const double a21, const double a22, Mat3& inv) {
   const double c00 = a11 * a22 - a21 * a21;
   const double c10 = a21 * a20 - a10 * a22;
   const double c20 = a10 * a21 - a11 * a20;
@@ -53,6 +54,16 @@ bool symmetric_inverse(const Mat3& a, Mat3& inv) {
          c10 * s, c11 * s, c21 * s,
          c20 * s, c21 * s, c22 * s;
   return true;
+}
+
+[[noreturn]] void not_positive_definite(const double t) {
+  throw std::runtime_error("plant: the inertia at t = " + std::to_string(t) +
+                           " s is not positive definite");
+}
+}  // namespace
+
+bool symmetric_inverse(const Mat3& a, Mat3& inv) {
+  return symmetric_inverse_lower(a(0, 0), a(1, 0), a(2, 0), a(1, 1), a(2, 1), a(2, 2), inv);
 }
 
 std::vector<double> profile_breakpoints(const massprops::Profiles& profiles) {
@@ -93,10 +104,7 @@ void Plant::evaluate(const double t, const Side side, Point& out) const {
 }
 
 void Plant::invert(const Mat3& inertia, const double t, Point& out) {
-  if (!symmetric_inverse(inertia, out.inertia_inv)) {
-    throw std::runtime_error("plant: the inertia at t = " + std::to_string(t) +
-                             " s is not positive definite");
-  }
+  if (!symmetric_inverse(inertia, out.inertia_inv)) not_positive_definite(t);
 }
 
 void Plant::interpolate_middle(const Point& a, const Point& b, const double t_mid,
@@ -108,7 +116,14 @@ void Plant::interpolate_middle(const Point& a, const Point& b, const double t_mi
   const Mat3& r0 = thesis ? a.mp.inertia_D_rate_kgm2ps : a.mp.inertia_G_rate_kgm2ps;
   const Mat3& r1 = thesis ? b.mp.inertia_D_rate_kgm2ps : b.mp.inertia_G_rate_kgm2ps;
   const double c = 0.125 * dt;
-  invert(0.5 * (i0 + i1) + c * (r0 - r1), t_mid, out);
+  // Only the lower triangle, which is all the inverse reads; element by element as the matrix
+  // expression 0.5 (i0 + i1) + c (r0 - r1) would give it.
+  const auto at = [&](int i, int j) {
+    return 0.5 * (i0(i, j) + i1(i, j)) + c * (r0(i, j) - r1(i, j));
+  };
+  if (!symmetric_inverse_lower(at(0, 0), at(1, 0), at(2, 0), at(1, 1), at(2, 1), at(2, 2),
+                               out.inertia_inv))
+    not_positive_definite(t_mid);
   out.h_rel = opt_.variant == Variant::kFull
                   ? Vec3(0.5 * (a.h_rel + b.h_rel) + c * (a.mp.h_rel_rate_Nm - b.mp.h_rel_rate_Nm))
                   : Vec3::Zero();
@@ -301,10 +316,11 @@ void Plant::advance(const double dt_s, const TorqueFn* torque, const Vec3& hold)
       cuts_.push_back(b);
     }
   }
-  cuts_.push_back(t_end);
-  for (std::size_t k = 0; k < cuts_.size(); ++k) {
-    const double c = cuts_[k];
-    const bool c_is_breakpoint = k + 1 < cuts_.size() || end_is_breakpoint;
+  // The interior cuts (breakpoints), then the end.
+  for (std::size_t k = 0; k <= cuts_.size(); ++k) {
+    const bool last = k == cuts_.size();
+    const double c = last ? t_end : cuts_[k];
+    const bool c_is_breakpoint = !last || end_is_breakpoint;
     const double t0 = t_s_;
     const double span = c - t0;
     // One sub-step when the span fits (ceil of at most 1 gives at most 1): no ceil call then.

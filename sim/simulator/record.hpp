@@ -1,5 +1,6 @@
 #pragma once
 // What the simulator records each FSW cycle, and the summary computed from it (SIM-10, SIM-11).
+#include <algorithm>
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -74,6 +75,25 @@ class SummaryBuilder {
   int last_mode_{-1};
   std::vector<ModeTransition> transitions_;
 };
+
+// Inline: once a cycle, a few dozen instructions.
+inline void SummaryBuilder::add(const CycleRecord& r) {
+  const double e = (r.omega_radps - r.omega_ref_radps).norm();
+  if (e > peak_err_ || n_ == 0) {
+    peak_err_ = e;
+    peak_err_t_ = r.t_s;
+  }
+  sum_sq_err_ += e * e;
+  if (r.attitude_error_rad > peak_att_) peak_att_ = r.attitude_error_rad;
+  final_att_ = r.attitude_error_rad;
+  impulse_ += r.applied_Nm.norm() * dt_;
+  impulse_ff_ += r.feedforward_ideal_Nm.norm() * dt_;
+  if (r.saturated) saturated_s_ += dt_;
+  peak_applied_ = std::max(peak_applied_, r.applied_Nm.cwiseAbs().maxCoeff());
+  if (n_ > 0 && r.mode != last_mode_) transitions_.push_back({r.t_s, last_mode_, r.mode});
+  last_mode_ = r.mode;
+  ++n_;
+}
 
 /// A few lines for the terminal.
 std::string format_summary_table(const nlohmann::json& summary);

@@ -215,6 +215,7 @@ class SensorSide {
 class BusLog {
  public:
   BusLog(std::ostream* out, const std::string& iface) : out_(out), iface_(iface) {}
+  bool enabled() const { return out_ != nullptr; }
   void write(const can::CanFrame& f, std::int64_t t_ns) {  // inline: 6 calls a cycle
     if (out_ != nullptr) write_line(f, t_ns);
   }
@@ -293,7 +294,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   // Inlined at its three call sites: four calls a cycle, each saving and restoring six
   // registers around a few dozen instructions.
   auto on_frame = [&](const can::CanFrame& f, std::int64_t sim_ns) __attribute__((always_inline)) {
-    log.write(f, log_time(sim_ns));
+    if (log.enabled()) log.write(f, log_time(sim_ns));
     const std::uint32_t id = rx.take(f);
     if (id == can::kIdFswStatus && !have_first_status) {
       have_first_status = true;
@@ -325,7 +326,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   auto send_all = [&](std::int64_t sim_ns) {
     for (const auto& f : outbox) {
       if (!link.send(f)) ++tx_refused;
-      log.write(f, log_time(sim_ns));
+      if (log.enabled()) log.write(f, log_time(sim_ns));
     }
     outbox.clear();
   };
@@ -363,7 +364,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
         throw std::logic_error("tick frame cannot be encoded");
       // The round trip runs from the tick's write to the command's read: logging and
       // decoding on this side stay outside it.
-      log.write(f, log_time(t_ns));
+      if (log.enabled()) log.write(f, log_time(t_ns));
       const auto sent = round_trip ? Clock::now() : Clock::time_point{};
       if (!link.send(f)) ++tx_refused;
       // The four frames of this cycle: torque command, status, mass properties A and B.
