@@ -157,9 +157,10 @@ template <> struct MessageTraits<GroundCommand> {
   static constexpr std::size_t index = 7;
 };
 
-/// The table entry of a message type.
+/// The table entry of a message type (a compile-time constant; defined in
+/// dictionary_codec.hpp).
 template <class M>
-[[nodiscard]] const MessageDef& def_of() { return messages()[MessageTraits<M>::index]; }
+[[nodiscard]] constexpr const MessageDef& def_of();
 
 // ---- Codec (no E2E): frame fields id/len/flags set, E2E bytes zero --------------------------
 // encode: every signal is range-checked; on error the frame content is unspecified and the

@@ -388,6 +388,9 @@ template <class M>
 
 }  // namespace dict
 
+template <class M>
+constexpr const MessageDef& def_of() { return dict::def<M>(); }
+
 // What protect() and check() do, with the message's table entry known at compile time.
 template <class M>
 [[gnu::always_inline]] inline CodecResult encode_protected(const M& m, E2eP01ProtectState& state,
