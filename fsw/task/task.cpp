@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 
 #include "fsw/feedforward/feedforward.hpp"
@@ -75,11 +76,28 @@ std::uint8_t clamp_axes(Vec3& v, const Vec3& limit) {
 
 bool engaged(modes::Mode m) { return m == modes::Mode::kActive || m == modes::Mode::kSafe; }
 
+// memcmp(a, b, n) == 0 for n a multiple of 8, inline: the 8-byte words XORed and ORed
+// together in one pass (no library call, no early exit: equal is the usual answer here).
+template <std::size_t N>
+bool same_bytes(const void* a, const void* b) {
+  static_assert(N % 8 == 0);
+  const auto* pa = static_cast<const unsigned char*>(a);
+  const auto* pb = static_cast<const unsigned char*>(b);
+  std::uint64_t diff = 0;
+  for (std::size_t i = 0; i < N; i += 8) {
+    std::uint64_t x = 0, y = 0;
+    std::memcpy(&x, pa + i, 8);
+    std::memcpy(&y, pb + i, 8);
+    diff |= x ^ y;
+  }
+  return diff == 0;
+}
+
 bool same_bits(const reference::TorqueFree& a, const reference::TorqueFree& b) {
-  return a.valid == b.valid &&
-         std::memcmp(a.momentum_Nms.data(), b.momentum_Nms.data(), sizeof(Vec3)) == 0 &&
-         std::memcmp(a.inertia_kgm2.data(), b.inertia_kgm2.data(), sizeof(Mat3)) == 0 &&
-         std::memcmp(a.inertia_inv_perkgm2.data(), b.inertia_inv_perkgm2.data(), sizeof(Mat3)) == 0;
+  static_assert(offsetof(reference::TorqueFree, inertia_inv_perkgm2) == sizeof(Mat3) &&
+                offsetof(reference::TorqueFree, momentum_Nms) == 2 * sizeof(Mat3));
+  constexpr std::size_t kDoubles = 2 * sizeof(Mat3) + sizeof(Vec3);  // both matrices, H_r
+  return a.valid == b.valid && same_bytes<kDoubles>(&a, &b);
 }
 
 }  // namespace
