@@ -73,12 +73,15 @@ inline Vec3 Gyro::sample(const Vec3& omega_true_radps, double dt_s) {
     const double step = p_.bias_walk_radps_per_sqrts * std::sqrt(dt_s);
     for (int i = 0; i < 3; ++i) bias_[i] += step * rng_.normal();
   }
+  // The parameters in locals: the stores of the loop might alias them, so the compiler would
+  // load and test them again on every axis.
+  const double sigma = p_.noise_sigma_radps, quantum = p_.quantum_radps, range = p_.range_radps;
   Vec3 out;
   for (int i = 0; i < 3; ++i) {
     double v = omega_true_radps[i] + bias_[i];
-    if (p_.noise_sigma_radps > 0.0) v += p_.noise_sigma_radps * rng_.normal();
-    v = quantise(v, p_.quantum_radps);
-    if (p_.range_radps > 0.0) v = std::clamp(v, -p_.range_radps, p_.range_radps);
+    if (sigma > 0.0) v += sigma * rng_.normal();
+    v = quantise(v, quantum);
+    if (range > 0.0) v = std::clamp(v, -range, range);
     out[i] = v;
   }
   return out;

@@ -348,6 +348,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   };
 
   std::int64_t t_ns = 0;
+  const std::int64_t timeout_ns = opt.timeout_ns;  // not reloaded through opt for every frame
   can::E2eP01ProtectState tick_tx{};
   TruthSample now = truth.sample();  // the truth at t_ns, computed once per instant
   CycleRecord r;                      // the row of the cycle, rewritten each cycle
@@ -373,10 +374,10 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
       can::CanFrame in;
       while (got < 4) {
         const std::int64_t left =
-            !round_trip ? opt.timeout_ns
-                       : opt.timeout_ns - std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                              Clock::now() - sent)
-                                              .count();
+            !round_trip ? timeout_ns
+                        : timeout_ns - std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                           Clock::now() - sent)
+                                           .count();
         if (left <= 0 || !link.receive(in, left))
           throw std::runtime_error("lockstep: the FSW did not answer tick " + std::to_string(k) +
                                    " within " + std::to_string(opt.timeout_ns / 1000000) +
