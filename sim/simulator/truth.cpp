@@ -41,12 +41,21 @@ void ResampledMassProps::exact(double t_s, massprops::Side side, Node& out) cons
 }
 
 void ResampledMassProps::seek(double t_s, massprops::Side side) {
-  auto next_node = [this](double t) {
+  // The breakpoints are visited in ascending order (nodes only advance): bp_after_ is kept
+  // as std::upper_bound's answer for the latest start, without a search.
+  const std::size_t n_bp = breakpoints_.size();
+  auto next_node = [this, n_bp](double t) {
     // The next multiple of the spacing (not one rounding away), or an earlier breakpoint.
     double g = (std::floor(t / spacing_s_) + 1.0) * spacing_s_;
     if (g - t <= 1e-9 * std::max(1.0, std::fabs(t))) g += spacing_s_;
-    const auto it = std::upper_bound(breakpoints_.begin(), breakpoints_.end(), t);
-    return it != breakpoints_.end() && *it < g ? *it : g;
+    while (bp_after_ < n_bp && breakpoints_[bp_after_] <= t) ++bp_after_;
+    return bp_after_ < n_bp && breakpoints_[bp_after_] < g ? breakpoints_[bp_after_] : g;
+  };
+  // Whether t (>= the latest start) is a breakpoint: std::binary_search from bp_after_ on.
+  auto is_breakpoint = [this, n_bp](double t) {
+    std::size_t i = bp_after_;
+    while (i < n_bp && breakpoints_[i] < t) ++i;
+    return i < n_bp && breakpoints_[i] == t;
   };
   if (!started_) {
     exact(t_s, massprops::Side::kAfter, a_);
@@ -55,7 +64,7 @@ void ResampledMassProps::seek(double t_s, massprops::Side side) {
   }
   while (t_s > b_.t_s || (t_s == b_.t_s && side == massprops::Side::kAfter)) {
     // b_ becomes the start: at a breakpoint its limit from after is another value.
-    if (std::binary_search(breakpoints_.begin(), breakpoints_.end(), b_.t_s))
+    if (is_breakpoint(b_.t_s))
       exact(b_.t_s, massprops::Side::kAfter, a_);
     else
       a_ = b_;

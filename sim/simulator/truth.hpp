@@ -69,6 +69,7 @@ class ResampledMassProps {
   bool thesis_;
   double spacing_s_;
   std::vector<double> breakpoints_;  // scenario times, ascending
+  std::size_t bp_after_{0};          // the first breakpoint after a_'s time (after seek())
   Node a_{}, b_{};  // a_: limit from after at its time, b_: limit from before at its time
   bool started_{false};
 };
