@@ -33,14 +33,13 @@ InprocLink::InprocLink(const task::FswConfig& config, const hinf::Design& design
   if (r.status != task::InitStatus::kOk)
     throw std::invalid_argument("flight task refused its configuration (init status " +
                                 std::to_string(static_cast<int>(r.status)) + ")");
-  pending_.reserve(task::kMaxRxFrames);
 }
 
 bool InprocLink::send(const can::CanFrame& frame) {
   if (frame.id != can::kIdLockstepTick) {
     // As spinhold-fsw: at most task::kMaxRxFrames inputs per cycle, the rest dropped.
-    if (pending_.size() < static_cast<std::size_t>(task::kMaxRxFrames))
-      pending_.push_back(frame);
+    if (pending_count_ < task::kMaxRxFrames)
+      pending_[static_cast<std::size_t>(pending_count_++)] = frame;
     else
       ++dropped_;
     return true;
@@ -54,10 +53,10 @@ bool InprocLink::send(const can::CanFrame& frame) {
 void InprocLink::run_cycle(std::uint32_t cycle, std::uint32_t missed_cycles) {
   // Frames of an earlier cycle nobody read are lost, as in a receive queue that overflows.
   dropped_ += static_cast<std::uint64_t>(out_count_ - out_next_);
-  (void)task::cycle(*state_, pending_.data(), static_cast<int>(pending_.size()), cycle, missed_cycles,
-                    false, out_, out_count_);
+  (void)task::cycle(*state_, pending_.data(), pending_count_, cycle, missed_cycles, false, out_,
+                    out_count_);
   out_next_ = 0;
-  pending_.clear();
+  pending_count_ = 0;
 }
 
 bool InprocLink::receive(can::CanFrame& out, std::int64_t) {

@@ -4,7 +4,6 @@
 #include <array>
 #include <cstdint>
 #include <memory>
-#include <vector>
 
 #include "bsp/can_port.hpp"
 #include "fsw/can/frame.hpp"
@@ -59,7 +58,8 @@ class InprocLink final : public FswLink {
 
  private:
   std::unique_ptr<task::State> state_;
-  std::vector<can::CanFrame> pending_;
+  std::array<can::CanFrame, task::kMaxRxFrames> pending_{};  // frames sent since the last cycle
+  int pending_count_{0};
   std::array<can::CanFrame, task::kTxFrames> out_{};  // the last cycle's frames
   int out_count_{0};
   int out_next_{0};  // next of out_ to hand out
