@@ -94,14 +94,6 @@ std::array<std::uint32_t, kMessageCount> message_ids() {
 }
 
 
-CodecResult decode(const CanFrame& f, LockstepTick& m) { return decode_message(f, m); }
-CodecResult decode(const CanFrame& f, RateTelemetry& m) { return decode_message(f, m); }
-CodecResult decode(const CanFrame& f, DrillTelemetry& m) { return decode_message(f, m); }
-CodecResult decode(const CanFrame& f, TorqueCommand& m) { return decode_message(f, m); }
-CodecResult decode(const CanFrame& f, FswStatus& m) { return decode_message(f, m); }
-CodecResult decode(const CanFrame& f, MassPropsA& m) { return decode_message(f, m); }
-CodecResult decode(const CanFrame& f, MassPropsB& m) { return decode_message(f, m); }
-CodecResult decode(const CanFrame& f, GroundCommand& m) { return decode_message(f, m); }
 
 void split(const MassPropsEstimate& e, MassPropsA& a, MassPropsB& b) {
   a.cycle = e.cycle;

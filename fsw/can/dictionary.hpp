@@ -163,7 +163,8 @@ template <class M>
 [[nodiscard]] constexpr const MessageDef& def_of();
 
 // ---- Codec (no E2E): frame fields id/len/flags set, E2E bytes zero --------------------------
-// encode: every signal is range-checked; on error the frame content is unspecified and the
+// (decode is inline, in dictionary_codec.hpp: a cycle decodes the tick on the simulator's
+// side.) encode: every signal is range-checked; on error the frame content is unspecified and the
 // result names the failing signal. decode: identifier, length and format checked, then every
 // signal's raw value against its limits (enumerations: against their defined values).
 [[nodiscard]] CodecResult encode(const LockstepTick& m, CanFrame& out);
@@ -175,14 +176,14 @@ template <class M>
 [[nodiscard]] CodecResult encode(const MassPropsB& m, CanFrame& out);
 [[nodiscard]] CodecResult encode(const GroundCommand& m, CanFrame& out);
 
-[[nodiscard]] CodecResult decode(const CanFrame& f, LockstepTick& m);
-[[nodiscard]] CodecResult decode(const CanFrame& f, RateTelemetry& m);
-[[nodiscard]] CodecResult decode(const CanFrame& f, DrillTelemetry& m);
-[[nodiscard]] CodecResult decode(const CanFrame& f, TorqueCommand& m);
-[[nodiscard]] CodecResult decode(const CanFrame& f, FswStatus& m);
-[[nodiscard]] CodecResult decode(const CanFrame& f, MassPropsA& m);
-[[nodiscard]] CodecResult decode(const CanFrame& f, MassPropsB& m);
-[[nodiscard]] CodecResult decode(const CanFrame& f, GroundCommand& m);
+[[nodiscard]] inline CodecResult decode(const CanFrame& f, LockstepTick& m);
+[[nodiscard]] inline CodecResult decode(const CanFrame& f, RateTelemetry& m);
+[[nodiscard]] inline CodecResult decode(const CanFrame& f, DrillTelemetry& m);
+[[nodiscard]] inline CodecResult decode(const CanFrame& f, TorqueCommand& m);
+[[nodiscard]] inline CodecResult decode(const CanFrame& f, FswStatus& m);
+[[nodiscard]] inline CodecResult decode(const CanFrame& f, MassPropsA& m);
+[[nodiscard]] inline CodecResult decode(const CanFrame& f, MassPropsB& m);
+[[nodiscard]] inline CodecResult decode(const CanFrame& f, GroundCommand& m);
 
 /// Splits an estimate into its two frames' contents.
 void split(const MassPropsEstimate& e, MassPropsA& a, MassPropsB& b);
