@@ -139,6 +139,12 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
 void ResampledMassProps::evaluate(double t_s, massprops::Side side,
                                   massprops::ExtractionState& state,
                                   massprops::MassProperties& out) {
+  // The plant's usual query, strictly inside the current interval: interpolated, and every
+  // test below would come to that.
+  if (started_ && t_s > a_.t_s && t_s < b_.t_s) {
+    interpolate(t_s, state, out);
+    return;
+  }
   if (started_ && t_s < a_.t_s) {
     timeline_.evaluate(t_s, side, state, out);  // behind the interval: not on the plant's path
     return;
