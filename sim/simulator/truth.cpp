@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <type_traits>
 
 namespace spinhold::simulator {
 namespace {
@@ -82,14 +81,12 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
   const double h01 = f * f * (3.0 - 2.0 * f), h11 = -h * f * f * g;
   const double d00 = -6.0 * f * g / h, d10 = g * (1.0 - 3.0 * f);
   const double d01 = -d00, d11 = f * (3.0 * f - 2.0);
-  const auto value = [&](const auto& y0, const auto& r0, const auto& y1, const auto& r1) {
-    using T = std::decay_t<decltype(y0)>;
-    return T(h00 * y0 + h10 * r0 + h01 * y1 + h11 * r1);
-  };
-  const auto rate = [&](const auto& y0, const auto& r0, const auto& y1, const auto& r1) {
-    using T = std::decay_t<decltype(y0)>;
-    return T(d00 * y0 + d10 * r0 + d01 * y1 + d11 * r1);
-  };
+  // y = the interpolant (or its derivative) from the nodes' values y0, y1 and rates r0, r1,
+  // evaluated straight into the output field (no temporary copied over).
+  const auto value = [&](auto& y, const auto& y0, const auto& r0, const auto& y1,
+                         const auto& r1) { y = h00 * y0 + h10 * r0 + h01 * y1 + h11 * r1; };
+  const auto rate = [&](auto& y, const auto& y0, const auto& r0, const auto& y1,
+                        const auto& r1) { y = d00 * y0 + d10 * r0 + d01 * y1 + d11 * r1; };
   const massprops::MassProperties& a = a_.mp;
   const massprops::MassProperties& b = b_.mp;
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -103,30 +100,30 @@ void ResampledMassProps::interpolate(double t_s, massprops::ExtractionState& st,
   out.h_core_Nms.setConstant(nan);
   out.h_transit_Nms.setConstant(nan);
   out.mass_kg = g * a.mass_kg + f * b.mass_kg;
-  out.stored_mass_kg = value(a.stored_mass_kg, a_.state.store.arrival_kgps, b.stored_mass_kg,
-                             b_.state.store.arrival_kgps);
-  out.discarded_mass_kg = value(a.discarded_mass_kg, a_.state.discard.arrival_kgps,
-                                b.discarded_mass_kg, b_.state.discard.arrival_kgps);
-  out.barycenter_m = value(a.barycenter_m, a.barycenter_velocity_mps, b.barycenter_m,
-                           b.barycenter_velocity_mps);
+  value(out.stored_mass_kg, a.stored_mass_kg, a_.state.store.arrival_kgps, b.stored_mass_kg,
+        b_.state.store.arrival_kgps);
+  value(out.discarded_mass_kg, a.discarded_mass_kg, a_.state.discard.arrival_kgps,
+        b.discarded_mass_kg, b_.state.discard.arrival_kgps);
+  value(out.barycenter_m, a.barycenter_m, a.barycenter_velocity_mps, b.barycenter_m,
+        b.barycenter_velocity_mps);
   // The variant's inertia (about D for the thesis, about G otherwise) and its rate; the other
   // pair is not interpolated.
   using MP = massprops::MassProperties;
   Mat3 MP::*const inertia = thesis_ ? &MP::inertia_D_kgm2 : &MP::inertia_G_kgm2;
   Mat3 MP::*const inertia_rate = thesis_ ? &MP::inertia_D_rate_kgm2ps : &MP::inertia_G_rate_kgm2ps;
-  out.*inertia = value(a.*inertia, a.*inertia_rate, b.*inertia, b.*inertia_rate);
-  out.*inertia_rate = rate(a.*inertia, a.*inertia_rate, b.*inertia, b.*inertia_rate);
+  value(out.*inertia, a.*inertia, a.*inertia_rate, b.*inertia, b.*inertia_rate);
+  rate(out.*inertia_rate, a.*inertia, a.*inertia_rate, b.*inertia, b.*inertia_rate);
   (thesis_ ? out.inertia_G_kgm2 : out.inertia_D_kgm2).setConstant(nan);
   (thesis_ ? out.inertia_G_rate_kgm2ps : out.inertia_D_rate_kgm2ps).setConstant(nan);
-  out.h_rel_Nms = value(a.h_rel_Nms, a.h_rel_rate_Nm, b.h_rel_Nms, b.h_rel_rate_Nm);
-  out.h_rel_rate_Nm = rate(a.h_rel_Nms, a.h_rel_rate_Nm, b.h_rel_Nms, b.h_rel_rate_Nm);
+  value(out.h_rel_Nms, a.h_rel_Nms, a.h_rel_rate_Nm, b.h_rel_Nms, b.h_rel_rate_Nm);
+  rate(out.h_rel_rate_Nm, a.h_rel_Nms, a.h_rel_rate_Nm, b.h_rel_Nms, b.h_rel_rate_Nm);
 
   const massprops::ExtractionState& sa = a_.state;
   const massprops::ExtractionState& sb = b_.state;
-  st.core_bottom_z_m = value(sa.core_bottom_z_m, sa.core_bottom_rate_mps, sb.core_bottom_z_m,
-                             sb.core_bottom_rate_mps);
-  st.core_bottom_rate_mps = value(sa.core_bottom_rate_mps, sa.core_bottom_accel_mps2,
-                                  sb.core_bottom_rate_mps, sb.core_bottom_accel_mps2);
+  value(st.core_bottom_z_m, sa.core_bottom_z_m, sa.core_bottom_rate_mps, sb.core_bottom_z_m,
+        sb.core_bottom_rate_mps);
+  value(st.core_bottom_rate_mps, sa.core_bottom_rate_mps, sa.core_bottom_accel_mps2,
+        sb.core_bottom_rate_mps, sb.core_bottom_accel_mps2);
   st.core_bottom_accel_mps2 = st.stored_fraction = st.stored_fraction_rate_ps = nan;
   st.store.arrived_kg = out.stored_mass_kg;
   st.discard.arrived_kg = out.discarded_mass_kg;
