@@ -391,14 +391,30 @@ template <class M>
 template <class M>
 constexpr const MessageDef& def_of() { return dict::def<M>(); }
 
-inline CodecResult decode(const CanFrame& f, LockstepTick& m) { return dict::decode_message(f, m); }
-inline CodecResult decode(const CanFrame& f, RateTelemetry& m) { return dict::decode_message(f, m); }
-inline CodecResult decode(const CanFrame& f, DrillTelemetry& m) { return dict::decode_message(f, m); }
-inline CodecResult decode(const CanFrame& f, TorqueCommand& m) { return dict::decode_message(f, m); }
-inline CodecResult decode(const CanFrame& f, FswStatus& m) { return dict::decode_message(f, m); }
-inline CodecResult decode(const CanFrame& f, MassPropsA& m) { return dict::decode_message(f, m); }
-inline CodecResult decode(const CanFrame& f, MassPropsB& m) { return dict::decode_message(f, m); }
-inline CodecResult decode(const CanFrame& f, GroundCommand& m) { return dict::decode_message(f, m); }
+inline CodecResult decode(const CanFrame& f, LockstepTick& m) {
+  return dict::decode_message(f, m);
+}
+inline CodecResult decode(const CanFrame& f, RateTelemetry& m) {
+  return dict::decode_message(f, m);
+}
+inline CodecResult decode(const CanFrame& f, DrillTelemetry& m) {
+  return dict::decode_message(f, m);
+}
+inline CodecResult decode(const CanFrame& f, TorqueCommand& m) {
+  return dict::decode_message(f, m);
+}
+inline CodecResult decode(const CanFrame& f, FswStatus& m) {
+  return dict::decode_message(f, m);
+}
+inline CodecResult decode(const CanFrame& f, MassPropsA& m) {
+  return dict::decode_message(f, m);
+}
+inline CodecResult decode(const CanFrame& f, MassPropsB& m) {
+  return dict::decode_message(f, m);
+}
+inline CodecResult decode(const CanFrame& f, GroundCommand& m) {
+  return dict::decode_message(f, m);
+}
 
 // What protect() and check() do, with the message's table entry known at compile time.
 template <class M>
