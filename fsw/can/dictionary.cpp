@@ -1,12 +1,9 @@
 #include "fsw/can/dictionary.hpp"
 
-#include <bit>
 #include <cstddef>
-
 
 namespace spinhold::can {
 using namespace dict;  // the tables and the per-message codec (dictionary_codec.hpp)
-
 
 bool same_content(const CanFrame& a, const CanFrame& b) {
   if (a.id != b.id || a.len != b.len || a.flags != b.flags || a.len > kMaxFdLen) return false;

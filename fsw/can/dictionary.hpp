@@ -163,8 +163,7 @@ template <class M>
 [[nodiscard]] constexpr const MessageDef& def_of();
 
 // ---- Codec (no E2E): frame fields id/len/flags set, E2E bytes zero --------------------------
-// (decode is inline, in dictionary_codec.hpp: a cycle decodes the tick on the simulator's
-// side.) encode: every signal is range-checked; on error the frame content is unspecified and the
+// encode: every signal is range-checked; on error the frame content is unspecified and the
 // result names the failing signal. decode: identifier, length and format checked, then every
 // signal's raw value against its limits (enumerations: against their defined values).
 [[nodiscard]] CodecResult encode(const LockstepTick& m, CanFrame& out);
@@ -176,6 +175,7 @@ template <class M>
 [[nodiscard]] CodecResult encode(const MassPropsB& m, CanFrame& out);
 [[nodiscard]] CodecResult encode(const GroundCommand& m, CanFrame& out);
 
+// (decode is defined inline, in dictionary_codec.hpp.)
 [[nodiscard]] inline CodecResult decode(const CanFrame& f, LockstepTick& m);
 [[nodiscard]] inline CodecResult decode(const CanFrame& f, RateTelemetry& m);
 [[nodiscard]] inline CodecResult decode(const CanFrame& f, DrillTelemetry& m);
@@ -202,7 +202,7 @@ E2eStatus check(const MessageDef& def, E2eP01CheckState& state, const CanFrame* 
 struct RxResult {
   E2eStatus e2e{E2eStatus::kNoNewData};
   CodecResult codec{};
-  std::uint8_t unused{0};  ///< padding to 4 bytes, always 0 (receive assembles it in a register)
+  std::uint8_t unused{0};  ///< padding to 4 bytes, always 0
   /// True if out holds fresh, E2E-valid (OK or OK-SOME-LOST) and in-range data.
   [[nodiscard]] bool usable() const { return e2e_data_usable(e2e) && codec.ok(); }
 };

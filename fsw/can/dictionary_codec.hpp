@@ -4,10 +4,10 @@
 // register and unpacked again, the caller's tests on the result merged with the codec's own).
 // Included by dictionary.hpp; not an interface of its own: use the functions declared there.
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <bit>
 
 #include "fsw/can/dictionary.hpp"
 

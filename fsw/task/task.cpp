@@ -96,8 +96,8 @@ bool same_bytes(const void* a, const void* b) {
 bool same_bits(const reference::TorqueFree& a, const reference::TorqueFree& b) {
   static_assert(offsetof(reference::TorqueFree, inertia_inv_perkgm2) == sizeof(Mat3) &&
                 offsetof(reference::TorqueFree, momentum_Nms) == 2 * sizeof(Mat3));
-  constexpr std::size_t kDoubles = 2 * sizeof(Mat3) + sizeof(Vec3);  // both matrices, H_r
-  return a.valid == b.valid && same_bytes<kDoubles>(&a, &b);
+  constexpr std::size_t kBytes = 2 * sizeof(Mat3) + sizeof(Vec3);  // both matrices, H_r
+  return a.valid == b.valid && same_bytes<kBytes>(&a, &b);
 }
 
 }  // namespace
