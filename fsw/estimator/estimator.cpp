@@ -152,10 +152,15 @@ void Estimator::measurement_update(const DrillSample& s) {
   inconsistent_ = rejected || quarantined_;
   // Never let an outlier, or cells that kept disagreeing, move the densities.
   if (inconsistent_) return;
-  // Kalman update with the symmetric form P - (P a)(P a)^T / S.
+  // Kalman update with the symmetric form P - (P a)(P a)^T / S. P stays exactly symmetric
+  // (it starts so, and pa_i pa_j = pa_j pa_i): the upper triangle is updated and mirrored,
+  // the same numbers as updating both halves.
   for (int i = 0; i < n; ++i) {
     k_(i) += pa[i] / spread2 * innovation_kg_;
-    for (int j = 0; j < n; ++j) p_(i, j) -= pa[i] * pa[j] / spread2;
+    for (int j = i; j < n; ++j) {
+      p_(i, j) -= pa[i] * pa[j] / spread2;
+      p_(j, i) = p_(i, j);
+    }
   }
 }
 
