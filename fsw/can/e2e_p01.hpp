@@ -217,6 +217,17 @@ constexpr void count_no_new_or_repeated(E2eP01CheckState& s) {
           ? static_cast<std::uint8_t>(rx_counter - s.last_valid_counter)
           : static_cast<std::uint8_t>(detail::kE2eP01CounterModulo + rx_counter -
                                       s.last_valid_counter);
+  // The usual frame, the next counter with nothing to re-synchronise: what the general case
+  // below does for it (1 <= max_delta_counter here), without its bookkeeping.
+  if (delta == 1 && s.sync_counter == 0 &&
+      s.no_new_or_repeated_data_counter <= cfg.max_no_new_or_repeated_data) {
+    s.max_delta_counter = cfg.max_delta_counter_init;
+    s.last_valid_counter = rx_counter;
+    s.lost_data = 0;
+    s.no_new_or_repeated_data_counter = 0;
+    s.status = E2eStatus::kOk;
+    return s.status;
+  }
   if (delta == 0) {
     detail::count_no_new_or_repeated(s);
     s.status = E2eStatus::kRepeated;
