@@ -1,6 +1,7 @@
 #include "fsw/massprops/model.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "fsw/common/quadrature.hpp"
 #include "fsw/common/small_sort.hpp"
@@ -340,6 +341,7 @@ void Model::rebuild_tables() {
   add_scaled(fixed_, core0_, -1.0);
   add_scaled(fixed_, point(cfg_.lander.mass_kg, cfg_.lander.center_m), 1.0);
   total_mass_kg_ = fixed_.m_kg + core0_.m_kg;
+  build_lane_tables();
 
   ExtractionState s0{};
   s0.core_bottom_z_m = zeta_[0];
@@ -423,6 +425,79 @@ Status Model::evaluate(const ExtractionState& st, MassProperties& out) const {
   return Status::kOk;
 }
 
+Moments Model::core_moments_at(const double core_bottom_z_m, const int seg) const {
+  const double lift = core_bottom_z_m - zeta_[0];
+  return core_moments(cumulative_at(-lift, seg), lift);
+}
+
+namespace {
+
+// Two doubles in one SSE2 / NEON register (GCC vector extension). Lane-wise arithmetic is
+// the scalar arithmetic of each lane: the pairs below give the bits of the element-wise
+// formulas, with two elements per instruction and no shuffles between the sums.
+using Pair = double __attribute__((vector_size(16)));
+
+[[gnu::always_inline]] inline Pair load2(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+[[gnu::always_inline]] inline void store2(double* p, const Pair v) { std::memcpy(p, &v, sizeof v); }
+
+// A symmetric 3 x 3 matrix (column-major, Eigen's layout) from its upper triangle as the
+// pairs 00|01, 02|11, 12|22.
+[[gnu::always_inline]] inline void store_symmetric(double* m, const Pair (&u)[3]) {
+  store2(m, u[0]);      // 00, 10
+  m[2] = u[1][0];       // 20
+  m[3] = u[0][1];       // 01
+  m[4] = u[1][1];       // 11
+  m[5] = u[2][0];       // 21
+  m[6] = u[1][0];       // 02
+  store2(m + 7, u[2]);  // 12, 22
+}
+
+// A 3 x 3 matrix from its elements (i, j) (upper) and (j, i) (lower), each as the pairs
+// above; on the diagonal the two are equal.
+[[gnu::always_inline]] inline void store_two_sided(double* m, const Pair (&up)[3],
+                                                   const Pair (&lo)[3]) {
+  store2(m, lo[0]);      // 00, 10
+  m[2] = lo[1][0];       // 20
+  m[3] = up[0][1];       // 01
+  m[4] = up[1][1];       // 11
+  m[5] = lo[2][0];       // 21
+  m[6] = up[1][0];       // 02
+  store2(m + 7, up[2]);  // 12, 22
+}
+
+}  // namespace
+
+void Model::build_lane_tables() {
+  static constexpr int kI[6] = {0, 0, 0, 1, 1, 2};
+  static constexpr int kJ[6] = {0, 1, 2, 1, 2, 2};
+  const Mat3& lander = cfg_.lander.inertia_about_center_kgm2;
+  for (std::size_t k = 0; k < 6; ++k) {
+    const int i = kI[k];
+    const int j = kJ[k];
+    lanes_.fixed_p[k] = fixed_.p_kgm2(i, j);
+    lanes_.lander_ij[k] = lander(i, j);
+    lanes_.lander_ji[k] = lander(j, i);
+  }
+  const auto path = [&](const Vec3& d, LaneTables::Path& p) {
+    for (std::size_t i = 0; i < 3; ++i) p.d[i] = d(static_cast<int>(i));
+    p.d[3] = 0.0;
+    for (std::size_t k = 0; k < 6; ++k) {
+      const double di = d(kI[k]);
+      const double dj = d(kJ[k]);
+      p.di[k] = di;
+      p.dj[k] = dj;
+      p.dd[k] = dj * di;
+    }
+  };
+  path(cfg_.transfer.store_m, lanes_.store);
+  path(cfg_.transfer.discard_m, lanes_.discard);
+}
+
 void Model::compute(const ExtractionState& st, MassProperties& out) const {
   const double zlow = zeta_[0];
   const double tau = cfg_.transfer.transit_time_s;
@@ -454,127 +529,133 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   // Second moments and inertias are symmetric: their upper triangle (i <= j) is formed and
   // mirrored (MP-40). Sums that start from zero keep the explicit 0.0 + x so that signed
   // zeros come out as before.
-  // The sums run in local scalars (upper triangles as 6-arrays, index kUp[i][j]) and each
-  // output is stored once at the end: accumulated in `out`, every term would be a load and a
-  // store, and the inputs read after it reloaded (out might alias them for all the compiler
-  // knows). The operations and their order are those of the element-wise formulas.
-  static constexpr int kUp[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  // The sums run in locals, each output stored once at the end (accumulated in `out`, every
+  // term would be a load and a store). 3-vectors are a pair (x, y) and a scalar z; upper
+  // triangles are three pairs (00|01, 02|11, 12|22) whose lane partners (d_i, d_j, d_j d_i,
+  // the fixed part, the lander) rebuild_tables lays out in the same order (lanes_). Each
+  // lane's operations and their order are those of the element-wise formulas (MP-41).
+  const Pair e[3] = {{1.0, 0.0}, {0.0, 1.0}, {0.0, 1.0}};  // identity, upper triangle
   double sys_m = fixed_.m_kg + core.m_kg;
-  double sys_s[3];
-  for (int i = 0; i < 3; ++i) sys_s[i] = fixed_.s_kgm(i) + core.s_kgm(i);
-  double sys_p[6];
-  for_upper([&](const int i, const int j) {
-    sys_p[kUp[i][j]] = fixed_.p_kgm2(i, j) + core.p_kgm2(i, j);
-  });
+  Pair sys_s = load2(fixed_.s_kgm.data()) + Pair{core.s_kgm.x(), core.s_kgm.y()};
+  double sys_s2 = fixed_.s_kgm.z() + core.s_kgm.z();
+  Pair sys_p[3] = {
+      load2(&lanes_.fixed_p[0]) + Pair{core.p_kgm2(0, 0), core.p_kgm2(0, 1)},
+      load2(&lanes_.fixed_p[2]) + Pair{core.p_kgm2(0, 2), core.p_kgm2(1, 1)},
+      load2(&lanes_.fixed_p[4]) + Pair{core.p_kgm2(1, 2), core.p_kgm2(2, 2)}};
   // The core's dP/dt, upper triangle.
-  double p_d[6] = {-sec.xx * zd, -sec.xy * zd, core.s_kgm.x() * zd,
-                   -sec.yy * zd, core.s_kgm.y() * zd, 2.0 * core.s_kgm.z() * zd};
-  double s_d[3], s_dd[3];
-  for (int i = 0; i < 3; ++i) {
-    s_d[i] = core_s_d(i);
-    s_dd[i] = core_s_dd(i);
-  }
-  double pi[3] = {0.0, 0.0, 0.0};
-  double pi_d[3] = {0.0, 0.0, 0.0};
+  Pair p_d[3] = {Pair{-sec.xx, -sec.xy} * zd, Pair{core.s_kgm.x(), -sec.yy} * zd,
+                 Pair{core.s_kgm.y(), 2.0 * core.s_kgm.z()} * zd};
+  Pair pi = {0.0, 0.0};
+  double pi2 = 0.0;
+  Pair pi_d = {0.0, 0.0};
+  double pi_d2 = 0.0;
   double transit_m = 0.0;
-  // One path (store, then discard): p its state, dv its end point, in_k and in_d_k its
-  // inflow and the inflow's rate.
-  const auto add_path = [&](const PathState& p, const Vec3& dv, const double in_k,
+  // One path (store, then discard): p its state, k its end point's lanes, in_k and in_d_k
+  // its inflow and the inflow's rate.
+  const auto add_path = [&](const PathState& p, const LaneTables::Path& k, const double in_k,
                             const double in_d_k) {
-    const double d[3] = {dv(0), dv(1), dv(2)};
+    const Pair d = load2(&k.d[0]);
+    const double d2 = k.d[2];
+    Pair di[3], dj[3], dd[3];
+    for (int q = 0; q < 3; ++q) {
+      di[q] = load2(&k.di[static_cast<std::size_t>(2 * q)]);
+      dj[q] = load2(&k.dj[static_cast<std::size_t>(2 * q)]);
+      dd[q] = load2(&k.dd[static_cast<std::size_t>(2 * q)]);
+    }
     // Arrived mass: a point mass at d.
     const double ma = p.arrived_kg;
     sys_m += ma;
-    for (int i = 0; i < 3; ++i) sys_s[i] += ma * d[i];
-    for_upper([&](const int i, const int j) { sys_p[kUp[i][j]] += d[j] * (ma * d[i]); });
+    sys_s += ma * d;
+    sys_s2 += ma * d2;
+    for (int q = 0; q < 3; ++q) sys_p[q] += dj[q] * (ma * di[q]);
     if (tau > 0.0) {
       sys_m += p.transit_kg;
       const double u1 = p.transit_u1_kg;
       const double u2 = p.transit_u2_kg;
-      for (int i = 0; i < 3; ++i) sys_s[i] += u1 * d[i];
+      sys_s += u1 * d;
+      sys_s2 += u1 * d2;
       transit_m += p.transit_kg;
       const double w = p.transit_kg / tau;
       const double w_d = (in_k - p.arrival_kgps) / tau;
-      for (int i = 0; i < 3; ++i) {
-        pi[i] += w * d[i];
-        pi_d[i] += w_d * d[i];
-      }
+      pi += w * d;
+      pi2 += w * d2;
+      pi_d += w_d * d;
+      pi_d2 += w_d * d2;
       // d/dt of the u^2 moment: -arrival + 2 u1 / tau; arrivals add d d^T.
       const double c = 2.0 * u1 / tau;
-      for_upper([&](const int i, const int j) {
-        const double ddij = d[j] * d[i];
-        sys_p[kUp[i][j]] += u2 * ddij;
-        p_d[kUp[i][j]] += c * ddij;
-      });
-    } else {
-      for (int i = 0; i < 3; ++i) {
-        pi[i] += in_k * d[i];
-        pi_d[i] += in_d_k * d[i];
+      for (int q = 0; q < 3; ++q) {
+        sys_p[q] += u2 * dd[q];
+        p_d[q] += c * dd[q];
       }
-      for_upper([&](const int i, const int j) { p_d[kUp[i][j]] += in_k * (d[j] * d[i]); });
+    } else {
+      pi += in_k * d;
+      pi2 += in_k * d2;
+      pi_d += in_d_k * d;
+      pi_d2 += in_d_k * d2;
+      for (int q = 0; q < 3; ++q) p_d[q] += in_k * dd[q];
     }
   };
-  add_path(st.store, cfg_.transfer.store_m, alpha * outflow, alpha_d * outflow + alpha * outflow_d);
-  add_path(st.discard, cfg_.transfer.discard_m, (1.0 - alpha) * outflow,
+  add_path(st.store, lanes_.store, alpha * outflow, alpha_d * outflow + alpha * outflow_d);
+  add_path(st.discard, lanes_.discard, (1.0 - alpha) * outflow,
            -alpha_d * outflow + (1.0 - alpha) * outflow_d);
-  for (int i = 0; i < 3; ++i) {
-    s_d[i] += pi[i];
-    s_dd[i] += pi_d[i];
-  }
+  const Pair s_d = Pair{core_s_d.x(), core_s_d.y()} + pi;
+  const double s_d2 = core_s_d.z() + pi2;
+  const Pair s_dd = Pair{core_s_dd.x(), core_s_dd.y()} + pi_d;
+  const double s_dd2 = core_s_dd.z() + pi_d2;
 
   const double mass = sys_m;
-  double dg[3], dg_d[3];
-  for (int i = 0; i < 3; ++i) {
-    dg[i] = sys_s[i] / mass;
-    dg_d[i] = s_d[i] / mass;
-    out.barycenter_acceleration_mps2(i) = s_dd[i] / mass;
-  }
+  const Pair dg = sys_s / mass;
+  const double dg2 = sys_s2 / mass;
+  const Pair dg_d = s_d / mass;
+  const double dg_d2 = s_d2 / mass;
+  const Pair dg_dd = s_dd / mass;
+  const double dg_dd2 = s_dd2 / mass;
   // I_D = tr(P) 1 - P (+ lander), I_G = I_D - m (|d_G|^2 1 - d_G d_G^T) and their rates; the
   // identity is multiplied in (x * 0.0, not 0.0) so that signed zeros come out as before.
-  const Mat3& lander = cfg_.lander.inertia_about_center_kgm2;
-  const double tr_p = sys_p[0] + (sys_p[3] + sys_p[5]);  // trace()'s order
-  const double tr_pd = p_d[0] + (p_d[3] + p_d[5]);
-  const double dg2 = (dg[0] * dg[0] + dg[1] * dg[1]) + dg[2] * dg[2];
-  const double two_dgdgd = 2.0 * ((dg[0] * dg_d[0] + dg[1] * dg_d[1]) + dg[2] * dg_d[2]);
-  Moments& sys = out.about_D;
-  Mat3& id = out.inertia_D_kgm2;
-  Mat3& id_d = out.inertia_D_rate_kgm2ps;
-  Mat3& ig = out.inertia_G_kgm2;
-  Mat3& ig_d = out.inertia_G_rate_kgm2ps;
-  for_upper([&](const int i, const int j) {
-    const double e = i == j ? 1.0 : 0.0;
-    const double pij = sys_p[kUp[i][j]];
-    // The lander's inertia is symmetric only to 1e-12 (validated): both of its elements.
-    const double id_rock = tr_p * e - pij;
-    const double id_ij = id_rock + lander(i, j);
-    const double id_ji = id_rock + lander(j, i);
-    const double idd = tr_pd * e - p_d[kUp[i][j]];
-    const double shift = mass * (dg2 * e - dg[j] * dg[i]);
-    const double igd = idd - mass * ((two_dgdgd * e - dg[j] * dg_d[i]) - dg_d[j] * dg[i]);
-    sys.p_kgm2(i, j) = pij;
-    sys.p_kgm2(j, i) = pij;
-    id(i, j) = id_ij;
-    id(j, i) = id_ji;
-    id_d(i, j) = idd;
-    id_d(j, i) = idd;
-    ig(i, j) = id_ij - shift;
-    ig(j, i) = id_ji - shift;
-    ig_d(i, j) = igd;
-    ig_d(j, i) = igd;
-  });
-  sys.m_kg = mass;
-  for (int i = 0; i < 3; ++i) {
-    sys.s_kgm(i) = sys_s[i];
-    out.barycenter_m(i) = dg[i];
-    out.barycenter_velocity_mps(i) = dg_d[i];
+  const double tr_p = sys_p[0][0] + (sys_p[1][1] + sys_p[2][1]);  // trace()'s order
+  const double tr_pd = p_d[0][0] + (p_d[1][1] + p_d[2][1]);
+  const double dgsq = (dg[0] * dg[0] + dg[1] * dg[1]) + dg2 * dg2;
+  const double two_dgdgd = 2.0 * ((dg[0] * dg_d[0] + dg[1] * dg_d[1]) + dg2 * dg_d2);
+  // d_G(i) and d_G(j) (and the rate's) of each upper element.
+  const Pair gi[3] = {Pair{dg[0], dg[0]}, dg, Pair{dg[1], dg2}};
+  const Pair gj[3] = {dg, Pair{dg2, dg[1]}, Pair{dg2, dg2}};
+  const Pair gdi[3] = {Pair{dg_d[0], dg_d[0]}, dg_d, Pair{dg_d[1], dg_d2}};
+  const Pair gdj[3] = {dg_d, Pair{dg_d2, dg_d[1]}, Pair{dg_d2, dg_d2}};
+  // The lander's inertia is symmetric only to 1e-12 (validated): both of its elements.
+  Pair id_ij[3], id_ji[3], id_d[3], ig_ij[3], ig_ji[3], ig_d[3];
+  for (int q = 0; q < 3; ++q) {
+    const auto k = static_cast<std::size_t>(2 * q);
+    const Pair id_rock = tr_p * e[q] - sys_p[q];
+    id_ij[q] = id_rock + load2(&lanes_.lander_ij[k]);
+    id_ji[q] = id_rock + load2(&lanes_.lander_ji[k]);
+    id_d[q] = tr_pd * e[q] - p_d[q];
+    const Pair shift = mass * (dgsq * e[q] - gj[q] * gi[q]);
+    ig_d[q] = id_d[q] - mass * ((two_dgdgd * e[q] - gj[q] * gdi[q]) - gdj[q] * gi[q]);
+    ig_ij[q] = id_ij[q] - shift;
+    ig_ji[q] = id_ji[q] - shift;
   }
+  Moments& sys = out.about_D;
+  store_symmetric(sys.p_kgm2.data(), sys_p);
+  store_two_sided(out.inertia_D_kgm2.data(), id_ij, id_ji);
+  store_symmetric(out.inertia_D_rate_kgm2ps.data(), id_d);
+  store_two_sided(out.inertia_G_kgm2.data(), ig_ij, ig_ji);
+  store_symmetric(out.inertia_G_rate_kgm2ps.data(), ig_d);
+  sys.m_kg = mass;
+  store2(sys.s_kgm.data(), sys_s);
+  sys.s_kgm.z() = sys_s2;
+  store2(out.barycenter_m.data(), dg);
+  out.barycenter_m.z() = dg2;
+  store2(out.barycenter_velocity_mps.data(), dg_d);
+  out.barycenter_velocity_mps.z() = dg_d2;
+  store2(out.barycenter_acceleration_mps2.data(), dg_dd);
+  out.barycenter_acceleration_mps2.z() = dg_dd2;
 
   // Relative angular momentum about G of the moving mass (note section 3 / 3b).
   const Vec3 ez(0.0, 0.0, 1.0);
-  const Vec3 dgv(dg[0], dg[1], dg[2]);
-  const Vec3 dg_dv(dg_d[0], dg_d[1], dg_d[2]);
-  const Vec3 piv(pi[0], pi[1], pi[2]);
-  const Vec3 pi_dv(pi_d[0], pi_d[1], pi_d[2]);
+  const Vec3 dgv(dg[0], dg[1], dg2);
+  const Vec3 dg_dv(dg_d[0], dg_d[1], dg_d2);
+  const Vec3 piv(pi[0], pi[1], pi2);
+  const Vec3 pi_dv(pi_d[0], pi_d[1], pi_d2);
   const Vec3 arm = core.s_kgm - core.m_kg * dgv;  // integral (rho - d_G) dm over the core
   const Vec3 arm_d = core_s_d - core_m_d * dgv - core.m_kg * dg_dv;
   const Vec3 h_core = arm.cross(zd * ez);

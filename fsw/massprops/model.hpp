@@ -153,6 +153,11 @@ class Model {
   int segment_at(double zeta_m) const;
   /// Core mass still in the hole when the core bottom is at z (z in [zeta_low, 0]).
   double core_mass_at_kg(double core_bottom_z_m) const;
+  /// Density-weighted cross-section of segment k (kg/m .. kg m).
+  const AreaMoments& section_moments(int k) const { return section_[static_cast<std::size_t>(k)]; }
+  /// Moments about D of the core with its bottom at z and segment seg at the mouth, as
+  /// evaluate() forms them (for the tests).
+  Moments core_moments_at(double core_bottom_z_m, int seg) const;
 
  private:
   struct Cumulative {  // integrals over original depth from zeta_low to a segment start
@@ -165,6 +170,7 @@ class Model {
   void compute(const ExtractionState& state, MassProperties& out) const;
   Moments core_moments(const Cumulative& c, double lift_m) const;
   void rebuild_tables();
+  void build_lane_tables();  // lanes_ from fixed_ and the configuration
 
   Config cfg_{};
   DensityScale scale_{};
@@ -178,6 +184,22 @@ class Model {
   std::array<Cumulative, kMaxSegments + 1> cum_{};
   Moments core0_{};
   Moments fixed_{};
+  // compute()'s constants laid out for its two-lane sums (rebuild_tables). Upper triangles
+  // in the order 00, 01, 02, 11, 12, 22 (lane pairs 00|01, 02|11, 12|22).
+  struct LaneTables {
+    alignas(16) std::array<double, 6> fixed_p{};    // fixed_.p_kgm2
+    alignas(16) std::array<double, 6> lander_ij{};  // lander inertia (i, j)
+    alignas(16) std::array<double, 6> lander_ji{};  // and (j, i)
+    struct Path {  // one conveyor end point d (store, discard)
+      alignas(16) std::array<double, 4> d{};   // d0, d1, d2, 0
+      alignas(16) std::array<double, 6> di{};  // d(i) of each upper element
+      alignas(16) std::array<double, 6> dj{};  // d(j)
+      alignas(16) std::array<double, 6> dd{};  // d(j) * d(i)
+    };
+    Path store{};
+    Path discard{};
+  };
+  LaneTables lanes_{};
   double total_mass_kg_{0.0};
   MassProperties initial_{};
 };
