@@ -506,9 +506,29 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   const double lift = st.core_bottom_z_m - zlow;
   const double zeta_top = -lift;
   const int seg = st.mouth_segment >= 0 ? st.mouth_segment : segment_at(zeta_top);
-  const Cumulative cc = cumulative_at(zeta_top, seg);
-  const Moments core = core_moments(cc, lift);
   const AreaMoments& sec = section_[static_cast<std::size_t>(seg)];
+  // cumulative_at and core_moments, term by term (no Cumulative or Moments copied).
+  const Cumulative& c0 = cum_[static_cast<std::size_t>(seg)];
+  const double za = zeta_[static_cast<std::size_t>(seg)];
+  const double dz0 = zeta_top - za;
+  const double dz1 = 0.5 * (zeta_top - za) * (zeta_top + za);
+  const double dz2 = (zeta_top - za) * (zeta_top * zeta_top + za * zeta_top + za * za) / 3.0;
+  const double c_m0 = c0.m0 + sec.a * dz0;
+  const double c_m1 = c0.m1 + sec.a * dz1;
+  const double c_m2 = c0.m2 + sec.a * dz2;
+  const double c_x0 = c0.x0 + sec.x * dz0;
+  const double c_x1 = c0.x1 + sec.x * dz1;
+  const double c_y0 = c0.y0 + sec.y * dz0;
+  const double c_y1 = c0.y1 + sec.y * dz1;
+  const double c_jxx = c0.jxx + sec.xx * dz0;
+  const double c_jyy = c0.jyy + sec.yy * dz0;
+  const double c_jxy = c0.jxy + sec.xy * dz0;
+  struct {
+    double m_kg;
+    Vec3 s_kgm;
+  } core{c_m0, Vec3(c_x0, c_y0, c_m1 + lift * c_m0)};
+  const double core_p[6] = {c_jxx, c_jxy, c_x1 + lift * c_x0, c_jyy, c_y1 + lift * c_y0,
+                            c_m2 + lift * (2.0 * c_m1 + lift * c_m0)};
   const double zd = st.core_bottom_rate_mps;
   const double zdd = st.core_bottom_accel_mps2;
   const double alpha = st.stored_fraction;
@@ -539,9 +559,8 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   Pair sys_s = load2(fixed_.s_kgm.data()) + Pair{core.s_kgm.x(), core.s_kgm.y()};
   double sys_s2 = fixed_.s_kgm.z() + core.s_kgm.z();
   Pair sys_p[3] = {
-      load2(&lanes_.fixed_p[0]) + Pair{core.p_kgm2(0, 0), core.p_kgm2(0, 1)},
-      load2(&lanes_.fixed_p[2]) + Pair{core.p_kgm2(0, 2), core.p_kgm2(1, 1)},
-      load2(&lanes_.fixed_p[4]) + Pair{core.p_kgm2(1, 2), core.p_kgm2(2, 2)}};
+      load2(&lanes_.fixed_p[0]) + load2(&core_p[0]), load2(&lanes_.fixed_p[2]) + load2(&core_p[2]),
+      load2(&lanes_.fixed_p[4]) + load2(&core_p[4])};
   // The core's dP/dt, upper triangle.
   Pair p_d[3] = {Pair{-sec.xx, -sec.xy} * zd, Pair{core.s_kgm.x(), -sec.yy} * zd,
                  Pair{core.s_kgm.y(), 2.0 * core.s_kgm.z()} * zd};
