@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "fsw/common/quadrature.hpp"
 #include "fsw/common/small_sort.hpp"
@@ -445,29 +446,27 @@ using Pair = double __attribute__((vector_size(16)));
 
 [[gnu::always_inline]] inline void store2(double* p, const Pair v) { std::memcpy(p, &v, sizeof v); }
 
-// A symmetric 3 x 3 matrix (column-major, Eigen's layout) from its upper triangle as the
-// pairs 00|01, 02|11, 12|22.
-[[gnu::always_inline]] inline void store_symmetric(double* m, const Pair (&u)[3]) {
-  store2(m, u[0]);      // 00, 10
-  m[2] = u[1][0];       // 20
-  m[3] = u[0][1];       // 01
-  m[4] = u[1][1];       // 11
-  m[5] = u[2][0];       // 21
-  m[6] = u[1][0];       // 02
-  store2(m + 7, u[2]);  // 12, 22
+// Pair q of an upper triangle (00|01, 02|11, 12|22) into a column-major 3 x 3 matrix (Eigen's
+// layout): symmetric, or from its elements (i, j) in `up` and (j, i) in `lo` (on the diagonal
+// the two are equal).
+template <int Q>
+[[gnu::always_inline]] inline void store_two_sided(double* m, const Pair up, const Pair lo) {
+  if constexpr (Q == 0) {
+    store2(m, lo);  // 00, 10
+    m[3] = up[1];   // 01
+  } else if constexpr (Q == 1) {
+    m[2] = lo[0];  // 20
+    m[4] = up[1];  // 11
+    m[6] = up[0];  // 02
+  } else {
+    m[5] = lo[0];       // 21
+    store2(m + 7, up);  // 12, 22
+  }
 }
 
-// A 3 x 3 matrix from its elements (i, j) (upper) and (j, i) (lower), each as the pairs
-// above; on the diagonal the two are equal.
-[[gnu::always_inline]] inline void store_two_sided(double* m, const Pair (&up)[3],
-                                                   const Pair (&lo)[3]) {
-  store2(m, lo[0]);      // 00, 10
-  m[2] = lo[1][0];       // 20
-  m[3] = up[0][1];       // 01
-  m[4] = up[1][1];       // 11
-  m[5] = lo[2][0];       // 21
-  m[6] = up[1][0];       // 02
-  store2(m + 7, up[2]);  // 12, 22
+template <int Q>
+[[gnu::always_inline]] inline void store_symmetric(double* m, const Pair u) {
+  store_two_sided<Q>(m, u, u);
 }
 
 }  // namespace
@@ -641,24 +640,25 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   const Pair gdi[3] = {Pair{dg_d[0], dg_d[0]}, dg_d, Pair{dg_d[1], dg_d2}};
   const Pair gdj[3] = {dg_d, Pair{dg_d2, dg_d[1]}, Pair{dg_d2, dg_d2}};
   // The lander's inertia is symmetric only to 1e-12 (validated): both of its elements.
-  Pair id_ij[3], id_ji[3], id_d[3], ig_ij[3], ig_ji[3], ig_d[3];
-  for (int q = 0; q < 3; ++q) {
-    const auto k = static_cast<std::size_t>(2 * q);
-    const Pair id_rock = tr_p * e[q] - sys_p[q];
-    id_ij[q] = id_rock + load2(&lanes_.lander_ij[k]);
-    id_ji[q] = id_rock + load2(&lanes_.lander_ji[k]);
-    id_d[q] = tr_pd * e[q] - p_d[q];
-    const Pair shift = mass * (dgsq * e[q] - gj[q] * gi[q]);
-    ig_d[q] = id_d[q] - mass * ((two_dgdgd * e[q] - gj[q] * gdi[q]) - gdj[q] * gi[q]);
-    ig_ij[q] = id_ij[q] - shift;
-    ig_ji[q] = id_ji[q] - shift;
-  }
   Moments& sys = out.about_D;
-  store_symmetric(sys.p_kgm2.data(), sys_p);
-  store_two_sided(out.inertia_D_kgm2.data(), id_ij, id_ji);
-  store_symmetric(out.inertia_D_rate_kgm2ps.data(), id_d);
-  store_two_sided(out.inertia_G_kgm2.data(), ig_ij, ig_ji);
-  store_symmetric(out.inertia_G_rate_kgm2ps.data(), ig_d);
+  const auto element_pair = [&](auto qc) {
+    constexpr int q = decltype(qc)::value;
+    constexpr auto k = static_cast<std::size_t>(2 * q);
+    const Pair id_rock = tr_p * e[q] - sys_p[q];
+    const Pair id_ij = id_rock + load2(&lanes_.lander_ij[k]);
+    const Pair id_ji = id_rock + load2(&lanes_.lander_ji[k]);
+    const Pair id_d = tr_pd * e[q] - p_d[q];
+    const Pair shift = mass * (dgsq * e[q] - gj[q] * gi[q]);
+    const Pair ig_d = id_d - mass * ((two_dgdgd * e[q] - gj[q] * gdi[q]) - gdj[q] * gi[q]);
+    store_symmetric<q>(sys.p_kgm2.data(), sys_p[q]);
+    store_two_sided<q>(out.inertia_D_kgm2.data(), id_ij, id_ji);
+    store_symmetric<q>(out.inertia_D_rate_kgm2ps.data(), id_d);
+    store_two_sided<q>(out.inertia_G_kgm2.data(), id_ij - shift, id_ji - shift);
+    store_symmetric<q>(out.inertia_G_rate_kgm2ps.data(), ig_d);
+  };
+  element_pair(std::integral_constant<int, 0>{});
+  element_pair(std::integral_constant<int, 1>{});
+  element_pair(std::integral_constant<int, 2>{});
   sys.m_kg = mass;
   store2(sys.s_kgm.data(), sys_s);
   sys.s_kgm.z() = sys_s2;
