@@ -464,6 +464,21 @@ template <int Q>
   }
 }
 
+// Elements i and j of upper pair Q of a 3-vector given as (x, y) and z.
+template <int Q>
+[[gnu::always_inline]] inline Pair lanes_i(const Pair xy, const double z) {
+  if constexpr (Q == 0) return Pair{xy[0], xy[0]};
+  else if constexpr (Q == 1) return xy;
+  else return Pair{xy[1], z};
+}
+
+template <int Q>
+[[gnu::always_inline]] inline Pair lanes_j(const Pair xy, const double z) {
+  if constexpr (Q == 0) return xy;
+  else if constexpr (Q == 1) return Pair{z, xy[1]};
+  else return Pair{z, z};
+}
+
 template <int Q>
 [[gnu::always_inline]] inline void store_symmetric(double* m, const Pair u) {
   store_two_sided<Q>(m, u, u);
@@ -574,18 +589,15 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
                             const double in_d_k) {
     const Pair d = load2(&k.d[0]);
     const double d2 = k.d[2];
-    Pair di[3], dj[3], dd[3];
-    for (int q = 0; q < 3; ++q) {
-      di[q] = load2(&k.di[static_cast<std::size_t>(2 * q)]);
-      dj[q] = load2(&k.dj[static_cast<std::size_t>(2 * q)]);
-      dd[q] = load2(&k.dd[static_cast<std::size_t>(2 * q)]);
-    }
+    const auto di = [&](const int q) { return load2(&k.di[static_cast<std::size_t>(2 * q)]); };
+    const auto dj = [&](const int q) { return load2(&k.dj[static_cast<std::size_t>(2 * q)]); };
+    const auto dd = [&](const int q) { return load2(&k.dd[static_cast<std::size_t>(2 * q)]); };
     // Arrived mass: a point mass at d.
     const double ma = p.arrived_kg;
     sys_m += ma;
     sys_s += ma * d;
     sys_s2 += ma * d2;
-    for (int q = 0; q < 3; ++q) sys_p[q] += dj[q] * (ma * di[q]);
+    for (int q = 0; q < 3; ++q) sys_p[q] += dj(q) * (ma * di(q));
     if (tau > 0.0) {
       sys_m += p.transit_kg;
       const double u1 = p.transit_u1_kg;
@@ -602,15 +614,15 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
       // d/dt of the u^2 moment: -arrival + 2 u1 / tau; arrivals add d d^T.
       const double c = 2.0 * u1 / tau;
       for (int q = 0; q < 3; ++q) {
-        sys_p[q] += u2 * dd[q];
-        p_d[q] += c * dd[q];
+        sys_p[q] += u2 * dd(q);
+        p_d[q] += c * dd(q);
       }
     } else {
       pi += in_k * d;
       pi2 += in_k * d2;
       pi_d += in_d_k * d;
       pi_d2 += in_d_k * d2;
-      for (int q = 0; q < 3; ++q) p_d[q] += in_k * dd[q];
+      for (int q = 0; q < 3; ++q) p_d[q] += in_k * dd(q);
     }
   };
   add_path(st.store, lanes_.store, alpha * outflow, alpha_d * outflow + alpha * outflow_d);
@@ -634,11 +646,6 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   const double tr_pd = p_d[0][0] + (p_d[1][1] + p_d[2][1]);
   const double dgsq = (dg[0] * dg[0] + dg[1] * dg[1]) + dg2 * dg2;
   const double two_dgdgd = 2.0 * ((dg[0] * dg_d[0] + dg[1] * dg_d[1]) + dg2 * dg_d2);
-  // d_G(i) and d_G(j) (and the rate's) of each upper element.
-  const Pair gi[3] = {Pair{dg[0], dg[0]}, dg, Pair{dg[1], dg2}};
-  const Pair gj[3] = {dg, Pair{dg2, dg[1]}, Pair{dg2, dg2}};
-  const Pair gdi[3] = {Pair{dg_d[0], dg_d[0]}, dg_d, Pair{dg_d[1], dg_d2}};
-  const Pair gdj[3] = {dg_d, Pair{dg_d2, dg_d[1]}, Pair{dg_d2, dg_d2}};
   // The lander's inertia is symmetric only to 1e-12 (validated): both of its elements.
   Moments& sys = out.about_D;
   const auto element_pair = [&](auto qc) {
@@ -648,8 +655,12 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
     const Pair id_ij = id_rock + load2(&lanes_.lander_ij[k]);
     const Pair id_ji = id_rock + load2(&lanes_.lander_ji[k]);
     const Pair id_d = tr_pd * e[q] - p_d[q];
-    const Pair shift = mass * (dgsq * e[q] - gj[q] * gi[q]);
-    const Pair ig_d = id_d - mass * ((two_dgdgd * e[q] - gj[q] * gdi[q]) - gdj[q] * gi[q]);
+    const Pair gi = lanes_i<q>(dg, dg2);  // d_G(i), d_G(j) and their rates
+    const Pair gj = lanes_j<q>(dg, dg2);
+    const Pair gdi = lanes_i<q>(dg_d, dg_d2);
+    const Pair gdj = lanes_j<q>(dg_d, dg_d2);
+    const Pair shift = mass * (dgsq * e[q] - gj * gi);
+    const Pair ig_d = id_d - mass * ((two_dgdgd * e[q] - gj * gdi) - gdj * gi);
     store_symmetric<q>(sys.p_kgm2.data(), sys_p[q]);
     store_two_sided<q>(out.inertia_D_kgm2.data(), id_ij, id_ji);
     store_symmetric<q>(out.inertia_D_rate_kgm2ps.data(), id_d);
