@@ -563,8 +563,8 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   // Second moments and inertias are symmetric: their upper triangle (i <= j) is formed and
   // mirrored (MP-40). Sums that start from zero keep the explicit 0.0 + x so that signed
   // zeros come out as before.
-  // The sums run in locals, each output stored once at the end (accumulated in `out`, every
-  // term would be a load and a store). 3-vectors are a pair (x, y) and a scalar z; upper
+  // The sums run in locals and each output is stored once (accumulated in `out`, every term
+  // would be a load and a store). 3-vectors are a pair (x, y) and a scalar z; upper
   // triangles are three pairs (00|01, 02|11, 12|22) whose lane partners (d_i, d_j, d_j d_i,
   // the fixed part, the lander) rebuild_tables lays out in the same order (lanes_). Each
   // lane's operations and their order are those of the element-wise formulas (MP-41).
