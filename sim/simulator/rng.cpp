@@ -55,24 +55,19 @@ void Mt19937_64::refill() {
     const std::uint64_t y = (hi & kUpper) | (lo & kLower);
     return far ^ (y >> 1) ^ ((0 - (y & 1)) & kA);
   };
+  for (std::size_t k = 0; k < kN - kM; ++k) x_[k] = twist(x_[k], x_[k + 1], x_[k + kM]);
+  for (std::size_t k = kN - kM; k < kN - 1; ++k)
+    x_[k] = twist(x_[k], x_[k + 1], x_[k + kM - kN]);
+  x_[kN - 1] = twist(x_[kN - 1], x_[0], x_[kM - 1]);
   // Tempering: u = 29, d = 0x5555555555555555, s = 17, b = 0x71D67FFFEDA60000, t = 37,
-  // c = 0xFFF7EEE000000000, l = 43; each word as soon as it is renewed.
-  const auto temper = [](std::uint64_t z) {
+  // c = 0xFFF7EEE000000000, l = 43.
+  for (std::size_t k = 0; k < kN; ++k) {
+    std::uint64_t z = x_[k];
     z ^= (z >> 29) & 0x5555555555555555ull;
     z ^= (z << 17) & 0x71D67FFFEDA60000ull;
     z ^= (z << 37) & 0xFFF7EEE000000000ull;
-    return z ^ (z >> 43);
-  };
-  for (std::size_t k = 0; k < kN - kM; ++k) {
-    x_[k] = twist(x_[k], x_[k + 1], x_[k + kM]);
-    out_[k] = temper(x_[k]);
+    out_[k] = z ^ (z >> 43);
   }
-  for (std::size_t k = kN - kM; k < kN - 1; ++k) {
-    x_[k] = twist(x_[k], x_[k + 1], x_[k + kM - kN]);
-    out_[k] = temper(x_[k]);
-  }
-  x_[kN - 1] = twist(x_[kN - 1], x_[0], x_[kM - 1]);
-  out_[kN - 1] = temper(x_[kN - 1]);
   next_ = 0;
 }
 
