@@ -38,39 +38,6 @@ const Ziggurat& ziggurat() {
 
 }  // namespace detail
 
-Mt19937_64::Mt19937_64(std::uint64_t seed) {
-  // [rand.eng.mers]: x_0 = seed, x_i = f (x_{i-1} xor (x_{i-1} >> (w - 2))) + i.
-  x_[0] = seed;
-  for (std::size_t i = 1; i < kN; ++i)
-    x_[i] = 6364136223846793005ull * (x_[i - 1] ^ (x_[i - 1] >> 62)) + i;
-}
-
-void Mt19937_64::refill() {
-  // The standard's recurrence with n = 312, m = 156, r = 31, a = 0xB5026F5AA96619E9, written
-  // branch-free (the odd bit selects a by a mask) so that both loops vectorise; the second
-  // reads words the first has already renewed, 156 positions back.
-  constexpr std::size_t kM = 156;
-  constexpr std::uint64_t kUpper = ~0ull << 31, kLower = ~kUpper, kA = 0xB5026F5AA96619E9ull;
-  const auto twist = [](std::uint64_t hi, std::uint64_t lo, std::uint64_t far) {
-    const std::uint64_t y = (hi & kUpper) | (lo & kLower);
-    return far ^ (y >> 1) ^ ((0 - (y & 1)) & kA);
-  };
-  for (std::size_t k = 0; k < kN - kM; ++k) x_[k] = twist(x_[k], x_[k + 1], x_[k + kM]);
-  for (std::size_t k = kN - kM; k < kN - 1; ++k)
-    x_[k] = twist(x_[k], x_[k + 1], x_[k + kM - kN]);
-  x_[kN - 1] = twist(x_[kN - 1], x_[0], x_[kM - 1]);
-  // Tempering: u = 29, d = 0x5555555555555555, s = 17, b = 0x71D67FFFEDA60000, t = 37,
-  // c = 0xFFF7EEE000000000, l = 43.
-  for (std::size_t k = 0; k < kN; ++k) {
-    std::uint64_t z = x_[k];
-    z ^= (z >> 29) & 0x5555555555555555ull;
-    z ^= (z << 17) & 0x71D67FFFEDA60000ull;
-    z ^= (z << 37) & 0xFFF7EEE000000000ull;
-    out_[k] = z ^ (z >> 43);
-  }
-  next_ = 0;
-}
-
 double Rng::uniform01() {
   return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
 }

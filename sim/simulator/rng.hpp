@@ -1,8 +1,7 @@
 #pragma once
 // Deterministic random numbers for the simulator's sensor models.
 //
-// The engine is MT19937-64, the sequence of std::mt19937_64 that the C++ standard fixes exactly
-// (Mt19937_64 below produces it bit for bit, a block at a time; test_rng.cpp). The
+// The engine is std::mt19937_64, whose output sequence the C++ standard fixes exactly. The
 // distributions are implemented here rather than taken from <random>, because the standard
 // leaves std::normal_distribution's algorithm to the library: results would change with the
 // libstdc++ version. With these, a seed gives the same numbers everywhere (SIM-05).
@@ -10,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <random>
 
 namespace spinhold::simulator {
 
@@ -24,26 +24,6 @@ struct Ziggurat {
 };
 const Ziggurat& ziggurat();
 }  // namespace detail
-
-/// MT19937-64 with the same output sequence as std::mt19937_64 for the same seed, computed 312
-/// outputs at a time: the twist and the tempering of a whole block run as loops the compiler
-/// vectorises, so a draw is one load from the block (std::mt19937_64 twists word by word and
-/// tempers at every call).
-class Mt19937_64 {
- public:
-  explicit Mt19937_64(std::uint64_t seed);
-  std::uint64_t operator()() {
-    if (next_ == kN) refill();
-    return out_[next_++];
-  }
-
- private:
-  static constexpr std::size_t kN = 312;
-  void refill();
-  std::array<std::uint64_t, kN> x_{};    // the generator's state
-  std::array<std::uint64_t, kN> out_{};  // tempered outputs of the current block
-  std::size_t next_{kN};                 // the next of out_ to hand out
-};
 
 class Rng {
  public:
@@ -70,7 +50,7 @@ class Rng {
  private:
   /// normal() for a draw outside its layer's box: the tail or wedge test, then new draws.
   double normal_outside_box(std::uint64_t bits);
-  Mt19937_64 engine_;
+  std::mt19937_64 engine_;
   const detail::Ziggurat* zig_;
 };
 

@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <random>
 #include <vector>
 
 #include "sim/simulator/rng.hpp"
@@ -16,19 +14,6 @@ TEST(Rng, EngineIsTheStandardMt19937_64) {
   sim::Rng r(5489);
   for (int i = 0; i < 9999; ++i) r.next_u64();
   EXPECT_EQ(r.next_u64(), 9981545732273789042ull);
-}
-
-TEST(Rng, BlockEngineGivesTheSequenceOfStdMt19937_64) {
-  // The block-wise engine against the library's word-by-word one: seeds at the edges of the
-  // range and ordinary ones, over many blocks (each refill crosses both twist loops).
-  for (const std::uint64_t seed : {0ull, 1ull, 5489ull, 0x9E3779B97F4A7C15ull, ~0ull}) {
-    sim::Mt19937_64 block(seed);
-    std::mt19937_64 ref(seed);
-    for (int i = 0; i < 20000; ++i) {
-      const std::uint64_t want = ref();
-      ASSERT_EQ(block(), want) << "seed " << seed << ", output " << i;
-    }
-  }
 }
 
 TEST(Rng, UniformIsInUnitIntervalAndUsesTop53Bits) {
