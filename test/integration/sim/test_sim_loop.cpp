@@ -72,7 +72,7 @@ TEST(SimLoop, ReferenceExtractionInProcessMeetsControlTarget) {
   EXPECT_TRUE(active);
 }
 
-// SIM-10: without a time series the loop leaves out the attitude angles its bound shows to be
+// SIM-11: without a time series the loop leaves out the attitude angles its bound shows to be
 // below the peak so far (SummaryBuilder gets NaN for them): the summary is the same bit for bit
 // as that of a run that computes every angle for its CSV. Over these 300 s about 1200 of the
 // 3150 angles are left out.
