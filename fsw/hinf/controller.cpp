@@ -30,13 +30,9 @@ bool finite3(const Vec3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
 
-// Two rows of a matrix-vector product side by side: each lane keeps its own row's sum, in
-// the same index order as the scalar form, so the results are the same bits (a GCC vector
-// extension: two doubles per register where the target has them, plain scalars elsewhere).
-using Pair = double __attribute__((vector_size(16)));
-
-// Rows i and i + 1 of m (row-major, `cols` columns) times x[0..len), each sum from 0.0 in
-// index order.
+// Rows i and i + 1 of m (row-major, `cols` columns) times x[0..len) side by side (a Pair,
+// fsw/common/linalg.hpp): each lane keeps its own row's sum from 0.0 in index order, the
+// scalar form's bits.
 template <int Len, std::size_t K>
 [[gnu::always_inline]] inline Pair rows2_times(const std::array<double, K>& m, const int cols,
                                                const int i, const double* x) {

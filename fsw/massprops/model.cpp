@@ -433,19 +433,6 @@ Moments Model::core_moments_at(const double core_bottom_z_m, const int seg) cons
 
 namespace {
 
-// Two doubles in one SSE2 / NEON register (GCC vector extension). Lane-wise arithmetic is
-// the scalar arithmetic of each lane: the pairs below give the bits of the element-wise
-// formulas, with two elements per instruction and no shuffles between the sums.
-using Pair = double __attribute__((vector_size(16)));
-
-[[gnu::always_inline]] inline Pair load2(const double* p) {
-  Pair v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
-[[gnu::always_inline]] inline void store2(double* p, const Pair v) { std::memcpy(p, &v, sizeof v); }
-
 // Pair q of an upper triangle (00|01, 02|11, 12|22) into a column-major 3 x 3 matrix (Eigen's
 // layout): symmetric, or from its elements (i, j) in `up` and (j, i) in `lo` (on the diagonal
 // the two are equal).
