@@ -94,15 +94,6 @@ std::array<std::uint32_t, kMessageCount> message_ids() {
 
 
 
-void split(const MassPropsEstimate& e, MassPropsA& a, MassPropsB& b) {
-  a.cycle = e.cycle;
-  a.mass_kg = e.mass_kg;
-  a.cg_m = e.cg_m;
-  a.density_scale = e.density_scale;
-  b.cycle = e.cycle;
-  b.inertia_kgm2 = e.inertia_kgm2;
-}
-
 bool fuse(const MassPropsA& a, const MassPropsB& b, MassPropsEstimate& out) {
   if (a.cycle != b.cycle) return false;
   out.cycle = a.cycle;

@@ -185,8 +185,17 @@ template <class M>
 [[nodiscard]] inline CodecResult decode(const CanFrame& f, MassPropsB& m);
 [[nodiscard]] inline CodecResult decode(const CanFrame& f, GroundCommand& m);
 
-/// Splits an estimate into its two frames' contents.
-void split(const MassPropsEstimate& e, MassPropsA& a, MassPropsB& b);
+/// Splits an estimate into its two frames' contents. Inline: where the estimate has just been
+/// assembled field by field, the compiler then forwards the fields instead of reading the
+/// struct back as packets (a store-forwarding stall per packet).
+inline void split(const MassPropsEstimate& e, MassPropsA& a, MassPropsB& b) {
+  a.cycle = e.cycle;
+  a.mass_kg = e.mass_kg;
+  a.cg_m = e.cg_m;
+  a.density_scale = e.density_scale;
+  b.cycle = e.cycle;
+  b.inertia_kgm2 = e.inertia_kgm2;
+}
 /// Fuses the two parts; false (out untouched) if their cycle numbers differ.
 [[nodiscard]] bool fuse(const MassPropsA& a, const MassPropsB& b, MassPropsEstimate& out);
 

@@ -386,15 +386,15 @@ int transmit_telemetry(State& s, const Outputs& out, can::CanFrame* tx) {
   st.overruns = out.overruns;
   st.faults = (out.faults_active & 0xFFFFu) | ((out.faults_latched & 0xFFFFu) << 16);
   count_encoded(s, can::encode_protected(st, s.tx.status, tx[n]), n);
-  // The two halves of the estimate (what can::split makes of it), built where they are read.
+  can::MassPropsEstimate e;
+  e.cycle = out.cycle;
+  e.mass_kg = out.telemetry.mass_kg;
+  e.cg_m = out.telemetry.barycenter_m;
+  e.density_scale = out.telemetry.density_scale;
+  e.inertia_kgm2 = out.telemetry.inertia_G_kgm2;
   can::MassPropsA a;
-  a.cycle = out.cycle;
-  a.mass_kg = out.telemetry.mass_kg;
-  a.cg_m = out.telemetry.barycenter_m;
-  a.density_scale = out.telemetry.density_scale;
   can::MassPropsB b;
-  b.cycle = out.cycle;
-  b.inertia_kgm2 = out.telemetry.inertia_G_kgm2;
+  can::split(e, a, b);
   count_encoded(s, can::encode_protected(a, s.tx.mass_a, tx[n]), n);
   count_encoded(s, can::encode_protected(b, s.tx.mass_b, tx[n]), n);
   return n;
