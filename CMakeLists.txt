@@ -58,6 +58,9 @@ endif()
 
 add_subdirectory(fsw)
 add_subdirectory(bsp)
+# Ground libraries of plain C++ that the flight and HIL tests use in every build (cross too).
+add_subdirectory(sim/profiles)
+add_subdirectory(sim/can)
 if(SPINHOLD_GROUND)
   add_subdirectory(sim)
 endif()

@@ -2,6 +2,5 @@
 # Built with the flight rules (no exceptions, no RTTI): the flight task links it.
 add_library(spinhold_bsp STATIC clock.cpp realtime.cpp socketcan.cpp memory_bus.cpp file.cpp stop.cpp)
 target_include_directories(spinhold_bsp PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(spinhold_bsp PUBLIC spinhold_fsw_can)
 spinhold_warnings(spinhold_bsp)
 spinhold_flight_rules(spinhold_bsp)

@@ -4,7 +4,7 @@
 // Non-blocking; errors are counted, never thrown. Requirements: docs/sdd/bsp.md (BSP-xx).
 #include <cstdint>
 
-#include "fsw/can/frame.hpp"
+#include "bsp/can_frame.hpp"
 
 namespace spinhold::bsp {
 

@@ -10,7 +10,7 @@ add_subdirectory(cli)
 # Truth plant: rotational dynamics about G with angular momentum as the state (docs/sdd/plant.md).
 add_library(spinhold_plant STATIC plant/plant.cpp)
 target_include_directories(spinhold_plant PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(spinhold_plant PUBLIC spinhold_fsw_massprops Eigen3::Eigen)
+target_link_libraries(spinhold_plant PUBLIC spinhold_profiles Eigen3::Eigen)
 spinhold_warnings(spinhold_plant)
 add_subdirectory(simulator)
 

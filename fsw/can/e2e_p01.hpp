@@ -5,7 +5,6 @@
 // Design note and requirements: docs/sdd/e2e.md (E2E-xx).
 #include <cstdint>
 
-#include "fsw/can/crc8.hpp"
 
 namespace spinhold::can {
 
@@ -33,9 +32,7 @@ struct E2eP01Config {
 
 /// True if the configuration satisfies the P01 constraints (lengths and offsets aligned,
 /// CRC, counter and nibble inside the data and not overlapping, data length <= 240 bits).
-// Forced inline: with the dictionary's configuration it folds to true, but GCC's heuristics
-// keep it out of line in large callers.
-[[nodiscard, gnu::always_inline]] constexpr bool e2e_p01_config_valid(const E2eP01Config& cfg) {
+[[nodiscard]] constexpr bool e2e_p01_config_valid(const E2eP01Config& cfg) {
   const unsigned len = cfg.data_length_bits;
   if (len == 0 || len % 8 != 0 || len > kE2eP01MaxDataLenBits) return false;
   if (cfg.crc_offset_bits % 8 != 0 || cfg.crc_offset_bits + 8u > len) return false;
@@ -83,180 +80,23 @@ struct E2eP01CheckState {
   std::uint8_t no_new_or_repeated_data_counter{0};
 };
 
-// The functions below are inline (always, where the compiler allows forcing it): called
-// with a configuration the compiler knows (the dictionary's), the configuration checks and
-// the data ID bytes of the CRC fold away and the CRC loop unrolls.
-
-namespace detail {
-
-inline constexpr std::uint8_t kE2eP01CounterModulo = kE2eP01MaxCounter + 1;
-
-constexpr std::uint8_t read_nibble(const std::uint8_t* data, std::uint16_t offset_bits) {
-  const std::uint8_t byte = data[offset_bits / 8];
-  return (offset_bits % 8) == 0 ? static_cast<std::uint8_t>(byte & 0x0Fu)
-                                : static_cast<std::uint8_t>((byte >> 4) & 0x0Fu);
-}
-
-constexpr void write_nibble(std::uint8_t* data, std::uint16_t offset_bits, std::uint8_t value) {
-  std::uint8_t& byte = data[offset_bits / 8];
-  if ((offset_bits % 8) == 0) {
-    byte = static_cast<std::uint8_t>((byte & 0xF0u) | (value & 0x0Fu));
-  } else {
-    byte = static_cast<std::uint8_t>((byte & 0x0Fu) | ((value & 0x0Fu) << 4));
-  }
-}
-
-constexpr bool check_state_valid(const E2eP01CheckState& s) {
-  return s.last_valid_counter <= kE2eP01MaxCounter && s.max_delta_counter <= kE2eP01MaxCounter;
-}
-
-// The sync/no-new-data bookkeeping shared by OK and OK-SOME-LOST (SWS flow): returns true
-// while the receiver is still re-synchronising, i.e. the status must be SYNC.
-constexpr bool still_syncing(const E2eP01Config& cfg, E2eP01CheckState& s) {
-  if (s.no_new_or_repeated_data_counter > cfg.max_no_new_or_repeated_data) {
-    s.sync_counter = cfg.sync_counter_init;
-  }
-  s.no_new_or_repeated_data_counter = 0;
-  if (s.sync_counter > 0) {
-    --s.sync_counter;
-    return true;
-  }
-  return false;
-}
-
-constexpr void count_no_new_or_repeated(E2eP01CheckState& s) {
-  if (s.no_new_or_repeated_data_counter < kE2eP01MaxCounter) {
-    ++s.no_new_or_repeated_data_counter;
-  }
-}
-
-}  // namespace detail
-
 /// CRC of data as P01 defines it for the given counter (the counter selects the ID byte
 /// in kAlt mode). data must hold cfg.data_length_bits / 8 bytes.
-[[nodiscard, gnu::always_inline]] constexpr std::uint8_t e2e_p01_crc(
-    const E2eP01Config& cfg, std::uint8_t counter, const std::uint8_t* data) {
-  // The CRC runs over [data ID byte(s), data without the CRC byte] from a zero register
-  // with no final XOR (Crc_CalculateCRC8 with start value 0xFF, not first call, chained).
-  const auto id_lo = static_cast<std::uint8_t>(cfg.data_id & 0xFFu);
-  const auto id_hi = static_cast<std::uint8_t>(cfg.data_id >> 8);
-  const auto& t = detail::kCrc8Table;
-  std::uint8_t reg = 0;
-  switch (cfg.data_id_mode) {
-    case E2eDataIdMode::kBoth: reg = t[t[id_lo] ^ id_hi]; break;
-    case E2eDataIdMode::kAlt: reg = t[(counter % 2 == 0) ? id_lo : id_hi]; break;
-    case E2eDataIdMode::kLow: reg = t[id_lo]; break;
-    case E2eDataIdMode::kNibble: reg = t[t[id_lo]]; break;  // high byte counted as zero
-  }
-  const std::size_t crc_byte = cfg.crc_offset_bits / 8u;
-  const std::size_t len_bytes = cfg.data_length_bits / 8u;
-  reg = crc8_update(reg, data, crc_byte);
-  if (crc_byte + 1 < len_bytes) {
-    reg = crc8_update(reg, data + crc_byte + 1, len_bytes - crc_byte - 1);
-  }
-  return reg;
-}
+[[nodiscard]] std::uint8_t e2e_p01_crc(const E2eP01Config& cfg, std::uint8_t counter,
+                                       const std::uint8_t* data);
 
 /// Writes the counter (and in kNibble mode the ID nibble) and the CRC into data, then
 /// advances the counter modulo 15. Returns false (data untouched) if cfg or state is invalid.
-[[nodiscard, gnu::always_inline]] constexpr bool e2e_p01_protect(
-    const E2eP01Config& cfg, E2eP01ProtectState& state, std::uint8_t* data) {
-  if (data == nullptr || !e2e_p01_config_valid(cfg) || state.counter > kE2eP01MaxCounter) {
-    return false;
-  }
-  detail::write_nibble(data, cfg.counter_offset_bits, state.counter);
-  if (cfg.data_id_mode == E2eDataIdMode::kNibble) {
-    detail::write_nibble(data, cfg.data_id_nibble_offset_bits,
-                         static_cast<std::uint8_t>((cfg.data_id >> 8) & 0x0Fu));
-  }
-  data[cfg.crc_offset_bits / 8] = e2e_p01_crc(cfg, state.counter, data);
-  // counter <= 14 here: the wrap is a compare, not a division by 15.
-  state.counter = state.counter == kE2eP01MaxCounter
-                      ? std::uint8_t{0}
-                      : static_cast<std::uint8_t>(state.counter + 1u);
-  return true;
-}
+[[nodiscard]] bool e2e_p01_protect(const E2eP01Config& cfg, E2eP01ProtectState& state,
+                                   std::uint8_t* data);
 
-/// One receive cycle. new_data false means nothing arrived this cycle (data may be null).
-/// Updates state and returns state.status; kBadArgument leaves state untouched.
-[[gnu::always_inline]] constexpr E2eStatus e2e_p01_check(
-    const E2eP01Config& cfg, E2eP01CheckState& state, const std::uint8_t* data, bool new_data) {
-  if (!e2e_p01_config_valid(cfg) || !detail::check_state_valid(state) ||
-      (new_data && data == nullptr)) {
-    return E2eStatus::kBadArgument;
-  }
-  E2eP01CheckState& s = state;
-  // The tolerance grows by one for every cycle since the last valid data.
-  if (s.max_delta_counter < kE2eP01MaxCounter) {
-    ++s.max_delta_counter;
-  }
-  if (!new_data) {
-    detail::count_no_new_or_repeated(s);
-    s.status = E2eStatus::kNoNewData;
-    return s.status;
-  }
-  const std::uint8_t rx_counter = detail::read_nibble(data, cfg.counter_offset_bits);
-  const bool crc_ok = data[cfg.crc_offset_bits / 8] == e2e_p01_crc(cfg, rx_counter, data);
-  const bool nibble_ok =
-      cfg.data_id_mode != E2eDataIdMode::kNibble ||
-      detail::read_nibble(data, cfg.data_id_nibble_offset_bits) == ((cfg.data_id >> 8) & 0x0Fu);
-  // A sender never emits counter 15 (the error value): treat it like corrupted data.
-  if (!crc_ok || !nibble_ok || rx_counter > kE2eP01MaxCounter) {
-    s.status = E2eStatus::kWrongCrc;
-    return s.status;
-  }
-  if (s.wait_for_first_data) {
-    s.wait_for_first_data = false;
-    s.max_delta_counter = cfg.max_delta_counter_init;
-    s.last_valid_counter = rx_counter;
-    s.status = E2eStatus::kInitial;
-    return s.status;
-  }
-  const std::uint8_t delta =
-      rx_counter >= s.last_valid_counter
-          ? static_cast<std::uint8_t>(rx_counter - s.last_valid_counter)
-          : static_cast<std::uint8_t>(detail::kE2eP01CounterModulo + rx_counter -
-                                      s.last_valid_counter);
-  // The usual frame, the next counter with nothing to re-synchronise: what the general case
-  // below does for it (1 <= max_delta_counter here), without its bookkeeping.
-  if (delta == 1 && s.sync_counter == 0 &&
-      s.no_new_or_repeated_data_counter <= cfg.max_no_new_or_repeated_data) {
-    s.max_delta_counter = cfg.max_delta_counter_init;
-    s.last_valid_counter = rx_counter;
-    s.lost_data = 0;
-    s.no_new_or_repeated_data_counter = 0;
-    s.status = E2eStatus::kOk;
-    return s.status;
-  }
-  if (delta == 0) {
-    detail::count_no_new_or_repeated(s);
-    s.status = E2eStatus::kRepeated;
-  } else if (delta <= s.max_delta_counter) {
-    s.max_delta_counter = cfg.max_delta_counter_init;
-    s.last_valid_counter = rx_counter;
-    s.lost_data = static_cast<std::uint8_t>(delta - 1);
-    if (detail::still_syncing(cfg, s)) {
-      s.status = E2eStatus::kSync;
-    } else {
-      s.status = delta == 1 ? E2eStatus::kOk : E2eStatus::kOkSomeLost;
-    }
-  } else {
-    s.no_new_or_repeated_data_counter = 0;
-    s.sync_counter = cfg.sync_counter_init;
-    if (s.sync_counter > 0) {
-      // Lock in on the new counter so that the following data can re-synchronise.
-      s.max_delta_counter = cfg.max_delta_counter_init;
-      s.last_valid_counter = rx_counter;
-    }
-    s.status = E2eStatus::kWrongSequence;
-  }
-  return s.status;
-}
+/// One receive cycle of the receiver's status machine (docs/sdd/e2e.md). new_data false
+/// means nothing arrived this cycle (data may be null). Updates state and returns
+/// state.status; kBadArgument leaves state untouched.
+E2eStatus e2e_p01_check(const E2eP01Config& cfg, E2eP01CheckState& state,
+                        const std::uint8_t* data, bool new_data);
 
 /// Reads the alive counter nibble of a protected buffer.
-[[nodiscard]] constexpr std::uint8_t e2e_p01_read_counter(const E2eP01Config& cfg,
-                                                          const std::uint8_t* data) {
-  return detail::read_nibble(data, cfg.counter_offset_bits);
-}
+[[nodiscard]] std::uint8_t e2e_p01_read_counter(const E2eP01Config& cfg, const std::uint8_t* data);
 
 }  // namespace spinhold::can

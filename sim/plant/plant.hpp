@@ -25,7 +25,7 @@
 
 #include "fsw/common/linalg.hpp"
 #include "fsw/massprops/model.hpp"
-#include "fsw/massprops/profiles.hpp"
+#include "sim/profiles/profiles.hpp"
 
 namespace spinhold::plant {
 

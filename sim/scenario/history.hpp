@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "fsw/massprops/model.hpp"
-#include "fsw/massprops/profiles.hpp"
+#include "sim/profiles/profiles.hpp"
 #include "sim/scenario/scenario.hpp"
 
 namespace spinhold::scenario {

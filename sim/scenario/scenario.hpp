@@ -9,7 +9,7 @@
 #include "fsw/common/linalg.hpp"
 #include "fsw/massprops/config.hpp"
 #include "sim/simulator/params.hpp"
-#include "fsw/massprops/profiles.hpp"
+#include "sim/profiles/profiles.hpp"
 
 namespace spinhold::scenario {
 

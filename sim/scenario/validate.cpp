@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "fsw/massprops/model.hpp"
-#include "fsw/massprops/profiles.hpp"
+#include "sim/profiles/profiles.hpp"
 
 namespace spinhold::scenario {
 

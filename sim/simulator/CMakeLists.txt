@@ -4,5 +4,5 @@ add_library(spinhold_simulator STATIC
   link.cpp simulator.cpp replay.cpp session.cpp)
 target_include_directories(spinhold_simulator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spinhold_simulator PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  spinhold_plant spinhold_scenario spinhold_fsw_can spinhold_fsw_task spinhold_bsp)
+  spinhold_plant spinhold_scenario spinhold_fsw_can spinhold_candump spinhold_fsw_task spinhold_bsp)
 spinhold_warnings(spinhold_simulator)

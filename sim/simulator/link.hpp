@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "bsp/can_port.hpp"
-#include "fsw/can/frame.hpp"
+#include "bsp/can_frame.hpp"
 #include "fsw/hinf/controller.hpp"
 #include "fsw/task/config.hpp"
 #include "fsw/task/task.hpp"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "fsw/can/candump.hpp"
+#include "sim/can/candump.hpp"
 #include "fsw/hinf/controller.hpp"
 #include "fsw/task/config.hpp"
 

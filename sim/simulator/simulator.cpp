@@ -10,7 +10,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "fsw/can/candump.hpp"
+#include "sim/can/candump.hpp"
 #include "fsw/can/dictionary.hpp"
 #include "sim/simulator/record.hpp"
 #include "sim/simulator/sensors.hpp"

@@ -11,7 +11,7 @@ function(spinhold_benchmark name)
   spinhold_warnings(${name})
 endfunction()
 
-spinhold_benchmark(bench_massprops SOURCES bench_massprops.cpp LIBS spinhold_fsw_massprops)
+spinhold_benchmark(bench_massprops SOURCES bench_massprops.cpp LIBS spinhold_profiles)
 if(SPINHOLD_GROUND)
   spinhold_benchmark(bench_plant SOURCES bench_plant.cpp LIBS spinhold_plant)
 endif()
@@ -25,7 +25,7 @@ if(SPINHOLD_GROUND)
 endif()
 
 # Frame codec with E2E and candump lines, per frame (docs/sdd/can.md).
-spinhold_benchmark(bench_can SOURCES bench_can.cpp LIBS spinhold_fsw_can)
+spinhold_benchmark(bench_can SOURCES bench_can.cpp LIBS spinhold_fsw_can spinhold_candump)
 # One full flight-task cycle (docs/performance.md); the driver is for callgrind.
 if(SPINHOLD_GROUND AND TARGET spinhold_fsw_task)
   spinhold_benchmark(bench_cycle SOURCES bench_cycle.cpp LIBS spinhold_fsw_task spinhold_plant)

@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "fsw/can/candump.hpp"
+#include "sim/can/candump.hpp"
 #include "fsw/can/dictionary.hpp"
 
 namespace {

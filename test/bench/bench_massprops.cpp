@@ -1,7 +1,7 @@
 // MP-30: cost of the mass-property model (docs/model.md, "Cost").
 #include <benchmark/benchmark.h>
 
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/reference_case.hpp"
 
 namespace spinhold::massprops {
 namespace {

@@ -1,7 +1,7 @@
 // Cost of the truth plant: one RK4 second of the FULL model during extraction.
 #include <benchmark/benchmark.h>
 
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/reference_case.hpp"
 #include "sim/plant/plant.hpp"
 
 namespace spinhold::plant {

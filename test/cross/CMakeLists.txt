@@ -4,7 +4,7 @@
 add_executable(spinhold_fsw_trace fsw_trace.cpp)
 target_include_directories(spinhold_fsw_trace PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(spinhold_fsw_trace PRIVATE spinhold_fsw_estimator spinhold_fsw_feedforward
-  spinhold_fsw_reference spinhold_fsw_massprops spinhold_fsw_hinf)
+  spinhold_fsw_reference spinhold_fsw_massprops spinhold_fsw_hinf spinhold_profiles)
 spinhold_warnings(spinhold_fsw_trace)
 if(TARGET spinhold_fsw_task)  # the flight task exists only once fsw/hinf is present
   target_link_libraries(spinhold_fsw_trace PRIVATE spinhold_fsw_task)

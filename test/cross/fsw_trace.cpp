@@ -30,7 +30,7 @@
 #include "fsw/feedforward/feedforward.hpp"
 #include "fsw/hinf/controller.hpp"
 #include "fsw/hinf/generated/reference_controller.hpp"
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/reference_case.hpp"
 #include "fsw/reference/torque_free.hpp"
 #include "test/unit/fsw/estimator/truth.hpp"
 #if defined(SPINHOLD_TRACE_TASK)

@@ -1,4 +1,4 @@
-// HIL: the project's candump lines (fsw/can/candump.hpp) against can-utils itself on vcan0:
+// HIL: the project's candump lines (sim/can/candump.hpp) against can-utils itself on vcan0:
 // canplayer must play a log the project wrote, and the project must parse what candump -L
 // writes. Requirements: docs/sdd/can.md CAN-23, CAN-24.
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "bsp/socketcan.hpp"
-#include "fsw/can/candump.hpp"
+#include "sim/can/candump.hpp"
 #include "fsw/can/dictionary.hpp"
 #include "test/hil/can_echo_rtt/echo.hpp"
 

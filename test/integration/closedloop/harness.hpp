@@ -17,8 +17,8 @@
 #include <Eigen/Eigenvalues>
 
 #include "fsw/can/dictionary.hpp"
-#include "fsw/massprops/profiles.hpp"
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/profiles.hpp"
+#include "sim/profiles/reference_case.hpp"
 #include "fsw/task/config_parser.hpp"
 #include "fsw/task/task.hpp"
 #include "sim/plant/plant.hpp"

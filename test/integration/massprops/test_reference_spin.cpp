@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/reference_case.hpp"
 #include "sim/plant/plant.hpp"
 
 namespace spinhold::plant {

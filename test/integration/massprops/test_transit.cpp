@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/reference_case.hpp"
 
 namespace spinhold::massprops {
 namespace {

@@ -21,7 +21,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/reference_case.hpp"
 
 namespace spinhold::massprops {
 namespace {

@@ -1,3 +1,5 @@
+add_subdirectory(profiles)
+add_subdirectory(can)
 add_subdirectory(plant)
 add_subdirectory(simulator)
 add_subdirectory(scenario)

@@ -5,8 +5,8 @@
 #include <cstdint>
 
 #include "fsw/estimator/estimator.hpp"
-#include "fsw/massprops/profiles.hpp"
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/profiles.hpp"
+#include "sim/profiles/reference_case.hpp"
 
 namespace spinhold::estimator::testing {
 

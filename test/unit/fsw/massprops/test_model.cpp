@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "fsw/massprops/model.hpp"
-#include "fsw/massprops/profiles.hpp"
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/profiles.hpp"
+#include "sim/profiles/reference_case.hpp"
 
 namespace spinhold::massprops {
 namespace {

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/reference_case.hpp"
 #include "sim/plant/plant.hpp"
 
 namespace spinhold::plant {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "fsw/massprops/model.hpp"
-#include "fsw/massprops/profiles.hpp"
+#include "sim/profiles/profiles.hpp"
 #include "sim/scenario/history.hpp"
 #include "sim/scenario/scenario.hpp"
 

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/reference_case.hpp"
 #include "sim/scenario/error.hpp"
 #include "sim/scenario/scenario.hpp"
 
@@ -50,7 +50,7 @@ void expect_same_config(const massprops::Config& a, const massprops::Config& b, 
 }
 
 // SC-16: the reference file is the massprops engineer's reference case (written independently
-// in fsw/massprops/reference_case.hpp), from rest over 20 min.
+// in sim/profiles/reference_case.hpp), from rest over 20 min.
 TEST(ShippedScenarios, ReferenceIsTheReferenceCase) {
   const Scenario s = load_scenario(SPINHOLD_SOURCE_DIR "/sim/scenarios/reference.toml");
   expect_same_config(s.config, massprops::reference_config(1.5, -22.0, 30.0), s.file);

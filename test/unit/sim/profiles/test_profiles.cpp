@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "fsw/massprops/profiles.hpp"
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/profiles.hpp"
+#include "sim/profiles/reference_case.hpp"
 
 namespace spinhold::massprops {
 namespace {

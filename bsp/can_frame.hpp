@@ -1,7 +1,10 @@
 #pragma once
-// A CAN or CAN FD frame as flight code sees it: no OS types. The board support (bsp/)
-// converts to and from struct can_frame / canfd_frame.
+// A CAN or CAN FD frame as the board support hands it over: no OS types (the ports convert
+// to and from struct can_frame / canfd_frame). Owned by bsp/, the layer that moves frames;
+// the flight code's codec (fsw/can) and the ground tools build on it. Pure: it obeys the
+// flight-code rules (test/unit/fsw/rules checks it with fsw/).
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace spinhold::can {
@@ -39,6 +42,12 @@ struct CanFrame {
 }
 
 /// Frames equal in identifier, flags, length and payload (time ignored).
-[[nodiscard]] bool same_content(const CanFrame& a, const CanFrame& b);
+[[nodiscard]] constexpr bool same_content(const CanFrame& a, const CanFrame& b) {
+  if (a.id != b.id || a.len != b.len || a.flags != b.flags || a.len > kMaxFdLen) return false;
+  for (std::size_t i = 0; i < a.len; ++i) {
+    if (a.data[i] != b.data[i]) return false;
+  }
+  return true;
+}
 
 }  // namespace spinhold::can

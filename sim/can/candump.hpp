@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "fsw/can/frame.hpp"
+#include "bsp/can_frame.hpp"
 
 namespace spinhold::can {
 

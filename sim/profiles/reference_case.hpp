@@ -3,7 +3,7 @@
 // box body of three density zones, the thesis's lander, store and discard points, and the
 // thesis's profile family. Used by tests, benchmarks and as the flight prior in examples.
 #include "fsw/massprops/config.hpp"
-#include "fsw/massprops/profiles.hpp"
+#include "sim/profiles/profiles.hpp"
 
 namespace spinhold::massprops {
 

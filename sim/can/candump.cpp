@@ -1,4 +1,4 @@
-#include "fsw/can/candump.hpp"
+#include "sim/can/candump.hpp"
 
 namespace spinhold::can {
 namespace {

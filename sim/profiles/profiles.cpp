@@ -1,4 +1,4 @@
-#include "fsw/massprops/profiles.hpp"
+#include "sim/profiles/profiles.hpp"
 
 #include <cmath>
 
