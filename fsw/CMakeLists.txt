@@ -1,8 +1,6 @@
-# Flight code. Each component is a small static library with its own tests under test/unit/fsw.
-add_library(spinhold_fsw_common INTERFACE)
-target_include_directories(spinhold_fsw_common INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(spinhold_fsw_common INTERFACE Eigen3::Eigen)
-
+# Flight code. Each component is a small static library with its own CMakeLists.txt and its
+# tests under test/unit/fsw (docs/fsw.md, "Layout").
+add_subdirectory(common)
 add_subdirectory(massprops)
 add_subdirectory(can)
 add_subdirectory(rategroup)

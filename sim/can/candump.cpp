@@ -186,6 +186,10 @@ CandumpParse parse_candump_line(const char* line, std::size_t len, CandumpRecord
     out.frame.data[n++] = static_cast<std::uint8_t>((hi << 4) | lo);
     p += 2;
   }
+  if (p + 2 == len && (line[p + 1] == 'R' || line[p + 1] == 'T')) {  // candump -x
+    out.direction = line[p + 1] == 'R' ? CandumpDirection::kReceived : CandumpDirection::kTransmitted;
+    p = len;
+  }
   if (p < len) return fail(CandumpError::kTrailing);
   out.frame.len = static_cast<std::uint8_t>(n);
   if (fd ? !is_valid_fd_len(out.frame.len) : out.frame.len > kMaxClassicLen) {

@@ -32,14 +32,22 @@ enum class CandumpError : std::uint8_t {
   kData,         ///< odd number of hex digits, non-hex character, or too long
   kLength,       ///< data length not valid for the frame format
   kUnsupported,  ///< remote-request or error frames: not carried by this project
-  kTrailing,     ///< unexpected characters after the data
+  kTrailing,     ///< unexpected characters after the data (other than " R" / " T")
 };
 
 [[nodiscard]] const char* to_string(CandumpError e);
 
+/// The optional token after the data that `candump -x` writes in log format (" R" / " T").
+enum class CandumpDirection : std::uint8_t {
+  kUnknown = 0,  ///< no token (candump without -x, this project's writer)
+  kReceived,     ///< "R"
+  kTransmitted,  ///< "T": sent by the logging host itself
+};
+
 struct CandumpRecord {
   CanFrame frame{};           ///< frame.time_ns holds the log time
   char iface[kMaxIfaceLen + 1]{};
+  CandumpDirection direction{CandumpDirection::kUnknown};
 };
 
 struct CandumpParse {
@@ -48,8 +56,9 @@ struct CandumpParse {
   [[nodiscard]] bool ok() const { return error == CandumpError::kNone; }
 };
 
-/// Parses one line (trailing '\r' / '\n' / spaces allowed; no other trailing text). On
-/// error, out is unspecified and the result says what and where.
+/// Parses one line: the writer's format, optionally followed by one space and candump -x's
+/// direction token R or T; trailing '\r' / '\n' / spaces allowed, no other trailing text.
+/// On error, out is unspecified and the result says what and where.
 CandumpParse parse_candump_line(const char* line, std::size_t len, CandumpRecord& out);
 
 }  // namespace spinhold::can

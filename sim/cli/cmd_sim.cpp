@@ -1,10 +1,14 @@
 // spinhold sim SCENARIO [--can IFACE] [--lockstep | --realtime [--speed X]] [--inproc]
 //                       [--out DIR] [--fsw-config FILE] [--duration S] [--timeout-ms N]
-//                       [--no-plots] [--rt-priority N]
+//                       [--no-plots] [--rt-priority N] [--log-epoch S|now]
 // The closed loop against the flight software (docs/sim.md, SIM-01).
+#include <charconv>
+#include <chrono>
+#include <cstdint>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "bsp/realtime.hpp"
 
@@ -25,7 +29,23 @@ struct SimCliOptions {
   int timeout_ms{2000};
   bool no_plots{false};
   int rt_priority{0};
+  std::string log_epoch{"0"};
 };
+
+// --log-epoch: whole seconds since the Unix epoch, or "now".
+std::int64_t parse_log_epoch_ns(const std::string& v) {
+  constexpr std::int64_t kMaxEpochS = 9'000'000'000;  // the log's 10-digit seconds, in int64 ns
+  if (v == "now") {
+    return std::chrono::duration_cast<std::chrono::seconds>(
+               std::chrono::system_clock::now().time_since_epoch()).count() * 1'000'000'000;
+  }
+  std::int64_t s = -1;
+  const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), s);
+  if (ec != std::errc{} || end != v.data() + v.size() || s < 0 || s > kMaxEpochS)
+    throw InputError("--log-epoch must be whole seconds since 1970 (0.." +
+                     std::to_string(kMaxEpochS) + ") or 'now' (got '" + v + "')");
+  return s * 1'000'000'000;
+}
 
 void run_sim(SimCliOptions& o) {
   if (!(o.speed > 0.0) || !std::isfinite(o.speed))
@@ -33,6 +53,7 @@ void run_sim(SimCliOptions& o) {
   if (o.duration_s < 0.0 || !std::isfinite(o.duration_s))
     throw InputError("--duration must be positive seconds");
   if (o.timeout_ms <= 0) throw InputError("--timeout-ms must be positive");
+  o.session.run.log_epoch_ns = parse_log_epoch_ns(o.log_epoch);
   if (o.rt_priority < 0 || o.rt_priority > 99)
     throw InputError("--rt-priority must be 0..99 (got " + std::to_string(o.rt_priority) + ")");
   if (o.rt_priority > 0) {
@@ -96,6 +117,9 @@ void register_sim(CLI::App& app) {
   sub->add_option("--timeout-ms", o->timeout_ms,
                   "lockstep: longest wait for the FSW's answer to a tick (default 2000)");
   sub->add_flag("--no-plots", o->no_plots, "skip the PNG plots");
+  sub->add_option("--log-epoch", o->log_epoch,
+                  "bus.log timestamps from this Unix time: whole seconds, or 'now' (default 0: "
+                  "from 0, which log2asc of can-utils before 2023.03 cannot take)");
   sub->add_option("--rt-priority", o->rt_priority,
                   "SCHED_FIFO priority 1..99 and locked memory for the simulator (0: none, the "
                   "default); fails if not permitted");

@@ -285,8 +285,11 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
   auto wall_ns = [&wall0]() {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - wall0).count();
   };
-  // Log time: simulated in lockstep (reproducible), wall clock since start in real time.
-  auto log_time = [&](std::int64_t sim_ns) { return lockstep ? sim_ns : wall_ns(); };
+  // Log time: simulated in lockstep (reproducible), wall clock since start in real time;
+  // both from the chosen epoch.
+  auto log_time = [&](std::int64_t sim_ns) {
+    return opt.log_epoch_ns + (lockstep ? sim_ns : wall_ns());
+  };
   auto deadline_ns = [&](std::int64_t sim_ns) {
     return static_cast<std::int64_t>(static_cast<double>(sim_ns) / opt.speed);
   };

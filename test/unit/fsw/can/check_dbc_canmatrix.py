@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """CAN-01, second route: docs/can/spinhold.dbc read by canmatrix (Debian python3-canmatrix)
-must say what the C++ tables say (as printed by dump_dictionary).
+must say what the C++ tables say (as printed by dump_dictionary). CAN-12: frames the C++
+codec encoded, decoded by canmatrix from the DBC, give the values the C++ decoder gives, and
+the values encoded within half a step.
 Usage: check_dbc_canmatrix.py DBC DUMP_EXECUTABLE"""
 import math
 import subprocess
@@ -28,9 +30,25 @@ def main():
     frame = None
     seen = set()
     idx = 0
+    decoded = None
+    frames_checked = 0
     for line in out.splitlines():
         col = line.split("\t")
-        if col[0] == "M":
+        if col[0] == "F":
+            frame = frames.get(int(col[1]))
+            decoded = frame.decode(bytes.fromhex(col[2])) if frame is not None else None
+            frames_checked += 1
+        elif col[0] == "V" and decoded is not None:
+            s = frame.signal_by_name(col[1])
+            phys = float(decoded[col[1]].phys_value)
+            given, cpp = float(col[2]), float(col[3])
+            if not math.isclose(phys, cpp, rel_tol=1e-12, abs_tol=1e-9 * float(s.factor)):
+                errors.append(f"{frame.name}.{col[1]}: frame {col[2]}: canmatrix decodes {phys}, "
+                              f"C++ {cpp}")
+            if abs(phys - given) > 0.5 * float(s.factor) * (1 + 1e-9):
+                errors.append(f"{frame.name}.{col[1]}: {given} encoded, canmatrix decodes {phys} "
+                              f"(more than half a step off)")
+        elif col[0] == "M":
             mid = int(col[1])
             frame = frames.get(mid)
             seen.add(mid)
@@ -73,8 +91,10 @@ def main():
     for e in errors:
         print("MISMATCH", e)
     n = len(db.frames)
-    print(f"canmatrix read {n} frames, {sum(len(f.signals) for f in db.frames)} signals; "
-          f"{len(errors)} mismatches")
+    if frames_checked == 0:
+        errors.append("dump_dictionary printed no encoded frames")
+    print(f"canmatrix read {n} frames, {sum(len(f.signals) for f in db.frames)} signals, "
+          f"decoded {frames_checked} C++-encoded frames; {len(errors)} mismatches")
     return 1 if errors else 0
 
 

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "fsw/can/crc8.hpp"
@@ -50,6 +51,26 @@ TEST(Crc8, ChainingEqualsOneCall) {  // E2E-01
   for (std::size_t cut = 0; cut <= sizeof s; ++cut) {
     const std::uint8_t a = crc8_sae_j1850(s, cut, 0, true);
     EXPECT_EQ(crc8_sae_j1850(s + cut, sizeof s - cut, a, false), crc8_sae_j1850(s, sizeof s, 0, true));
+  }
+}
+
+TEST(Crc8, TableMatchesBitwiseForEveryLengthAndStartRegister) {  // E2E-01
+  std::vector<std::uint8_t> d(64);
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = static_cast<std::uint8_t>(0x9E * i + 0x37 * (i >> 3));
+  for (std::size_t len = 0; len <= d.size(); ++len) {
+    const std::vector<std::uint8_t> in(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(len));
+    for (unsigned start = 0; start < 256; ++start) {
+      const auto reg = static_cast<std::uint8_t>(start);
+      ASSERT_EQ(crc8_update(reg, d.data(), len), crc_bitwise(in, reg, 0x00)) << len << " " << start;
+    }
+  }
+  // Every byte value in every position.
+  for (std::size_t pos = 0; pos < 16; ++pos) {
+    for (unsigned v = 0; v < 256; ++v) {
+      std::vector<std::uint8_t> z(16);
+      z[pos] = static_cast<std::uint8_t>(v);
+      ASSERT_EQ(crc8_update(0, z.data(), z.size()), crc_bitwise(z, 0x00, 0x00)) << pos;
+    }
   }
 }
 
@@ -105,6 +126,34 @@ TEST(E2eP01, CrcMatchesIndependentLayoutInEveryMode) {  // E2E-03
       EXPECT_EQ(e2e_p01_crc(c, ctr, d.data()), crc_bitwise(in, 0x00, 0x00))
           << "mode " << static_cast<int>(mode) << " counter " << int(ctr);
     }
+  }
+}
+
+// The same over random layouts: any data ID, mode, protected length and CRC byte.
+TEST(E2eP01, CrcMatchesIndependentLayoutOnRandomLayouts) {  // E2E-03
+  std::mt19937_64 rng(17);
+  for (int n = 0; n < 20000; ++n) {
+    std::array<std::uint8_t, 30> d{};
+    for (auto& x : d) x = static_cast<std::uint8_t>(rng());
+    E2eP01Config c;
+    c.data_id = static_cast<std::uint16_t>(rng());
+    c.data_id_mode = static_cast<E2eDataIdMode>(rng() % 4);
+    c.data_length_bits = static_cast<std::uint16_t>(8 * (2 + rng() % 29));
+    c.crc_offset_bits = static_cast<std::uint16_t>(8 * (rng() % (c.data_length_bits / 8)));
+    const auto counter = static_cast<std::uint8_t>(rng() % 15);
+    const auto lo = static_cast<std::uint8_t>(c.data_id & 0xFF);
+    const auto hi = static_cast<std::uint8_t>(c.data_id >> 8);
+    std::vector<std::uint8_t> in;
+    switch (c.data_id_mode) {
+      case E2eDataIdMode::kBoth: in = {lo, hi}; break;
+      case E2eDataIdMode::kAlt: in = {counter % 2 == 0 ? lo : hi}; break;
+      case E2eDataIdMode::kLow: in = {lo}; break;
+      case E2eDataIdMode::kNibble: in = {lo, 0}; break;
+    }
+    for (std::size_t i = 0; i < c.data_length_bits / 8u; ++i) {
+      if (i != c.crc_offset_bits / 8u) in.push_back(d[i]);
+    }
+    ASSERT_EQ(e2e_p01_crc(c, counter, d.data()), crc_bitwise(in, 0x00, 0x00)) << n;
   }
 }
 

@@ -1,8 +1,13 @@
 // Message encode/decode with E2E, at the limits, and the errors. Requirements: docs/sdd/can.md.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <random>
+#include <tuple>
+#include <vector>
 
 #include "fsw/can/dictionary.hpp"
 
@@ -25,6 +30,169 @@ M round_trip(const M& in) {
   const CodecResult d = decode(f, out);
   EXPECT_TRUE(d.ok()) << to_string(d.error) << " signal " << int(d.signal);
   return out;
+}
+
+using AllMessages = std::tuple<LockstepTick, RateTelemetry, DrillTelemetry, TorqueCommand,
+                               FswStatus, MassPropsA, MassPropsB, GroundCommand>;
+template <class F>
+void for_each_message_type(F&& f) {
+  std::apply([&](auto... m) { (f(m), ...); }, AllMessages{});
+}
+
+// Independent CRC route: MSB-first long division by 0x1D, bit by bit, from a zero register
+// (P01: data ID low, high, then the protected bytes after the CRC byte; docs/sdd/e2e.md).
+std::uint8_t p01_crc_bitwise(std::uint16_t data_id, const std::vector<std::uint8_t>& bytes) {
+  std::vector<std::uint8_t> in = {static_cast<std::uint8_t>(data_id & 0xFF),
+                                  static_cast<std::uint8_t>(data_id >> 8)};
+  in.insert(in.end(), bytes.begin() + 1, bytes.end());
+  unsigned reg = 0;
+  for (std::uint8_t b : in) {
+    for (int i = 7; i >= 0; --i) {
+      const unsigned top = ((reg >> 7) ^ (b >> i)) & 1u;
+      reg = (reg << 1) & 0xFFu;
+      if (top != 0) reg ^= 0x1Du;
+    }
+  }
+  return static_cast<std::uint8_t>(reg);
+}
+
+std::vector<std::uint8_t> payload(const CanFrame& f) { return {f.data.begin(), f.data.begin() + f.len}; }
+
+// Frames written out by hand from docs/icd.md's layout (CRC byte 0, counter low nibble of
+// byte 1, little-endian fields), the CRC by long division.
+TEST(Dictionary, FramesMatchHandComputedBytes) {  // CAN-12
+  TorqueCommand t;
+  t.cycle = 0x01020304;
+  t.mode = FswMode::kActive;
+  t.torque_Nm = Vec3(1.5, -0.002, 0.0);
+  t.saturated_axes = 5;
+  std::vector<std::uint8_t> want = {
+      0x00, 0x10,              // CRC, TRQ_Mode 1 in the high nibble, counter 0
+      0x04, 0x03, 0x02, 0x01,  // TRQ_Cycle, bit 16
+      0xDC, 0x05, 0x00, 0x00,  // TRQ_X, bit 48: 1500 mN.m
+      0xFE, 0xFF, 0xFF, 0xFF,  // TRQ_Y, bit 80: -2
+      0x00, 0x00, 0x00, 0x00,  // TRQ_Z, bit 112
+      0x05, 0x00};             // TRQ_Saturated, bit 144; padding
+  ASSERT_EQ(want.size(), 20u);
+  E2eP01ProtectState tx;
+  CanFrame f;
+  ASSERT_TRUE(encode_protected(t, tx, f).ok());
+  want[0] = p01_crc_bitwise(kIdTorqueCommand, want);
+  EXPECT_EQ(payload(f), want);
+  EXPECT_EQ(f.id, 0x130u);
+  EXPECT_EQ(f.flags, kFlagFd);
+  ASSERT_TRUE(encode_protected(t, tx, f).ok());  // the next frame: counter 1
+  want[1] = 0x11;
+  want[0] = p01_crc_bitwise(kIdTorqueCommand, want);
+  EXPECT_EQ(payload(f), want);
+  // And back from the hand-written bytes.
+  TorqueCommand back;
+  ASSERT_TRUE(decode(f, back).ok());
+  EXPECT_EQ(back.cycle, t.cycle);
+  EXPECT_EQ(back.mode, FswMode::kActive);
+  EXPECT_EQ(back.saturated_axes, 5);
+  EXPECT_NEAR(back.torque_Nm.x(), 1.5, 1e-15);
+  EXPECT_NEAR(back.torque_Nm.y(), -0.002, 1e-18);
+  EXPECT_EQ(back.torque_Nm.z(), 0.0);
+
+  // Ground command: GCMD_Command a whole byte at bit 16, GCMD_Sequence at bit 32.
+  std::vector<std::uint8_t> g = {0x00, 0x00, 0x01, 0x00, 0xD4, 0xC3, 0xB2, 0xA1};
+  g[0] = p01_crc_bitwise(kIdGroundCommand, g);
+  E2eP01ProtectState gtx;
+  ASSERT_TRUE(encode_protected(GroundCommand{GroundCommandCode::kArm, 0xA1B2C3D4u}, gtx, f).ok());
+  EXPECT_EQ(payload(f), g);
+
+  // Rate telemetry: RATE_SensorOk bit 12, RATE_X at bit 48 in nrad/s (signed).
+  RateTelemetry r;
+  r.sample = 0x0A0B0C0D;
+  r.sensor_ok = true;
+  r.rate_radps = Vec3(-1e-9, 2.0, -2.0);
+  std::vector<std::uint8_t> w = {
+      0x00, 0x10,              // CRC, RATE_SensorOk (bit 12), counter 0
+      0x0D, 0x0C, 0x0B, 0x0A,  // RATE_Sample
+      0xFF, 0xFF, 0xFF, 0xFF,  // RATE_X -1 nrad/s
+      0x00, 0x94, 0x35, 0x77,  // RATE_Y 2e9 nrad/s
+      0x00, 0x6C, 0xCA, 0x88,  // RATE_Z -2e9 nrad/s
+      0x00, 0x00};
+  w[0] = p01_crc_bitwise(kIdRateTelemetry, w);
+  E2eP01ProtectState rtx;
+  ASSERT_TRUE(encode_protected(r, rtx, f).ok());
+  EXPECT_EQ(payload(f), w);
+}
+
+TEST(Dictionary, EveryStructFieldIsOneDataSignalInTableOrder) {  // CAN-11
+  for_each_message_type([](auto m) {
+    using M = decltype(m);
+    const MessageDef& d = def_of<M>();
+    std::size_t fields = 0;
+    MessageTraits<M>::fields(m, [&](auto&, auto&...) { ++fields; });
+    std::size_t data = 0;
+    for (std::uint8_t i = 0; i < d.signal_count; ++i) data += d.signals[i].role == SignalRole::kData;
+    EXPECT_EQ(fields, data) << d.name;
+    EXPECT_LE(data, kMaxDataSignals) << d.name;
+  });
+}
+
+// Each signal at its limits (and one step inside) survives the struct's field types: the
+// frame decoded into the struct encodes to the same bytes.
+TEST(Dictionary, LimitsSurviveTheStructFields) {  // CAN-11
+  for_each_message_type([](auto m) {
+    using M = decltype(m);
+    const MessageDef& d = def_of<M>();
+    for (int which = 0; which < 4; ++which) {
+      SignalValues v{};
+      std::size_t k = 0;
+      for (std::uint8_t i = 0; i < d.signal_count; ++i) {
+        const SignalDef& s = d.signals[i];
+        if (s.role != SignalRole::kData) continue;
+        const double steps[] = {s.min, s.max, s.min + s.factor, s.max - s.factor};
+        v[k++] = steps[which];
+      }
+      CanFrame f, g;
+      ASSERT_TRUE(encode_values(d, v, f).ok()) << d.name;
+      ASSERT_TRUE(decode(f, m).ok()) << d.name;
+      ASSERT_TRUE(encode(m, g).ok()) << d.name;
+      EXPECT_EQ(payload(g), payload(f)) << d.name << " " << which;
+    }
+  });
+}
+
+// Random in-range values: decode(encode(m)) is m within half a step per signal (integers
+// exactly), and encoding what was decoded gives the same frame.
+TEST(Dictionary, RandomValuesRoundTripWithinHalfAStep) {  // CAN-04
+  std::mt19937_64 rng(7);
+  for_each_message_type([&](auto m) {
+    using M = decltype(m);
+    const MessageDef& d = def_of<M>();
+    for (int n = 0; n < 2000; ++n) {
+      SignalValues v{};
+      std::size_t k = 0;
+      for (std::uint8_t i = 0; i < d.signal_count; ++i) {
+        const SignalDef& s = d.signals[i];
+        if (s.role != SignalRole::kData) continue;
+        v[k++] = s.factor == 1.0
+                     ? static_cast<double>(std::uniform_int_distribution<std::int64_t>(s.raw_lo, s.raw_hi)(rng))
+                     : std::uniform_real_distribution<double>(s.min, s.max)(rng);
+      }
+      CanFrame f, g;
+      ASSERT_TRUE(encode_values(d, v, f).ok());
+      ASSERT_TRUE(decode(f, m).ok());
+      SignalValues back{};
+      k = 0;
+      MessageTraits<M>::fields(m, [&](const auto& field, const auto&...) {
+        back[k++] = detail::to_phys(field);
+      });
+      k = 0;
+      for (std::uint8_t i = 0; i < d.signal_count; ++i) {
+        const SignalDef& s = d.signals[i];
+        if (s.role != SignalRole::kData) continue;
+        EXPECT_LE(std::fabs(back[k] - v[k]), 0.5 * s.factor * (1 + 1e-9)) << s.name;
+        ++k;
+      }
+      ASSERT_TRUE(encode(m, g).ok());
+      ASSERT_EQ(payload(g), payload(f)) << d.name;
+    }
+  });
 }
 
 TEST(Dictionary, RateTelemetryAtLimitsAndResolution) {  // CAN-04

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include "fsw/can/dictionary.hpp"
 #include "fsw/can/signal.hpp"
@@ -30,6 +32,64 @@ TEST(Signal, PutGetRawRoundTripAtEveryOffsetAndLength) {  // CAN-03
         ASSERT_EQ((d[b / 8] >> (b % 8)) & 1, (before[b / 8] >> (b % 8)) & 1) << b;
       }
     }
+  }
+}
+
+// Independent route: the Intel layout's definition, one bit at a time.
+void ref_put_raw(std::uint8_t* data, unsigned start_bit, unsigned length, std::uint64_t raw) {
+  for (unsigned k = 0; k < length; ++k) {
+    const unsigned b = start_bit + k;
+    const auto bit = static_cast<std::uint8_t>(1u << (b % 8));
+    data[b / 8] = ((raw >> k) & 1u) != 0 ? static_cast<std::uint8_t>(data[b / 8] | bit)
+                                         : static_cast<std::uint8_t>(data[b / 8] & ~bit);
+  }
+}
+
+TEST(Signal, BitFieldsMatchBitByBitReferenceAnywhereInAnFdFrame) {  // CAN-03
+  std::mt19937_64 rng(3);
+  for (std::uint8_t len = 1; len <= 64; ++len) {
+    for (std::uint16_t start = 0; start + len <= 8 * kMaxFdLen; ++start) {
+      std::array<std::uint8_t, kMaxFdLen> a{}, b{};
+      for (std::size_t i = 0; i < a.size(); ++i) a[i] = b[i] = static_cast<std::uint8_t>(rng());
+      const std::uint64_t raw = rng() >> (64 - len);
+      put_raw(a.data(), start, len, raw);
+      ref_put_raw(b.data(), start, len, raw);
+      ASSERT_EQ(a, b) << start << "/" << int(len);
+      ASSERT_EQ(get_raw(a.data(), start, len), raw) << start << "/" << int(len);
+    }
+  }
+}
+
+// The encoder's rounding is std::llround's (half away from zero), at the hard cases: ties,
+// the double just below one half, above 2^52, and random magnitudes up to 2^63.
+TEST(Signal, RoundingIsLlround) {  // CAN-04
+  std::vector<double> v = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994,
+                           -0.49999999999999994, 5e-324, -5e-324, 4503599627370495.5,
+                           -4503599627370495.5, 4503599627370497.0, 9007199254740993.0,
+                           4611686018427387904.0, -9223372036854774784.0,
+                           9223372036854774784.0};
+  for (double k : {0.0, 1.0, 2.0, 3.0, 1e6, 2147483647.0, 4294967295.0, 4503599627370494.0}) {
+    for (double x : {k + 0.5, -k - 0.5, k, -k}) {
+      double up = x, down = x;
+      for (int u = 0; u < 3; ++u) {
+        up = std::nextafter(up, 1e300);
+        down = std::nextafter(down, -1e300);
+        v.push_back(up);
+        v.push_back(down);
+      }
+      v.push_back(x);
+    }
+  }
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(1.0, 2.0), wide(-1e6, 1e6);
+  for (int i = 0; i < 100000; ++i) {
+    const double m = std::ldexp(unit(rng), static_cast<int>(rng() % 1136) - 1074);
+    v.push_back(rng() % 2 == 0 ? m : -m);
+    v.push_back(std::round(wide(rng)) + (rng() % 2 == 0 ? 0.5 : -0.5));
+  }
+  for (double x : v) {
+    ASSERT_LT(std::fabs(x), 9223372036854775808.0);
+    ASSERT_EQ(round_to_int64(x), std::llround(x)) << std::hexfloat << x;
   }
 }
 

@@ -95,6 +95,21 @@ TEST(Candump, ParsesLowerCaseAndCrLf) {  // CAN-21
   EXPECT_EQ(r.frame.len, 0);
 }
 
+// candump -x writes " R" (received) or " T" (sent by the logging host) after the data, in
+// log format too (can-utils candump.c, extra_info).
+TEST(Candump, AcceptsCandumpDirectionToken) {  // CAN-25
+  CandumpRecord r;
+  ASSERT_TRUE(parse("(1700000000.000001) vcan0 130##1DEAD R\n", r).ok());
+  EXPECT_EQ(r.direction, CandumpDirection::kReceived);
+  EXPECT_EQ(r.frame.len, 2);
+  EXPECT_EQ(r.frame.data[1], 0xAD);
+  ASSERT_TRUE(parse("(1.000001) can0 12345678#00 T", r).ok());
+  EXPECT_EQ(r.direction, CandumpDirection::kTransmitted);
+  EXPECT_TRUE(r.frame.is_extended());
+  ASSERT_TRUE(parse("(1.000001) can0 123#00", r).ok());
+  EXPECT_EQ(r.direction, CandumpDirection::kUnknown);
+}
+
 TEST(Candump, ReportsWhatAndWhere) {  // CAN-22
   struct Case {
     const char* line;
@@ -118,7 +133,11 @@ TEST(Candump, ReportsWhatAndWhere) {  // CAN-22
       {"(1.000001) vcan0 123##0000000000000000000", CandumpError::kLength, 41},  // 9 bytes
       {"(1.000001) vcan0 123#R", CandumpError::kUnsupported, 21},
       {"(1.000001) vcan0 20000004#0000000000000000", CandumpError::kUnsupported, 25},
-      {"(1.000001) vcan0 123#00 T", CandumpError::kTrailing, 23},
+      {"(1.000001) vcan0 123#00 X", CandumpError::kTrailing, 23},
+      {"(1.000001) vcan0 123#00 RT", CandumpError::kTrailing, 23},
+      {"(1.000001) vcan0 123#00  R", CandumpError::kTrailing, 23},
+      {"(1.000001) vcan0 123#00 r", CandumpError::kTrailing, 23},
+      {"(1.000001) vcan0 123#00 R 1", CandumpError::kTrailing, 23},
   };
   for (const Case& c : cases) {
     CandumpRecord r;
