@@ -119,7 +119,7 @@ void register_sim(CLI::App& app) {
   sub->add_flag("--no-plots", o->no_plots, "skip the PNG plots");
   sub->add_option("--log-epoch", o->log_epoch,
                   "bus.log timestamps from this Unix time: whole seconds, or 'now' (default 0: "
-                  "from 0, which log2asc of can-utils before 2023.03 cannot take)");
+                  "from 0, which log2asc of can-utils before 2025.01 cannot take)");
   sub->add_option("--rt-priority", o->rt_priority,
                   "SCHED_FIFO priority 1..99 and locked memory for the simulator (0: none, the "
                   "default); fails if not permitted");

@@ -38,7 +38,7 @@ struct RunOptions {
   std::int64_t timeout_ns{2'000'000'000};  ///< lockstep: longest wait for a cycle's frames
   std::string iface{"vcan0"};      ///< interface name written in the candump log
   /// Added to every bus-log timestamp (ns since the Unix epoch of the log's time 0). With 0
-  /// the log starts at (0000000000.000000), which log2asc before can-utils 2023.03 takes as
+  /// the log starts at (0000000000.000000), which log2asc before can-utils 2025.01 takes as
   /// "no start time yet" and answers with a header per line of the first second.
   std::int64_t log_epoch_ns{0};
 };

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -183,6 +185,57 @@ TEST(SimLoop, ReplayReproducesLoggedCommandsAndFindsAChange) {
   const sim::ReplayResult bad = sim::replay(changed, cfg, st::reference_design());
   EXPECT_EQ(bad.mismatches, 1u);
   EXPECT_NE(bad.first_mismatch.find("logged"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+// SIM-12, CAN-25: with --log-epoch the bus log is the same log shifted by the epoch; it
+// replays as before, also with candump -x's direction token after every line; and can-utils'
+// log2asc writes its header once (from 0 it writes one per line of the first second).
+TEST(SimLoop, EpochLogIsShiftedReplaysWithDirectionTokensAndSuitsLog2asc) {
+  const auto s = st::reference_scenario();
+  const auto cfg = st::reference_fsw_config();
+  const LoopRun zero = run_inproc(s, 5.0);
+  sim::InprocLink link(cfg, st::reference_design());
+  sim::RunOptions o;
+  o.cycle_s = cfg.sample_time_s;
+  o.duration_s = 5.0;
+  o.log_epoch_ns = 1'700'000'000'000'000'000;
+  std::ostringstream csv, log;
+  (void)sim::run_closed_loop(s, s.sim.params, link, o, {&csv, &log});
+  std::istringstream a(zero.log), b(log.str());
+  std::string la, lb, with_token;
+  std::size_t lines = 0;
+  while (std::getline(a, la) && std::getline(b, lb)) {
+    // (0000000012.300000) -> (1700000012.300000): the same line with the seconds shifted.
+    ASSERT_EQ(std::stoll(lb.substr(1, 10)) - std::stoll(la.substr(1, 10)), 1'700'000'000) << lb;
+    ASSERT_EQ(lb.substr(11), la.substr(11));
+    with_token += lb + (lines % 2 == 0 ? " R\n" : " T\n");
+    ++lines;
+  }
+  EXPECT_FALSE(std::getline(b, lb)) << "the epoch log is longer";
+  ASSERT_GT(lines, 100u);
+
+  const auto dir = std::filesystem::temp_directory_path() / "spinhold_sim_epoch_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "bus.log").string();
+  std::ofstream(path) << with_token;
+  const sim::ReplayResult r = sim::replay(sim::read_candump_file(path), cfg, st::reference_design());
+  EXPECT_EQ(r.cycles, static_cast<std::uint64_t>(cycles_of(s, 5.0)));
+  EXPECT_EQ(r.mismatches, 0u) << r.first_mismatch;
+
+  if (std::filesystem::exists("/usr/bin/log2asc")) {
+    auto headers = [&](const std::string& content) {
+      const std::string in = (dir / "in.log").string(), out = (dir / "out.asc").string();
+      std::ofstream(in) << content;
+      const std::string cmd = "/usr/bin/log2asc -I " + in + " -O " + out + " vcan0";
+      EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+      std::ifstream asc(out);
+      int n = 0;
+      for (std::string l; std::getline(asc, l);) n += l.rfind("date ", 0) == 0 ? 1 : 0;
+      return n;
+    };
+    EXPECT_EQ(headers(log.str()), 1);
+  }
   std::filesystem::remove_all(dir);
 }
 
