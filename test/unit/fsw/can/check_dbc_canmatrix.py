@@ -43,7 +43,7 @@ def main():
             phys = float(decoded[col[1]].phys_value)
             given, cpp = float(col[2]), float(col[3])
             if not math.isclose(phys, cpp, rel_tol=1e-12, abs_tol=1e-9 * float(s.factor)):
-                errors.append(f"{frame.name}.{col[1]}: frame {col[2]}: canmatrix decodes {phys}, "
+                errors.append(f"{frame.name}.{col[1]}: {col[2]} encoded: canmatrix decodes {phys}, "
                               f"C++ {cpp}")
             if abs(phys - given) > 0.5 * float(s.factor) * (1 + 1e-9):
                 errors.append(f"{frame.name}.{col[1]}: {given} encoded, canmatrix decodes {phys} "
