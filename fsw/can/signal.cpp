@@ -16,34 +16,34 @@ const char* to_string(CodecError e) {
   return "?";
 }
 
-// Both walk the field a byte chunk at a time: at most 9 iterations for 64 bits.
+// Both walk the bytes the field touches (1..9). In byte i of them (counted from the field's
+// first byte) lie the field's bits from 8 i - shift on, where shift = start_bit % 8.
+namespace {
+std::uint64_t field_mask(std::uint8_t length) {
+  return length >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << length) - 1u;
+}
+}  // namespace
+
 void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length, std::uint64_t raw) {
-  unsigned done = 0;
-  unsigned pos = start_bit;
-  while (done < length) {
-    const unsigned bit = pos % 8;
-    const unsigned take = (8 - bit) < (length - done) ? (8 - bit) : (length - done);
-    const auto mask = static_cast<std::uint8_t>(((1u << take) - 1u) << bit);
-    const auto chunk = static_cast<std::uint8_t>(((raw >> done) << bit) & mask);
-    data[pos / 8] = static_cast<std::uint8_t>((data[pos / 8] & ~mask) | chunk);
-    done += take;
-    pos += take;
+  const unsigned shift = start_bit % 8u;
+  const unsigned bytes = (shift + length + 7u) / 8u;
+  const std::uint64_t mask = field_mask(length);
+  raw &= mask;
+  std::uint8_t* const p = data + start_bit / 8u;
+  p[0] = static_cast<std::uint8_t>((p[0] & ~(mask << shift)) | (raw << shift));
+  for (unsigned i = 1; i < bytes; ++i) {
+    const unsigned from = 8u * i - shift;  // 1..63
+    p[i] = static_cast<std::uint8_t>((p[i] & ~(mask >> from)) | (raw >> from));
   }
 }
 
 std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length) {
-  std::uint64_t raw = 0;
-  unsigned done = 0;
-  unsigned pos = start_bit;
-  while (done < length) {
-    const unsigned bit = pos % 8;
-    const unsigned take = (8 - bit) < (length - done) ? (8 - bit) : (length - done);
-    const std::uint64_t chunk = (static_cast<unsigned>(data[pos / 8]) >> bit) & ((1u << take) - 1u);
-    raw |= chunk << done;
-    done += take;
-    pos += take;
-  }
-  return raw;
+  const unsigned shift = start_bit % 8u;
+  const unsigned bytes = (shift + length + 7u) / 8u;
+  const std::uint8_t* const p = data + start_bit / 8u;
+  std::uint64_t raw = std::uint64_t{p[0]} >> shift;
+  for (unsigned i = 1; i < bytes; ++i) raw |= std::uint64_t{p[i]} << (8u * i - shift);
+  return raw & field_mask(length);
 }
 
 CodecError encode_signal(const SignalDef& s, double phys, std::uint8_t* data) {

@@ -120,16 +120,23 @@ TEST(Dictionary, FramesMatchHandComputedBytes) {  // CAN-12
   EXPECT_EQ(payload(f), w);
 }
 
+// The data signals of d (E2E signals left out), in table order.
+std::vector<const SignalDef*> data_signals(const MessageDef& d) {
+  std::vector<const SignalDef*> out;
+  for (std::uint8_t i = 0; i < d.signal_count; ++i) {
+    if (d.signals[i].role == SignalRole::kData) out.push_back(&d.signals[i]);
+  }
+  return out;
+}
+
 TEST(Dictionary, EveryStructFieldIsOneDataSignalInTableOrder) {  // CAN-11
   for_each_message_type([](auto m) {
     using M = decltype(m);
     const MessageDef& d = def_of<M>();
     std::size_t fields = 0;
     MessageTraits<M>::fields(m, [&](auto&, auto&...) { ++fields; });
-    std::size_t data = 0;
-    for (std::uint8_t i = 0; i < d.signal_count; ++i) data += d.signals[i].role == SignalRole::kData;
-    EXPECT_EQ(fields, data) << d.name;
-    EXPECT_LE(data, kMaxDataSignals) << d.name;
+    EXPECT_EQ(fields, data_signals(d).size()) << d.name;
+    EXPECT_LE(fields, kMaxDataSignals) << d.name;
   });
 }
 
@@ -142,10 +149,8 @@ TEST(Dictionary, LimitsSurviveTheStructFields) {  // CAN-11
     for (int which = 0; which < 4; ++which) {
       SignalValues v{};
       std::size_t k = 0;
-      for (std::uint8_t i = 0; i < d.signal_count; ++i) {
-        const SignalDef& s = d.signals[i];
-        if (s.role != SignalRole::kData) continue;
-        const double steps[] = {s.min, s.max, s.min + s.factor, s.max - s.factor};
+      for (const SignalDef* s : data_signals(d)) {
+        const double steps[] = {s->min, s->max, s->min + s->factor, s->max - s->factor};
         v[k++] = steps[which];
       }
       CanFrame f, g;
@@ -165,29 +170,24 @@ TEST(Dictionary, RandomValuesRoundTripWithinHalfAStep) {  // CAN-04
     using M = decltype(m);
     const MessageDef& d = def_of<M>();
     for (int n = 0; n < 2000; ++n) {
+      const std::vector<const SignalDef*> sig = data_signals(d);
       SignalValues v{};
-      std::size_t k = 0;
-      for (std::uint8_t i = 0; i < d.signal_count; ++i) {
-        const SignalDef& s = d.signals[i];
-        if (s.role != SignalRole::kData) continue;
-        v[k++] = s.factor == 1.0
-                     ? static_cast<double>(std::uniform_int_distribution<std::int64_t>(s.raw_lo, s.raw_hi)(rng))
-                     : std::uniform_real_distribution<double>(s.min, s.max)(rng);
+      for (std::size_t k = 0; k < sig.size(); ++k) {
+        const SignalDef& s = *sig[k];
+        v[k] = s.factor == 1.0
+                   ? static_cast<double>(std::uniform_int_distribution<std::int64_t>(s.raw_lo, s.raw_hi)(rng))
+                   : std::uniform_real_distribution<double>(s.min, s.max)(rng);
       }
       CanFrame f, g;
       ASSERT_TRUE(encode_values(d, v, f).ok());
       ASSERT_TRUE(decode(f, m).ok());
       SignalValues back{};
-      k = 0;
+      std::size_t j = 0;
       MessageTraits<M>::fields(m, [&](const auto& field, const auto&...) {
-        back[k++] = detail::to_phys(field);
+        back[j++] = detail::to_phys(field);
       });
-      k = 0;
-      for (std::uint8_t i = 0; i < d.signal_count; ++i) {
-        const SignalDef& s = d.signals[i];
-        if (s.role != SignalRole::kData) continue;
-        EXPECT_LE(std::fabs(back[k] - v[k]), 0.5 * s.factor * (1 + 1e-9)) << s.name;
-        ++k;
+      for (std::size_t k = 0; k < sig.size(); ++k) {
+        EXPECT_LE(std::fabs(back[k] - v[k]), 0.5 * sig[k]->factor * (1 + 1e-9)) << sig[k]->name;
       }
       ASSERT_TRUE(encode(m, g).ok());
       ASSERT_EQ(payload(g), payload(f)) << d.name;
