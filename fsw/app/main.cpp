@@ -3,15 +3,18 @@
 // cycle, the modes and the lockstep protocol.
 //
 //   spinhold-fsw --can IFACE --config FILE [--lockstep] [--rt-priority N] [--timing-log FILE]
+//   (options also as --opt=value; --version, --help)
 //
-// Exit status: 2 for bad arguments or configuration (or a timing log that cannot be
-// created), 1 if the CAN interface or the required real-time setup fails, or the timing log
-// cannot be written at the end; otherwise it runs until SIGTERM or SIGINT, ends after the
-// cycle in progress and exits 0.
+// Exit status: 2 for bad arguments or configuration, a timing log that cannot be created or
+// a CAN interface that cannot be opened (as `spinhold sim`), 1 if the required real-time setup
+// fails or the timing log cannot be written at the end; otherwise it runs until SIGTERM or
+// SIGINT, ends after the cycle in progress and exits 0.
 #include <array>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
+
+#include <getopt.h>  // command-line parsing only (libc, before the task starts)
 
 #include "bsp/clock.hpp"
 #include "bsp/file.hpp"
@@ -47,13 +50,15 @@ struct Msg {
 
 constexpr const char* kUsage =
     "usage: spinhold-fsw --can IFACE --config FILE [--lockstep] [--rt-priority N]\n"
-    "                    [--timing-log FILE]\n"
+    "                    [--timing-log FILE] | --version | --help\n"
+    "  (each option also as --opt=value)\n"
     "  --can IFACE        SocketCAN interface (CAN FD), e.g. vcan0\n"
     "  --config FILE      flight configuration (key = value lines, docs/fsw.md)\n"
     "  --lockstep         run one cycle per lockstep tick frame from the simulator\n"
     "  --rt-priority N    SCHED_FIFO priority 1..99 and locked memory (0: none, default)\n"
     "  --timing-log FILE  free-running: each cycle's start and command latency from its\n"
-    "                     release, written to FILE when stopped (SIGTERM or SIGINT)\n";
+    "                     release, written to FILE when stopped (SIGTERM or SIGINT)\n"
+    "  --version          print the version and exit\n";
 
 int usage_error(const char* what) {
   bsp::write_stderr(Msg().add("spinhold-fsw: ").add(what).add("\n").text);
@@ -70,30 +75,44 @@ struct Args {
 };
 
 int parse_args(int argc, char** argv, Args& a) {
-  for (int i = 1; i < argc; ++i) {
-    const char* s = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (std::strcmp(s, "--can") == 0 && has_value) {
-      a.iface = argv[++i];
-    } else if (std::strcmp(s, "--config") == 0 && has_value) {
-      a.config = argv[++i];
-    } else if (std::strcmp(s, "--lockstep") == 0) {
-      a.lockstep = true;
-    } else if (std::strcmp(s, "--rt-priority") == 0 && has_value) {
-      const char* v = argv[++i];
-      const char* end = v + std::strlen(v);
-      const auto r = std::from_chars(v, end, a.rt_priority);
-      if (r.ec != std::errc{} || r.ptr != end || a.rt_priority < 0 || a.rt_priority > 99)
-        return usage_error("--rt-priority: expected an integer in [0, 99]");
-    } else if (std::strcmp(s, "--timing-log") == 0 && has_value) {
-      a.timing_log = argv[++i];
-    } else if (std::strcmp(s, "--help") == 0 || std::strcmp(s, "-h") == 0) {
-      bsp::write_stdout(kUsage);
-      return 0;
-    } else {
-      return usage_error(Msg().add("unknown or incomplete argument '").add(s).add("'").text);
+  enum : int { kCan = 1, kConfig, kLockstep, kRtPriority, kTimingLog, kHelp, kVersion };
+  static const option kOptions[] = {
+      {"can", required_argument, nullptr, kCan},
+      {"config", required_argument, nullptr, kConfig},
+      {"lockstep", no_argument, nullptr, kLockstep},
+      {"rt-priority", required_argument, nullptr, kRtPriority},
+      {"timing-log", required_argument, nullptr, kTimingLog},
+      {"help", no_argument, nullptr, kHelp},
+      {"version", no_argument, nullptr, kVersion},
+      {nullptr, 0, nullptr, 0}};
+  opterr = 0;  // our messages, not getopt's
+  for (;;) {
+    const int previous = optind;
+    const int c = getopt_long(argc, argv, "+h", kOptions, nullptr);
+    if (c == -1) break;
+    switch (c) {
+      case kCan: a.iface = optarg; break;
+      case kConfig: a.config = optarg; break;
+      case kLockstep: a.lockstep = true; break;
+      case kRtPriority: {
+        const char* end = optarg + std::strlen(optarg);
+        const auto r = std::from_chars(optarg, end, a.rt_priority);
+        if (r.ec != std::errc{} || r.ptr != end || a.rt_priority < 0 || a.rt_priority > 99)
+          return usage_error("--rt-priority: expected an integer in [0, 99]");
+        break;
+      }
+      case kTimingLog: a.timing_log = optarg; break;
+      case kHelp:
+      case 'h': bsp::write_stdout(kUsage); return 0;
+      case kVersion: bsp::write_stdout("spinhold-fsw " SPINHOLD_VERSION "\n"); return 0;
+      default: {  // unknown, ambiguous, or missing its value
+        const char* bad = previous < argc ? argv[previous] : "?";
+        return usage_error(Msg().add("unknown or incomplete argument '").add(bad).add("'").text);
+      }
     }
   }
+  if (optind < argc)
+    return usage_error(Msg().add("unexpected argument '").add(argv[optind]).add("'").text);
   if (a.iface == nullptr) return usage_error("--can IFACE is required");
   if (a.config == nullptr) return usage_error("--config FILE is required");
   return -1;  // go on
@@ -305,7 +324,7 @@ int main(int argc, char** argv) {
   const bsp::OpenResult o = port.open(cc);
   if (!o.ok()) {
     bsp::write_stderr(Msg().add("spinhold-fsw: --can ").add(args.iface).add(": ").add(o.message).add("\n").text);
-    return 1;
+    return 2;
   }
   bsp::RtConfig rt;
   rt.priority = args.rt_priority;

@@ -1,6 +1,6 @@
 // spinhold sim SCENARIO [--can IFACE] [--lockstep | --realtime [--speed X]] [--inproc]
 //                       [--out DIR] [--fsw-config FILE] [--duration S] [--timeout-ms N]
-//                       [--no-plots] [--rt-priority N]
+//                       [--no-plots] [--progress] [--rt-priority N]
 // The closed loop against the flight software (docs/sim.md, SIM-01).
 #include <iostream>
 #include <memory>
@@ -24,6 +24,7 @@ struct SimCliOptions {
   double duration_s{0.0};
   int timeout_ms{2000};
   bool no_plots{false};
+  bool progress{false};
   int rt_priority{0};
 };
 
@@ -52,6 +53,7 @@ void run_sim(SimCliOptions& o) {
   s.run.duration_s = o.duration_s;
   s.run.timeout_ns = static_cast<std::int64_t>(o.timeout_ms) * 1000000;
   s.plots = !o.no_plots;
+  s.progress = o.progress || o.realtime;
   nlohmann::json summary;
   try {
     summary = simulator::run_session(s);
@@ -96,6 +98,8 @@ void register_sim(CLI::App& app) {
   sub->add_option("--timeout-ms", o->timeout_ms,
                   "lockstep: longest wait for the FSW's answer to a tick (default 2000)");
   sub->add_flag("--no-plots", o->no_plots, "skip the PNG plots");
+  sub->add_flag("--progress", o->progress,
+                "a progress line on stderr (always on with --realtime)");
   sub->add_option("--rt-priority", o->rt_priority,
                   "SCHED_FIFO priority 1..99 and locked memory for the simulator (0: none, the "
                   "default); fails if not permitted");

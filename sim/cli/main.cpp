@@ -5,6 +5,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"spinhold: ground tools for the asteroid spin-hold controller"};
+  app.set_version_flag("--version", "spinhold " SPINHOLD_VERSION);
   spinhold::cli::register_massprops(app);
   spinhold::cli::register_synth(app);
   spinhold::cli::register_sim(app);

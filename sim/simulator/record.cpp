@@ -29,20 +29,27 @@ void inertia(std::ostream& out, const Mat3& m) {
 }  // namespace
 
 void write_csv_header(std::ostream& out) {
-  out << "t_s,omega_x_radps,omega_y_radps,omega_z_radps,"
-         "omega_ref_x_radps,omega_ref_y_radps,omega_ref_z_radps,"
-         "err_x_radps,err_y_radps,err_z_radps,err_norm_radps,attitude_err_deg,"
-         "cmd_x_Nm,cmd_y_Nm,cmd_z_Nm,applied_x_Nm,applied_y_Nm,applied_z_Nm,"
-         "ff_ideal_x_Nm,ff_ideal_y_Nm,ff_ideal_z_Nm,saturated,"
-         "I_true_xx,I_true_yy,I_true_zz,I_true_xy,I_true_xz,I_true_yz,"
-         "cg_true_x_m,cg_true_y_m,cg_true_z_m,mass_true_kg,"
-         "I_est_xx,I_est_yy,I_est_zz,I_est_xy,I_est_xz,I_est_yz,"
-         "cg_est_x_m,cg_est_y_m,cg_est_z_m,mass_est_kg,density_scale_est,mode,fault_bits\n";
+  // <quantity>[_<qualifier>]_<unit>[_<component>], as `spinhold massprops` names its columns;
+  // counts, flags and enums have no unit.
+  out << "cycle,t_s,omega_radps_x,omega_radps_y,omega_radps_z,"
+         "omega_ref_radps_x,omega_ref_radps_y,omega_ref_radps_z,"
+         "rate_error_radps_x,rate_error_radps_y,rate_error_radps_z,rate_error_norm_radps,"
+         "attitude_error_deg,"
+         "torque_command_Nm_x,torque_command_Nm_y,torque_command_Nm_z,"
+         "torque_applied_Nm_x,torque_applied_Nm_y,torque_applied_Nm_z,"
+         "torque_ff_ideal_Nm_x,torque_ff_ideal_Nm_y,torque_ff_ideal_Nm_z,saturated,"
+         "inertia_G_true_kgm2_xx,inertia_G_true_kgm2_yy,inertia_G_true_kgm2_zz,"
+         "inertia_G_true_kgm2_xy,inertia_G_true_kgm2_xz,inertia_G_true_kgm2_yz,"
+         "barycenter_true_m_x,barycenter_true_m_y,barycenter_true_m_z,mass_true_kg,"
+         "inertia_G_est_kgm2_xx,inertia_G_est_kgm2_yy,inertia_G_est_kgm2_zz,"
+         "inertia_G_est_kgm2_xy,inertia_G_est_kgm2_xz,inertia_G_est_kgm2_yz,"
+         "barycenter_est_m_x,barycenter_est_m_y,barycenter_est_m_z,mass_est_kg,"
+         "density_scale_est,mode,fault_bits\n";
 }
 
 void write_csv_row(std::ostream& out, const CycleRecord& r) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", r.t_s);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%lld,%.17g", static_cast<long long>(r.cycle), r.t_s);
   out << buf;
   const Vec3 err = r.omega_radps - r.omega_ref_radps;
   vec(out, r.omega_radps);
@@ -131,32 +138,56 @@ void write_plots(const std::string& dir) {
   {
     std::ofstream gp(script);
     if (!gp) throw std::runtime_error("cannot write " + script);
-    gp << "set datafile separator ','\n"
-          "set terminal png size 1200,700\n"
-          "set key outside right\n"
-          "set grid\n"
-          "set xlabel 'time [s]'\n"
-          "set output 'rate_error.png'\n"
-          "set title 'rate error |w - w_ref|'\n"
-          "set ylabel 'rad/s'\n"
-          "plot 'timeseries.csv' every ::1 using 1:8 with lines title 'x', '' every ::1 using 1:9 "
-          "with lines title 'y', '' every ::1 using 1:10 with lines title 'z', '' every ::1 "
-          "using 1:11 with lines lw 2 title '|e|'\n"
-          "set output 'torque.png'\n"
-          "set title 'torque: commanded (thin) and applied (thick)'\n"
-          "set ylabel 'N m'\n"
-          "plot for [i=0:2] 'timeseries.csv' every ::1 using 1:(column(13+i)) with lines "
-          "title sprintf('cmd %s', word('x y z', i+1)), for [i=0:2] '' every ::1 using "
-          "1:(column(16+i)) with lines lw 2 title sprintf('applied %s', word('x y z', i+1)), "
-          "for [i=0:2] '' every ::1 using 1:(column(19+i)) with lines dt 2 title "
-          "sprintf('ideal ff %s', word('x y z', i+1))\n"
-          "set output 'inertia.png'\n"
-          "set title 'inertia about G: true (solid) and estimated (dashed)'\n"
-          "set ylabel 'kg m^2'\n"
-          "plot for [i=0:2] 'timeseries.csv' every ::1 using 1:(column(23+i)) with lines "
-          "title sprintf('true I_%s', word('xx yy zz', i+1)), for [i=0:2] '' every ::1 using "
-          "1:(column(33+i)) with lines dt 2 lw 2 title sprintf('est I_%s', word('xx yy zz', "
-          "i+1))\n";
+    // Columns by name (the CSV header); one gnuplot process draws all three files. Truth solid
+    // and thin, estimates dashed and drawn over it; each figure has an error panel below.
+    gp << R"(set datafile separator ','
+set datafile columnheaders
+set terminal pngcairo size 1200,800 noenhanced font ',10'
+set key outside right
+set grid
+set autoscale xfix
+set linetype 1 lc rgb '#0072b2' lw 1.5
+set linetype 2 lc rgb '#d55e00' lw 1.5
+set linetype 3 lc rgb '#009e73' lw 1.5
+set linetype 4 lc rgb '#000000' lw 2
+ax = 'x y z'
+set lmargin 12
+
+set output 'rate_error.png'
+set title 'rate error w - w_ref'
+set xlabel 'time [s]'
+set ylabel 'rad/s'
+plot for [i=1:3] 'timeseries.csv' using 't_s':'rate_error_radps_'.word(ax, i) with lines lt i title word(ax, i), \
+     '' using 't_s':'rate_error_norm_radps' with lines lt 4 title '|w - w_ref|'
+
+set output 'torque.png'
+set multiplot layout 2,1
+set title 'torque: commanded (solid), applied (dotted), ideal feed-forward (dashed)'
+unset xlabel
+set ylabel 'N m'
+plot for [i=1:3] 'timeseries.csv' using 't_s':'torque_command_Nm_'.word(ax, i) with lines lt i title 'command '.word(ax, i), \
+     for [i=1:3] '' using 't_s':'torque_applied_Nm_'.word(ax, i) with lines lt i dashtype (2,4) title 'applied '.word(ax, i), \
+     for [i=1:3] '' using 't_s':'torque_ff_ideal_Nm_'.word(ax, i) with lines lt i lw 3 dashtype (12,8) title 'ideal ff '.word(ax, i)
+set title 'command - ideal feed-forward'
+set xlabel 'time [s]'
+plot for [i=1:3] 'timeseries.csv' using 't_s':(column('torque_command_Nm_'.word(ax, i)) - column('torque_ff_ideal_Nm_'.word(ax, i))) with lines lt i title word(ax, i)
+unset multiplot
+
+set output 'inertia.png'
+set multiplot layout 2,1
+set title 'inertia about G: true (solid), estimated (dashed)'
+unset xlabel
+set ylabel 'kg m^2'
+c = 'xx yy zz'
+plot for [i=1:3] 'timeseries.csv' using 't_s':'inertia_G_true_kgm2_'.word(c, i) with lines lt i title 'true I_'.word(c, i), \
+     for [i=1:3] '' using 't_s':'inertia_G_est_kgm2_'.word(c, i) with lines lt i lw 3 dashtype (12,8) title 'est I_'.word(c, i)
+set title 'relative estimation error (est - true) / true'
+set xlabel 'time [s]'
+set ylabel '1'
+plot for [i=1:3] 'timeseries.csv' using 't_s':((column('inertia_G_est_kgm2_'.word(c, i)) - column('inertia_G_true_kgm2_'.word(c, i))) / column('inertia_G_true_kgm2_'.word(c, i))) with lines lt i title 'I_'.word(c, i), \
+     '' using 't_s':((column('mass_est_kg') - column('mass_true_kg')) / column('mass_true_kg')) with lines lt 4 title 'mass'
+unset multiplot
+)";
   }
   const std::string cmd = "cd '" + dir + "' && gnuplot plots.gp 2> plots.log";
   const int rc = std::system(cmd.c_str());

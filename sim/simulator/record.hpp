@@ -15,6 +15,7 @@ namespace spinhold::simulator {
 /// One row of the time series: the state at the start of cycle k (t = k * dt) and what was
 /// commanded and applied during [t, t + dt).
 struct CycleRecord {
+  std::int64_t cycle{0};                ///< k, counted from the first cycle of the run
   double t_s{0.0};
   Vec3 omega_radps{Vec3::Zero()};       ///< true body rate
   Vec3 omega_ref_radps{Vec3::Zero()};   ///< torque-free reference from the true I_G0, omega0

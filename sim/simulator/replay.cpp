@@ -1,5 +1,6 @@
 #include "sim/simulator/replay.hpp"
 
+#include <cstdio>
 #include <deque>
 #include <fstream>
 #include <stdexcept>
@@ -19,6 +20,42 @@ std::string describe(const can::CanFrame& f) {
   char line[can::kMaxCandumpLine + 1];
   if (can::format_candump_line(f, f.time_ns, "log", line, sizeof line) == 0) return "(malformed)";
   return line;
+}
+
+// Physical value of a signal as the DBC defines it (raw little-endian field, sign, scaling).
+double physical(const can::SignalDef& sig, const can::CanFrame& f) {
+  const std::uint64_t raw = can::get_raw(f.data.data(), sig.start_bit, sig.length);
+  std::int64_t v = static_cast<std::int64_t>(raw);
+  if (sig.is_signed && sig.length < 64 && (raw >> (sig.length - 1)) != 0)
+    v = static_cast<std::int64_t>(raw | (~std::uint64_t{0} << sig.length));
+  return static_cast<double>(v) * sig.factor + sig.offset;
+}
+
+// "<message> at t = <logged time> s: <signal> logged <a> replayed <b> [unit], ..." for the
+// signals that differ (with the raw frames when the message is unknown or none differs).
+std::string difference(std::size_t line, const can::CanFrame& logged, const can::CanFrame* replayed) {
+  char head[96];
+  std::snprintf(head, sizeof head, "log frame %zu (logged at t = %.6f s)", line,
+                static_cast<double>(logged.time_ns) * 1e-9);
+  std::string out = head;
+  if (replayed == nullptr) return out + ": logged " + describe(logged) + ", replayed nothing";
+  const can::MessageDef* def = can::find_message(logged.id);
+  std::string signals;
+  if (def != nullptr && replayed->id == logged.id && replayed->len == logged.len) {
+    for (std::uint8_t i = 0; i < def->signal_count; ++i) {
+      const can::SignalDef& sig = def->signals[i];
+      const double a = physical(sig, logged);
+      const double b = physical(sig, *replayed);
+      if (a == b) continue;
+      char item[160];
+      std::snprintf(item, sizeof item, "%s%s logged %.9g replayed %.9g%s%s", signals.empty() ? "" : ", ",
+                    sig.name, a, b, sig.unit[0] != '\0' ? " " : "", sig.unit);
+      signals += item;
+    }
+  }
+  out += std::string(": ") + (def != nullptr ? def->name : "unknown message");
+  if (!signals.empty()) out += ": " + signals;
+  return out + "; logged " + describe(logged) + ", replayed " + describe(*replayed);
 }
 
 }  // namespace
@@ -78,9 +115,7 @@ ReplayResult replay(const std::vector<can::CandumpRecord>& log, const task::FswC
     const bool have = fsw.receive(produced, 0);
     if (!have || !can::same_content(produced, f)) {
       ++res.mismatches;
-      if (res.first_mismatch.empty())
-        res.first_mismatch = "log frame " + std::to_string(i + 1) + ": logged " + describe(f) +
-                             ", replayed " + (have ? describe(produced) : std::string("nothing"));
+      if (res.first_mismatch.empty()) res.first_mismatch = difference(i + 1, f, have ? &produced : nullptr);
     }
   }
   return res;

@@ -28,7 +28,9 @@ struct ReplayResult {
   std::uint64_t mismatches{0};
   std::uint64_t torque_commands{0};  ///< of the compared frames, torque commands
   bool lockstep{false};          ///< the log had tick frames
-  std::string first_mismatch;    ///< line and both frames, empty if none
+  /// The first difference: log line, logged time, message, the decoded signals that differ
+  /// (logged and replayed values with units) and both frames; empty if none.
+  std::string first_mismatch;
 };
 
 ReplayResult replay(const std::vector<can::CandumpRecord>& log, const task::FswConfig& config,

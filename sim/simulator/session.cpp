@@ -1,8 +1,12 @@
 #include "sim/simulator/session.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "bsp/socketcan.hpp"
 #include "fsw/can/dictionary.hpp"
@@ -11,6 +15,64 @@
 #include "sim/simulator/record.hpp"
 
 namespace spinhold::simulator {
+namespace {
+
+// A link that reports progress on stderr as the FSW's torque commands (one a cycle) arrive:
+// a line at each whole percent, rewritten in place on a terminal.
+class ProgressLink final : public FswLink {
+ public:
+  ProgressLink(FswLink& inner, std::int64_t cycles, double cycle_s)
+      : inner_(inner), cycles_(cycles), cycle_s_(cycle_s), tty_(isatty(STDERR_FILENO) != 0) {}
+  ~ProgressLink() override {
+    if (shown_ >= 0) std::fputc('\n', stderr);
+  }
+  bool send(const can::CanFrame& frame) override { return inner_.send(frame); }
+  bool receive(can::CanFrame& out, std::int64_t timeout_ns) override {
+    if (!inner_.receive(out, timeout_ns)) return false;
+    if (out.id == can::kIdTorqueCommand) {
+      ++commands_;
+      const auto percent = static_cast<int>(100 * commands_ / std::max<std::int64_t>(cycles_, 1));
+      if (percent != shown_) {
+        shown_ = percent;
+        std::fprintf(stderr, "%sspinhold sim: cycle %lld of %lld (%.1f of %.1f s simulated, %d %%)%s",
+                     tty_ ? "\r" : "", static_cast<long long>(commands_),
+                     static_cast<long long>(cycles_), static_cast<double>(commands_) * cycle_s_,
+                     static_cast<double>(cycles_) * cycle_s_, percent, tty_ ? "" : "\n");
+        std::fflush(stderr);
+      }
+    }
+    return true;
+  }
+  std::uint64_t rx_dropped() const override { return inner_.rx_dropped(); }
+  bool answers_within_send() const override { return inner_.answers_within_send(); }
+
+ private:
+  FswLink& inner_;
+  std::int64_t cycles_;
+  double cycle_s_;
+  bool tty_;
+  std::int64_t commands_{0};
+  int shown_{-1};
+};
+
+// The run through the progress reporter when asked for, else directly.
+nlohmann::json run_loop(const scenario::Scenario& s, FswLink& link, const RunOptions& run,
+                        const RunSinks& sinks, bool progress) {
+  if (!progress) return run_closed_loop(s, s.sim.params, link, run, sinks);
+  const double duration = run.duration_s > 0.0 ? run.duration_s : s.run.duration_s;
+  const auto cycles = static_cast<std::int64_t>(
+      std::ceil((duration + s.sim.params.standby_s) / run.cycle_s - 1e-9));
+  ProgressLink shown(link, cycles, run.cycle_s);
+  return run_closed_loop(s, s.sim.params, shown, run, sinks);
+}
+
+std::string absolute(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::absolute(path, ec);
+  return ec ? path : p.lexically_normal().string();
+}
+
+}  // namespace
 
 task::FswConfig load_fsw_config(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -41,6 +103,25 @@ nlohmann::json run_session(const SessionOptions& o) {
   run.cycle_s = cfg.sample_time_s;
   run.iface = o.inproc ? std::string("vcan0") : o.iface;
 
+  // The CAN interface first: a host without CAN gets its answer before any output exists.
+  bsp::SocketCanPort port;
+  if (!o.inproc) {
+    static const std::uint32_t from_fsw[] = {can::kIdTorqueCommand, can::kIdFswStatus,
+                                             can::kIdMassPropsA, can::kIdMassPropsB};
+    bsp::SocketCanConfig pc;
+    pc.iface = o.iface.c_str();
+    pc.ids = from_fsw;
+    pc.id_count = 4;
+    pc.fd = true;
+    pc.rcvbuf_bytes = 1 << 20;
+    pc.arrival_time = true;  // real time: command arrival as the bus saw it (jitter figures)
+    const bsp::OpenResult r = port.open(pc);
+    if (!r.ok())
+      throw SessionError("cannot open CAN interface " + o.iface + ": " + r.message +
+                         ". Without CAN on this host, run in process (--inproc) or in the VM "
+                         "(test/hil/vm/run-in-vm.sh, docs/hil.md)");
+  }
+
   const std::string dir = o.out_dir.empty() ? "out/" + s.name : o.out_dir;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -53,27 +134,14 @@ nlohmann::json run_session(const SessionOptions& o) {
   nlohmann::json summary;
   if (o.inproc) {
     InprocLink link(cfg, hinf::generated::kReference);
-    summary = run_closed_loop(s, s.sim.params, link, run, sinks);
+    summary = run_loop(s, link, run, sinks, o.progress);
   } else {
-    const auto ids = can::message_ids();
-    static const std::uint32_t from_fsw[] = {can::kIdTorqueCommand, can::kIdFswStatus,
-                                             can::kIdMassPropsA, can::kIdMassPropsB};
-    (void)ids;
-    bsp::SocketCanConfig pc;
-    pc.iface = o.iface.c_str();
-    pc.ids = from_fsw;
-    pc.id_count = 4;
-    pc.fd = true;
-    pc.rcvbuf_bytes = 1 << 20;
-    pc.arrival_time = true;  // real time: command arrival as the bus saw it (jitter figures)
-    bsp::SocketCanPort port;
-    const bsp::OpenResult r = port.open(pc);
-    if (!r.ok()) throw SessionError("cannot open CAN interface " + o.iface + ": " + r.message);
     PortLink link(port);
-    summary = run_closed_loop(s, s.sim.params, link, run, sinks);
+    summary = run_loop(s, link, run, sinks, o.progress);
   }
-  summary["scenario"] = s.file;
-  summary["fsw_config"] = cfg_path;
+  // Absolute, so that `spinhold replay` finds them from any directory.
+  summary["scenario"] = absolute(s.file);
+  summary["fsw_config"] = absolute(cfg_path);
   summary["link"] = o.inproc ? "inproc" : "can:" + o.iface;
   csv.close();
   log.close();

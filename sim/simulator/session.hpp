@@ -28,11 +28,13 @@ struct SessionOptions {
   std::string iface{"vcan0"};
   bool inproc{false};
   bool plots{true};
+  bool progress{false};          ///< a progress line on stderr (one a percent of the run)
   RunOptions run{};
 };
 
-/// Runs the simulation and writes timeseries.csv, summary.json, bus.log (candump) and the
-/// plots into the output folder. Returns the summary.
+/// Runs the simulation and writes timeseries.csv, summary.json (scenario and FSW configuration
+/// as absolute paths), bus.log (candump) and the plots into the output folder. Returns the
+/// summary. Over CAN the interface is opened before the output folder is created.
 nlohmann::json run_session(const SessionOptions& options);
 
 }  // namespace spinhold::simulator

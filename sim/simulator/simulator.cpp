@@ -398,6 +398,7 @@ nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimPara
     const Vec3 command = rx.have_torque() ? rx.torque().torque_Nm : Vec3::Zero();
     const Vec3 applied = thrusters.step(command);
     // The fields the summary reads, each cycle; the others only for a row that is written.
+    r.cycle = k;
     r.t_s = ts.t_s;
     r.omega_radps = ts.omega_radps;
     r.omega_ref_radps = ts.omega_ref_radps;

@@ -2,7 +2,7 @@
 find_package(LAPACK REQUIRED)
 find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
 
-add_library(spinhold_synth STATIC design.cpp lti.cpp slicot.cpp header.cpp output.cpp robustness.cpp)
+add_library(spinhold_synth STATIC design.cpp design_file.cpp lti.cpp slicot.cpp header.cpp output.cpp robustness.cpp)
 target_include_directories(spinhold_synth PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spinhold_synth
   PUBLIC Eigen3::Eigen spinhold_fsw_hinf

@@ -1,17 +1,13 @@
+// The synthesis pipeline of docs/sdd/synth.md, one function per step: plant (1), weights (2),
+// shaped plant and its scaling (3), continuous design (4), discrete shaped plant and design (5),
+// flight data (6) and the check that the flight data reproduce the design loop (7).
+// Formulas: /work/shared/reference/hinf-loop-shaping.md §2 (continuous), §3 (discrete).
 #include "sim/synth/design.hpp"
 
 #include <cmath>
 #include <complex>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <set>
 #include <sstream>
-
-#include <toml++/toml.h>
-
-#include "fsw/massprops/model.hpp"
-#include "sim/scenario/scenario.hpp"
 
 #include "sim/synth/slicot.hpp"
 
@@ -35,72 +31,6 @@ std::string fmt(double v) {
   os.precision(10);
   os << v;
   return os.str();
-}
-
-// ---- TOML reading -------------------------------------------------------------------------
-
-[[noreturn]] void bad(const std::string& source, const std::string& key, const std::string& why) {
-  throw SynthError(source + ": " + key + ": " + why);
-}
-
-void check_keys(const toml::table& t, const std::string& where, const std::set<std::string>& ok,
-                const std::string& source) {
-  for (const auto& [k, v] : t) {
-    (void)v;
-    const std::string key(k.str());
-    if (ok.count(key) == 0) {
-      bad(source, where.empty() ? key : where + "." + key, "unknown key (misspelt?)");
-    }
-  }
-}
-
-double get_number(const toml::node_view<const toml::node>& n, const std::string& key,
-                  const std::string& source) {
-  const auto v = n.value<double>();
-  if (!v || !(n.is_floating_point() || n.is_integer())) {
-    bad(source, key, "must be a number");
-  }
-  if (!std::isfinite(*v)) {
-    bad(source, key, "must be finite");
-  }
-  return *v;
-}
-
-Vector3d get_vec3(const toml::node_view<const toml::node>& n, const std::string& key,
-                  const std::string& source) {
-  const toml::array* arr = n.as_array();
-  if (arr == nullptr || arr->size() != 3) {
-    bad(source, key, "must be an array of 3 numbers");
-  }
-  Vector3d v;
-  for (std::size_t i = 0; i < 3; ++i) {
-    v(static_cast<Index>(i)) =
-        get_number(toml::node_view<const toml::node>(arr->get(i)), key + "[" + std::to_string(i) + "]", source);
-  }
-  return v;
-}
-
-Matrix3d get_mat3(const toml::node_view<const toml::node>& n, const std::string& key,
-                  const std::string& source) {
-  const toml::array* arr = n.as_array();
-  if (arr == nullptr || arr->size() != 3) {
-    bad(source, key, "must be a 3x3 array of arrays [[..],[..],[..]]");
-  }
-  Matrix3d m;
-  for (std::size_t i = 0; i < 3; ++i) {
-    m.row(static_cast<Index>(i)) =
-        get_vec3(toml::node_view<const toml::node>(arr->get(i)), key + "[" + std::to_string(i) + "]", source)
-            .transpose();
-  }
-  return m;
-}
-
-const toml::table& get_table(const toml::table& root, const std::string& key, const std::string& source) {
-  const toml::table* t = root[key].as_table();
-  if (t == nullptr) {
-    bad(source, "[" + key + "]", "missing table");
-  }
-  return *t;
 }
 
 // ---- numerics helpers ----------------------------------------------------------------------
@@ -190,194 +120,7 @@ void finish(LoopShaping& ls, const std::string& kind) {
   }
 }
 
-// Inertia about G and body rate at t = 0 of a scenario (before any extraction).
-void plant_from_scenario(const std::string& path, DesignSpec& s) {
-  scenario::Scenario sc;
-  try {
-    sc = scenario::load_scenario(path);
-  } catch (const std::exception& e) {
-    throw SynthError(s.source + ": plant.scenario: " + e.what());
-  }
-  massprops::Model model;
-  const massprops::InitResult init = model.init(sc.config);
-  if (!init.ok()) {
-    throw SynthError(s.source + ": plant.scenario: " + path + ": mass-property model rejects the "
-                     "configuration (box " + std::to_string(init.box) + ")");
-  }
-  s.inertia_kgm2 = model.initial().inertia_G_kgm2;
-  s.omega0_radps = sc.spin.omega0_radps;
-  s.scenario = path;
-}
-
 }  // namespace
-
-// ---- input ----------------------------------------------------------------------------------
-
-DesignSpec parse_design_text(const std::string& text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column
-       << ": TOML syntax error: " << e.description();
-    throw SynthError(os.str());
-  }
-  DesignSpec s;
-  s.source = source;
-  check_keys(root, "", {"name", "plant", "weights", "discrete", "synthesis"}, source);
-  if (auto n = root["name"]; n) {
-    const auto v = n.value<std::string>();
-    if (!v || !n.is_string()) {
-      bad(source, "name", "must be a string");
-    }
-    s.name = *v;
-  }
-
-  const toml::table& plant = get_table(root, "plant", source);
-  check_keys(plant, "plant", {"inertia_kgm2", "omega0_radps", "scenario"}, source);
-  if (auto sc = plant["scenario"]; sc) {
-    if (!sc.is_string()) {
-      bad(source, "plant.scenario", "must be a string (path of a scenario file)");
-    }
-    if (plant["inertia_kgm2"] || plant["omega0_radps"]) {
-      bad(source, "plant.scenario", "give either a scenario or inertia_kgm2 + omega0_radps, not both");
-    }
-    const std::filesystem::path rel(*sc.value<std::string>());
-    const std::filesystem::path path = rel.is_absolute() ? rel : std::filesystem::path(source).parent_path() / rel;
-    plant_from_scenario(path.string(), s);
-  } else {
-    if (!plant["inertia_kgm2"]) {
-      bad(source, "plant.inertia_kgm2", "missing (3x3 inertia about G, kg m^2)");
-    }
-    if (!plant["omega0_radps"]) {
-      bad(source, "plant.omega0_radps", "missing (body rate at t = 0, rad/s)");
-    }
-    s.inertia_kgm2 = get_mat3(plant["inertia_kgm2"], "plant.inertia_kgm2", source);
-    s.omega0_radps = get_vec3(plant["omega0_radps"], "plant.omega0_radps", source);
-  }
-
-  const toml::table& w = get_table(root, "weights", source);
-  check_keys(w, "weights",
-             {"diagonalizer", "crossover_radps", "integral_corner_radps", "integral_corner_ratio", "w2"},
-             source);
-  if (auto d = w["diagonalizer"]; d) {
-    const auto v = d.value<std::string>();
-    if (!v || !d.is_string() || (*v != "inertia" && *v != "svd")) {
-      bad(source, "weights.diagonalizer", "must be \"inertia\" or \"svd\"");
-    }
-    s.diagonalizer = *v == "svd" ? Diagonalizer::kSvd : Diagonalizer::kInertia;
-  }
-  if (!w["crossover_radps"]) {
-    bad(source, "weights.crossover_radps", "missing (crossover ωc, rad/s)");
-  }
-  s.crossover_radps = get_number(w["crossover_radps"], "weights.crossover_radps", source);
-  const bool has_a = static_cast<bool>(w["integral_corner_radps"]);
-  const bool has_ratio = static_cast<bool>(w["integral_corner_ratio"]);
-  if (has_a == has_ratio) {
-    bad(source, "weights.integral_corner_radps",
-        "give exactly one of integral_corner_radps (a) or integral_corner_ratio (a/ωc)");
-  }
-  s.integral_corner_radps =
-      has_a ? get_number(w["integral_corner_radps"], "weights.integral_corner_radps", source)
-            : get_number(w["integral_corner_ratio"], "weights.integral_corner_ratio", source) *
-                  s.crossover_radps;
-  if (w["w2"]) {
-    s.w2 = get_mat3(w["w2"], "weights.w2", source);
-  }
-
-  if (const toml::table* d = root["discrete"].as_table(); d != nullptr) {
-    check_keys(*d, "discrete", {"sample_time_s", "computation_delay"}, source);
-    if ((*d)["sample_time_s"]) {
-      s.sample_time_s = get_number((*d)["sample_time_s"], "discrete.sample_time_s", source);
-    }
-    if (auto cdl = (*d)["computation_delay"]; cdl) {
-      if (!cdl.is_boolean()) {
-        bad(source, "discrete.computation_delay", "must be true or false");
-      }
-      s.computation_delay = *cdl.value<bool>();
-    }
-  }
-  if (const toml::table* y = root["synthesis"].as_table(); y != nullptr) {
-    check_keys(*y, "synthesis", {"gamma_factor"}, source);
-    if ((*y)["gamma_factor"]) {
-      s.gamma_factor = get_number((*y)["gamma_factor"], "synthesis.gamma_factor", source);
-    }
-  }
-  validate(s);
-  return s;
-}
-
-DesignSpec parse_design_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw SynthError(path + ": cannot open design file");
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_design_text(ss.str(), path);
-}
-
-void validate(const DesignSpec& s) {
-  const std::string& src = s.source;
-  const bool ident = !s.name.empty() && (std::isalpha(static_cast<unsigned char>(s.name[0])) != 0 || s.name[0] == '_') &&
-                     s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") == std::string::npos;
-  if (!ident) {
-    bad(src, "name", "\"" + s.name + "\" is not a C++ identifier (letters, digits, _)");
-  }
-  const Matrix3d& in = s.inertia_kgm2;
-  if (!in.allFinite()) {
-    bad(src, "plant.inertia_kgm2", "must be finite");
-  }
-  for (int i = 0; i < 3; ++i) {
-    for (int j = i + 1; j < 3; ++j) {
-      if (std::abs(in(i, j) - in(j, i)) > 1e-9 * in.norm()) {
-        bad(src, "plant.inertia_kgm2",
-            "is not symmetric: I(" + std::to_string(i) + "," + std::to_string(j) + ") = " + fmt(in(i, j)) +
-                " but I(" + std::to_string(j) + "," + std::to_string(i) + ") = " + fmt(in(j, i)));
-      }
-    }
-  }
-  const Vector3d ev = Eigen::SelfAdjointEigenSolver<Matrix3d>(0.5 * (in + in.transpose())).eigenvalues();
-  if (!(ev(0) > 0.0)) {
-    bad(src, "plant.inertia_kgm2",
-        "is not positive definite (principal moments " + fmt(ev(0)) + ", " + fmt(ev(1)) + ", " +
-            fmt(ev(2)) + " kg m^2)");
-  }
-  if (ev(0) + ev(1) < ev(2) * (1.0 - 1e-12)) {
-    bad(src, "plant.inertia_kgm2",
-        "violates the triangle inequality I1 + I2 >= I3 (principal moments " + fmt(ev(0)) + ", " +
-            fmt(ev(1)) + ", " + fmt(ev(2)) + "): no rigid body has this inertia");
-  }
-  if (!s.omega0_radps.allFinite()) {
-    bad(src, "plant.omega0_radps", "must be finite");
-  }
-  if (!(s.crossover_radps > 0.0)) {
-    bad(src, "weights.crossover_radps", "must be > 0 (got " + fmt(s.crossover_radps) + ")");
-  }
-  if (!(s.integral_corner_radps > 0.0 && s.integral_corner_radps < s.crossover_radps)) {
-    bad(src, "weights.integral_corner_radps",
-        "the integral corner a must satisfy 0 < a < ωc (got a = " + fmt(s.integral_corner_radps) +
-            " rad/s, ωc = " + fmt(s.crossover_radps) + " rad/s)");
-  }
-  if (!s.w2.allFinite()) {
-    bad(src, "weights.w2", "must be finite");
-  }
-  if (!(s.sample_time_s > 0.0)) {
-    bad(src, "discrete.sample_time_s", "must be > 0 (got " + fmt(s.sample_time_s) + ")");
-  }
-  if (s.crossover_radps * s.sample_time_s > kMaxCrossoverTimesT) {
-    bad(src, "discrete.sample_time_s",
-        "too slow for the crossover: ωc·T = " + fmt(s.crossover_radps * s.sample_time_s) + " > " +
-            fmt(kMaxCrossoverTimesT) + " (sampling must be at least 20 times the crossover; lower "
-            "ωc or sample faster)");
-  }
-  if (!(s.gamma_factor > 1.0)) {
-    bad(src, "synthesis.gamma_factor",
-        "must be > 1 (got " + fmt(s.gamma_factor) + "): the optimal controller (factor 1) is "
-        "singular in discrete time and needs descriptor reduction");
-  }
-}
 
 // ---- plant and weights ---------------------------------------------------------------------
 
@@ -511,7 +254,7 @@ LoopShaping design_continuous(const StateSpace& gs, double factor) {
   const double g2 = ls.gamma * ls.gamma;
   const MatrixXd eye = MatrixXd::Identity(n, n);
 
-  // McFarlane–Glover closed form (positive feedback, D = 0).
+  // McFarlane–Glover closed form (positive feedback, D = 0; reference note §2).
   const MatrixXd f = -b.transpose() * ls.x;
   const MatrixXd lt = ((1.0 - g2) * eye + xz).transpose();
   const MatrixXd lzc = lt.partialPivLu().solve(ls.z * c.transpose());
@@ -546,7 +289,7 @@ LoopShaping design_discrete(const StateSpace& gs, double factor) {
   const double g2 = ls.gamma * ls.gamma;
   const MatrixXd eye = MatrixXd::Identity(n, n);
 
-  // Walker's closed form.
+  // Walker's closed form (reference note §3).
   const MatrixXd w = (g2 - 1.0) * eye - ls.z * ls.x;
   const MatrixXd bxwi = (w.transpose().partialPivLu().solve((b.transpose() * ls.x).transpose())).transpose();  // B'X W⁻¹
   const MatrixXd hkf = -a * ls.z * c.transpose() * (MatrixXd::Identity(p, p) + c * ls.z * c.transpose()).inverse();
@@ -623,41 +366,98 @@ void put(std::array<double, K>& dst, const MatrixXd& m, Index stride) {
   }
 }
 
-hinf::Design make_runtime(const DesignSpec& s, const StateSpace& plant, const Eigen::VectorXd& dscale,
-                          const StateSpace& gsd6_bal, const LoopShaping& disc) {
-  const double t = s.sample_time_s;
-  // Held-torque plant over one period, state scaled like the shaped plant's first 3 states.
-  const Eigen::Vector3d de = dscale.head(3);
-  StateSpace pb = plant;
-  pb.a = de.cwiseInverse().asDiagonal() * plant.a * de.asDiagonal();
-  pb.b = de.cwiseInverse().asDiagonal() * plant.b;
-  pb.c = plant.c * de.asDiagonal();
-  const StateSpace pd = c2d_zoh(pb, t);
-  const Matrix3d gamma_u = de.asDiagonal() * pd.b;                     // physical Γ_u
+// Step 3: Gs = W2 G W1 with state (e, x_w): e' = A e + B(aW x_w + W u_s), x_w' = u_s, y = W2 C e.
+StateSpace shaped_plant(const StateSpace& plant, const Weights& w) {
+  StateSpace gs;
+  gs.a = MatrixXd::Zero(6, 6);
+  gs.a.topLeftCorner(3, 3) = plant.a;
+  gs.a.topRightCorner(3, 3) = plant.b * w.a * w.w_static;
+  gs.b = MatrixXd(6, 3);
+  gs.b.topRows(3) = plant.b * w.w_static;
+  gs.b.bottomRows(3) = Matrix3d::Identity();
+  gs.c = MatrixXd::Zero(3, 6);
+  gs.c.leftCols(3) = w.w2 * plant.c;
+  gs.d = MatrixXd::Zero(3, 3);
+  return gs;
+}
+
+// Step 5, weight by Tustin: the plant block of the balanced Gs by ZOH (held torque), the
+// weight block x_w' = u_s, τ = aW x_w + W u_s by Tustin, s = (2/T)(z − 1)/(z + 1):
+// x_w⁺ = x_w + T u_s, τ = aW x_w + W(1 + aT/2) u_s (balanced: x_w scaled by D_w).
+StateSpace zoh_plant_tustin_weight(const StateSpace& plant, const StateSpace& gs,
+                                   const Eigen::VectorXd& dscale, const Weights& w, double t) {
+  const Eigen::Vector3d dw = dscale.tail(3);
+  StateSpace p;  // balanced plant block with torque input
+  p.a = gs.a.topLeftCorner(3, 3);
+  p.b = dscale.head(3).cwiseInverse().asDiagonal() * plant.b;
+  p.c = gs.c.leftCols(3);
+  p.d = Matrix3d::Zero();
+  const StateSpace pd = c2d_zoh(p, t);
+  const Matrix3d wc = w.a * w.w_static * dw.asDiagonal();             // τ from balanced x_w
+  const Matrix3d wd = w.w_static * (1.0 + 0.5 * w.a * t);             // τ from u_s
+  const Matrix3d bw = t * dw.cwiseInverse().asDiagonal() * Matrix3d::Identity();
+  StateSpace g;
+  g.ts = t;
+  g.a = MatrixXd::Identity(6, 6);
+  g.a.topLeftCorner(3, 3) = pd.a;
+  g.a.topRightCorner(3, 3) = pd.b * wc;
+  g.b = MatrixXd(6, 3);
+  g.b.topRows(3) = pd.b * wd;
+  g.b.bottomRows(3) = bw;
+  g.c = MatrixXd::Zero(3, 6);
+  g.c.leftCols(3) = pd.c;
+  g.d = MatrixXd::Zero(3, 3);
+  return g;
+}
+
+// Step 5: the discrete shaped plant without the computation delay.
+StateSpace discrete_shaped_plant(const DesignSpec& s, const StateSpace& plant,
+                                 const StateSpace& gs_balanced, const Eigen::VectorXd& dscale,
+                                 const Weights& w) {
+  return s.weight_discretisation == WeightDiscretisation::kTustin
+             ? zoh_plant_tustin_weight(plant, gs_balanced, dscale, w, s.sample_time_s)
+             : c2d_zoh(gs_balanced, s.sample_time_s);
+}
+
+// Step 6, first half: the discrete W1 that the runtime applies as a held torque,
+// τ = W1c x_w + W1d u_s with W1c = Γu⁻¹ Φ_ew, W1d = Γu⁻¹ Γ_e: it moves the plant exactly as
+// the discrete shaped plant's weight does (for a Tustin weight, W1c = aW and W1d = W(1 + aT/2)).
+struct DiscreteWeight {
+  Matrix3d w1c, w1d;
+  Matrix3d phi_w, gam_w;  ///< x_w⁺ = Φ_w x_w + Γ_w u_s (physical x_w)
+};
+DiscreteWeight held_torque_weight(const StateSpace& plant, const Eigen::VectorXd& dscale,
+                                  const StateSpace& gsd6_bal, double t) {
+  const Matrix3d gamma_u = dscale.head(3).asDiagonal() * sampled_plant(plant, dscale, t, false).b;
   const MatrixXd phi = dscale.asDiagonal() * gsd6_bal.a * dscale.cwiseInverse().asDiagonal();
   const MatrixXd gam = dscale.asDiagonal() * gsd6_bal.b;
-  const Matrix3d phi_ew = phi.block(0, 3, 3, 3);
-  const Matrix3d gam_e = gam.topRows(3);
-  // The torque held over the period that moves the plant exactly as the ZOH shaped plant does.
   const Eigen::PartialPivLU<Matrix3d> glu(gamma_u);
-  const Matrix3d w1c = glu.solve(phi_ew);
-  const Matrix3d w1d = glu.solve(gam_e);
-  const Matrix3d w1d_inv = w1d.inverse();
-  const Matrix3d phi_w = phi.block(3, 3, 3, 3);   // identity: W1 integrator
-  const Matrix3d gam_w = gam.block(3, 0, 3, 3);   // T·1
+  DiscreteWeight w;
+  w.w1c = glu.solve(Matrix3d(phi.block(0, 3, 3, 3)));
+  w.w1d = glu.solve(Matrix3d(gam.topRows(3)));
+  w.phi_w = phi.block(3, 3, 3, 3);   // identity: W1 integrator
+  w.gam_w = gam.block(3, 0, 3, 3);   // T·1
+  return w;
+}
+
+// Step 6: the flight data: discrete observer form, W1 as held torque, its Hanus form
+// (x_w⁺ = (Φ_w − Γ_w W1d⁻¹ W1c) x_w + Γ_w W1d⁻¹ τ_sat) and the bumpless initialisation maps.
+hinf::Design make_runtime(const DesignSpec& s, const DiscreteWeight& w, const Eigen::VectorXd& dscale,
+                          const LoopShaping& disc) {
+  const Matrix3d w1d_inv = w.w1d.inverse();
   const Index n = disc.gs.order();
-  MatrixXd px = MatrixXd::Zero(n, 3);
+  MatrixXd px = MatrixXd::Zero(n, 3);   // observer state of the weight from a physical x_w
   for (int j = 0; j < 3; ++j) {
     px(3 + j, j) = 1.0 / dscale(3 + j);
   }
-  const Matrix3d qm = w1c + w1d * (disc.f + disc.l * disc.gs.c) * px;
+  const Matrix3d qm = w.w1c + w.w1d * (disc.f + disc.l * disc.gs.c) * px;
   const Eigen::JacobiSVD<Matrix3d> qsv(qm);
   if (!(qsv.singularValues()(2) > 1e-12 * qsv.singularValues()(0))) {
     throw SynthError("bumpless initialisation map is singular (controller has no integral action?)");
   }
   hinf::Design d{};
   d.order = static_cast<int>(n);
-  d.sample_time_s = t;
+  d.sample_time_s = s.sample_time_s;
   d.one_sample_delay = s.computation_delay;
   constexpr Index kN = hinf::kMaxOrder;
   put(d.obs_a, disc.gs.a, kN);
@@ -667,68 +467,32 @@ hinf::Design make_runtime(const DesignSpec& s, const StateSpace& plant, const Ei
   put(d.fb_f, disc.f, kN);
   put(d.fb_l, disc.l, 3);
   put(d.w2, s.w2, 3);
-  put(d.w1_c, w1c, 3);
-  put(d.w1_d, w1d, 3);
+  put(d.w1_c, w.w1c, 3);
+  put(d.w1_d, w.w1d, 3);
   put(d.w1_d_inv, w1d_inv, 3);
-  put(d.hanus_a, phi_w - gam_w * w1d_inv * w1c, 3);
-  put(d.hanus_b, gam_w * w1d_inv, 3);
+  put(d.hanus_a, w.phi_w - w.gam_w * w1d_inv * w.w1c, 3);
+  put(d.hanus_b, w.gam_w * w1d_inv, 3);
   put(d.init_w1_from_torque, qm.inverse(), 3);
   put(d.init_obs_from_w1, px, 3);
   return d;
 }
 
-}  // namespace
+StateSpace static_gain(const MatrixXd& k, double ts) {
+  StateSpace g;
+  g.a = MatrixXd::Zero(0, 0);
+  g.b = MatrixXd::Zero(0, k.cols());
+  g.c = MatrixXd::Zero(k.rows(), 0);
+  g.d = k;
+  g.ts = ts;
+  return g;
+}
 
-SynthResult synthesize(const DesignSpec& spec) {
-  validate(spec);
-  SynthResult r;
-  r.spec = spec;
-  r.plant = plant_momentum_form(spec.inertia_kgm2, spec.omega0_radps);
-  r.weights = make_weights(spec, r.plant);
-
-  // Shaped plant Gs = W2 G W1 with state (e, x_w), then balanced (TB01ID) before any solve.
-  const Matrix3d& w = r.weights.w_static;
-  StateSpace gs;
-  gs.a = MatrixXd::Zero(6, 6);
-  gs.a.topLeftCorner(3, 3) = r.plant.a;
-  gs.a.topRightCorner(3, 3) = r.plant.b * r.weights.a * w;
-  gs.b = MatrixXd(6, 3);
-  gs.b.topRows(3) = r.plant.b * w;
-  gs.b.bottomRows(3) = Matrix3d::Identity();
-  gs.c = MatrixXd::Zero(3, 6);
-  gs.c.leftCols(3) = spec.w2 * r.plant.c;
-  gs.d = MatrixXd::Zero(3, 3);
-  r.balance = slicot::balance(gs.a, gs.b, gs.c);
-
-  r.cont = design_continuous(gs, spec.gamma_factor);
-  const StateSpace gsd6 = c2d_zoh(gs, spec.sample_time_s);
-  const StateSpace gsd = spec.computation_delay ? append_input_delay(gsd6) : gsd6;
-  r.disc = design_discrete(gsd, spec.gamma_factor);
-
-  // Physical continuous controller δω → τ: W1 · Ks · W2.
-  StateSpace w2s;
-  w2s.a = MatrixXd::Zero(0, 0);
-  w2s.b = MatrixXd::Zero(0, 3);
-  w2s.c = MatrixXd::Zero(3, 0);
-  w2s.d = spec.w2;
-  r.k_cont = series(series(w2s, r.cont.ks), r.weights.w1);
-
-  r.runtime = make_runtime(spec, r.plant, r.balance, gsd6, r.disc);
-  r.k_disc = runtime_as_lti(r.runtime);
-
-  // The flight controller on the sampled plant must reproduce the design loop exactly.
-  StateSpace pb = r.plant;
-  const Eigen::Vector3d de = r.balance.head(3);
-  pb.a = de.cwiseInverse().asDiagonal() * r.plant.a * de.asDiagonal();
-  pb.b = de.cwiseInverse().asDiagonal() * r.plant.b;
-  pb.c = r.plant.c * de.asDiagonal();
-  StateSpace pd = c2d_zoh(pb, spec.sample_time_s);
-  if (spec.computation_delay) {
-    pd = append_input_delay(pd);
-  }
-  // Loop gains: W2·G_d·K_flight (held torque) must equal Gs_d·Ks_d·W2 as transfer functions.
-  StateSpace w2d = w2s;
-  w2d.ts = spec.sample_time_s;
+// Step 7: W2·G_d·K_flight (held torque) must equal Gs_d·Ks_d·W2 as transfer functions; returns
+// the largest relative difference on a grid up to Nyquist.
+double flight_loop_difference(const SynthResult& r) {
+  const DesignSpec& spec = r.spec;
+  const StateSpace pd = sampled_plant(r.plant, r.balance, spec.sample_time_s, spec.computation_delay);
+  const StateSpace w2d = static_gain(spec.w2, spec.sample_time_s);
   const StateSpace l_true = series(series(r.k_disc, pd), w2d);
   const StateSpace l_design = series(series(w2d, r.disc.ks), r.disc.gs);
   double worst = 0.0;
@@ -736,10 +500,43 @@ SynthResult synthesize(const DesignSpec& spec) {
     const Eigen::MatrixXcd a1 = freq(l_true, wv);
     worst = std::max(worst, (a1 - freq(l_design, wv)).norm() / a1.norm());
   }
-  r.flight_loop_difference = worst;
-  if (!(worst < 1e-8)) {
+  return worst;
+}
+
+}  // namespace
+
+StateSpace sampled_plant(const StateSpace& plant, const Eigen::VectorXd& balance, double t,
+                         bool computation_delay) {
+  const Eigen::Vector3d de = balance.head(3);
+  StateSpace pb = plant;
+  pb.a = de.cwiseInverse().asDiagonal() * plant.a * de.asDiagonal();
+  pb.b = de.cwiseInverse().asDiagonal() * plant.b;
+  pb.c = plant.c * de.asDiagonal();
+  const StateSpace pd = c2d_zoh(pb, t);
+  return computation_delay ? append_input_delay(pd) : pd;
+}
+
+SynthResult synthesize(const DesignSpec& spec) {
+  validate(spec);
+  SynthResult r;
+  r.spec = spec;
+  r.plant = plant_momentum_form(spec.inertia_kgm2, spec.omega0_radps);          // step 1
+  r.weights = make_weights(spec, r.plant);                                       // step 2
+  StateSpace gs = shaped_plant(r.plant, r.weights);                              // step 3
+  r.balance = slicot::balance(gs.a, gs.b, gs.c);
+  r.cont = design_continuous(gs, spec.gamma_factor);                             // step 4
+  const StateSpace gsd6 = discrete_shaped_plant(spec, r.plant, gs, r.balance, r.weights);  // step 5
+  r.disc = design_discrete(spec.computation_delay ? append_input_delay(gsd6) : gsd6, spec.gamma_factor);
+  // Physical continuous controller δω → τ: W1 · Ks · W2.
+  r.k_cont = series(series(static_gain(spec.w2, 0.0), r.cont.ks), r.weights.w1);
+  r.runtime = make_runtime(spec, held_torque_weight(r.plant, r.balance, gsd6, spec.sample_time_s),
+                           r.balance, r.disc);                                   // step 6
+  r.k_disc = runtime_as_lti(r.runtime);
+  r.flight_loop_difference = flight_loop_difference(r);                          // step 7
+  if (!(r.flight_loop_difference < 1e-8)) {
     throw SynthError("internal check failed: the flight controller data on the sampled plant does "
-                     "not reproduce the discrete design loop (relative loop-gain difference " + fmt(worst) + ")");
+                     "not reproduce the discrete design loop (relative loop-gain difference " +
+                     fmt(r.flight_loop_difference) + ")");
   }
   return r;
 }

@@ -12,6 +12,9 @@
 namespace spinhold::synth {
 
 enum class Diagonalizer { kInertia, kSvd };
+/// How the discrete shaped plant is made (SYN-16): the whole continuous Gs by ZOH, or the
+/// plant by ZOH (held torque) and the weight W1 by Tustin.
+enum class WeightDiscretisation { kZohShapedPlant, kTustin };
 
 /// What a design file (TOML) says, in SI units.
 struct DesignSpec {
@@ -26,6 +29,7 @@ struct DesignSpec {
   Eigen::Matrix3d w2{Eigen::Matrix3d::Identity()};  ///< static output weight
   double sample_time_s{0.1};
   bool computation_delay{false};       ///< append z⁻¹ to the discrete shaped plant
+  WeightDiscretisation weight_discretisation{WeightDiscretisation::kZohShapedPlant};
   double gamma_factor{1.1};            ///< γ = factor · γ_min, > 1
 };
 
@@ -89,6 +93,11 @@ struct SynthResult {
 
 /// Runs the whole synthesis and its self-checks. Throws SynthError on any failure.
 SynthResult synthesize(const DesignSpec& spec);
+
+/// The physical plant sampled with held torque (ZOH, period t_s), in the shaped plant's balanced
+/// state coordinates x_physical = diag(balance.head(3)) · x; optionally with z⁻¹ at its input.
+StateSpace sampled_plant(const StateSpace& plant, const Eigen::VectorXd& balance, double t_s,
+                         bool computation_delay);
 
 /// The flight controller data as the LTI system δω → τ it implements without saturation.
 StateSpace runtime_as_lti(const hinf::Design& d);

@@ -61,9 +61,28 @@ double refine(F f, double w0, double w1) {
 LoopMargins scalar_margins(const StateSpace& g, const StateSpace& k, bool at_input, int i,
                            const std::vector<double>& ws) {
   LoopMargins m;
-  m.gain_margin_db = kInf;
+  m.gain_margin_lower_db = -kInf;
+  m.gain_margin_upper_db = kInf;
   m.phase_margin_deg = kInf;
   auto l = [&](double w) { return loop_at_a_time(g, k, w, at_input, i); };
+  // The loop gain k·L meets −1 where L crosses the negative real axis, at k = 1/|L|: an
+  // increase (k > 1) if |L| < 1, a reduction (k < 1) if |L| > 1; the margin on each side is the
+  // nearest such k. L is real at ω = 0 (and at Nyquist, discrete): crossings there count too.
+  auto crossing = [&m](const cd& lp) {
+    if (!(lp.real() < 0.0) || !std::isfinite(std::abs(lp))) {
+      return;
+    }
+    const double k_db = -db(std::abs(lp));
+    if (k_db >= 0.0) {
+      m.gain_margin_upper_db = std::min(m.gain_margin_upper_db, k_db);
+    } else {
+      m.gain_margin_lower_db = std::max(m.gain_margin_lower_db, k_db);
+    }
+  };
+  crossing(l(0.0));
+  if (g.discrete()) {
+    crossing(l(kPi / g.ts));
+  }
   double worst_st = 0.0;
   cd prev = l(ws[0]);
   for (std::size_t j = 0; j < ws.size(); ++j) {
@@ -80,10 +99,7 @@ LoopMargins scalar_margins(const StateSpace& g, const StateSpace& k, bool at_inp
       }
       if (prev.imag() * cur.imag() < 0.0 && (prev.real() < 0.0 || cur.real() < 0.0)) {
         const double wp = refine([&](double w) { return l(w).imag(); }, ws[j - 1], ws[j]);
-        const cd lp = l(wp);
-        if (lp.real() < 0.0) {
-          m.gain_margin_db = std::min(m.gain_margin_db, std::abs(db(std::abs(lp))));
-        }
+        crossing(l(wp));
       }
     }
     prev = cur;
@@ -95,8 +111,11 @@ LoopMargins scalar_margins(const StateSpace& g, const StateSpace& k, bool at_inp
 }
 
 nlohmann::json margins_json(const LoopMargins& m) {
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json("inf"); };
-  return {{"gain_margin_db", num(m.gain_margin_db)},
+  auto num = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(v > 0.0 ? "inf" : "-inf");
+  };
+  return {{"gain_margin_lower_db", num(m.gain_margin_lower_db)},
+          {"gain_margin_upper_db", num(m.gain_margin_upper_db)},
           {"phase_margin_deg", num(m.phase_margin_deg)},
           {"crossover_radps", m.crossover_radps},
           {"disk_alpha", num(m.disk_alpha)},
@@ -162,69 +181,71 @@ std::string fmt(double v, int prec = 7) {
   return buf;
 }
 
-void run_gnuplot(const std::filesystem::path& dir, const std::string& stem, const std::string& title,
-                 const std::vector<double>& ws, const std::vector<Eigen::VectorXd>& sv_c,
-                 const std::vector<double>& wd, const std::vector<Eigen::VectorXd>& sv_d) {
-  const std::filesystem::path dat = dir / (stem + ".dat");
-  {
-    std::ofstream f(dat);
-    for (std::size_t i = 0; i < ws.size(); ++i) {
-      f << ws[i];
-      for (Index j = 0; j < sv_c[i].size(); ++j) {
-        f << " " << db(std::max(sv_c[i](j), 1e-300));
-      }
-      f << "\n";
-    }
-    f << "\n\n";
-    for (std::size_t i = 0; i < wd.size(); ++i) {
-      f << wd[i];
-      for (Index j = 0; j < sv_d[i].size(); ++j) {
-        f << " " << db(std::max(sv_d[i](j), 1e-300));
-      }
-      f << "\n";
-    }
-  }
-  const std::filesystem::path gp = dir / (stem + ".gp");
-  {
-    std::ofstream f(gp);
-    f << "set terminal pngcairo size 900,560 noenhanced\n"
-      << "set output '" << (dir / (stem + ".png")).string() << "'\n"
-      << "set logscale x\nset grid\nset xlabel 'frequency [rad/s]'\nset ylabel 'singular values [dB]'\n"
-      << "set title '" << title << "'\n"
-      << "plot";
-    const Index nc = sv_c.empty() ? 0 : sv_c[0].size();
-    const Index nd = sv_d.empty() ? 0 : sv_d[0].size();
-    bool first = true;
-    for (Index j = 0; j < nc; ++j) {
-      f << (first ? " " : ", ") << "'" << dat.string() << "' index 0 using 1:" << j + 2
-        << " with lines lw 2 lc " << j + 1 << " title 'continuous s" << j + 1 << "'";
-      first = false;
-    }
-    for (Index j = 0; j < nd; ++j) {
-      f << (first ? " " : ", ") << "'" << dat.string() << "' index 1 using 1:" << j + 2
-        << " with lines dt 2 lw 2 lc " << j + 1 << " title 'discrete s" << j + 1 << "'";
-      first = false;
+// One singular-value plot: continuous (solid) and discrete (dashed) curves on their grids.
+struct SvPlot {
+  std::string stem, title;
+  std::vector<double> wc;
+  std::vector<Eigen::VectorXd> sv_c;
+  std::vector<double> wd;
+  std::vector<Eigen::VectorXd> sv_d;
+};
+
+void write_block(std::ostream& f, const std::string& name, const std::vector<double>& ws,
+                 const std::vector<Eigen::VectorXd>& sv) {
+  f << "$" << name << " << EOD\n";
+  char buf[32];
+  for (std::size_t i = 0; i < ws.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%.9g", ws[i]);
+    f << buf;
+    for (Index j = 0; j < sv[i].size(); ++j) {
+      std::snprintf(buf, sizeof buf, " %.9g", db(std::max(sv[i](j), 1e-300)));
+      f << buf;
     }
     f << "\n";
   }
-  const std::string cmd = "gnuplot '" + gp.string() + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  std::filesystem::remove(dat);
-  std::filesystem::remove(gp);
-  if (rc != 0) {
-    throw std::runtime_error("gnuplot failed on " + stem + " (is gnuplot-nox installed?)");
-  }
+  f << "EOD\n";
 }
 
-// The sampled physical plant (held torque), in the balanced state coordinates.
-StateSpace sampled_plant(const SynthResult& r) {
-  StateSpace pb = r.plant;
-  const Eigen::Vector3d de = r.balance.head(3);
-  pb.a = de.cwiseInverse().asDiagonal() * r.plant.a * de.asDiagonal();
-  pb.b = de.cwiseInverse().asDiagonal() * r.plant.b;
-  pb.c = r.plant.c * de.asDiagonal();
-  StateSpace pd = c2d_zoh(pb, r.spec.sample_time_s);
-  return r.spec.computation_delay ? append_input_delay(pd) : pd;
+// All plots from one gnuplot script (data inline), one gnuplot process.
+void run_gnuplot(const std::filesystem::path& dir, const std::vector<SvPlot>& plots) {
+  const std::filesystem::path gp = dir / "plots.gp";
+  {
+    std::ofstream f(gp);
+    f << "set terminal pngcairo size 900,560 noenhanced font ',10'\n"
+      << "set logscale x\nset grid\nset key outside right\n"
+      << "set xlabel 'frequency [rad/s]'\nset ylabel 'singular values [dB]'\n"
+      // s1..s3 in three distinct colours; continuous solid, discrete dashed (dashtype renders in
+      // pngcairo), the discrete curves drawn last so they stay visible where the two coincide.
+      << "set linetype 1 lc rgb '#0072b2' lw 2\nset linetype 2 lc rgb '#d55e00' lw 2\n"
+      << "set linetype 3 lc rgb '#009e73' lw 2\n";
+    for (std::size_t p = 0; p < plots.size(); ++p) {
+      const SvPlot& pl = plots[p];
+      write_block(f, "c" + std::to_string(p), pl.wc, pl.sv_c);
+      write_block(f, "d" + std::to_string(p), pl.wd, pl.sv_d);
+      const double w_lo = std::min(pl.wc.front(), pl.wd.front());
+      const double w_hi = std::max(pl.wc.back(), pl.wd.back());
+      f << "set output '" << (dir / (pl.stem + ".png")).string() << "'\n"
+        << "set title '" << pl.title << "'\n"
+        << "set xrange [" << w_lo << ":" << w_hi << "]\n"
+        << "plot";
+      const Index n = pl.sv_c.empty() ? 0 : pl.sv_c[0].size();
+      for (Index j = 0; j < n; ++j) {
+        f << (j == 0 ? " " : ", ") << "$c" << p << " using 1:" << j + 2 << " with lines lt " << j + 1
+          << " title 'continuous s" << j + 1 << "'";
+      }
+      for (Index j = 0; j < n; ++j) {
+        f << ", $d" << p << " using 1:" << j + 2 << " with lines lt " << j + 1
+          << " dashtype (12,6) title 'discrete s" << j + 1 << "'";
+      }
+      f << "\n";
+    }
+  }
+  const std::string cmd = "gnuplot '" + gp.string() + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::filesystem::remove(gp);
+  if (rc != 0) {
+    throw std::runtime_error("gnuplot failed on " + gp.string() + " (is gnuplot-nox installed?)");
+  }
 }
 
 }  // namespace
@@ -262,12 +283,22 @@ nlohmann::json report_json(const SynthResult& r) {
                  {"integral_corner_radps", s.integral_corner_radps},
                  {"sample_time_s", s.sample_time_s},
                  {"computation_delay", s.computation_delay},
+                 {"weight_discretisation",
+                  s.weight_discretisation == WeightDiscretisation::kTustin ? "tustin" : "zoh_shaped_plant"},
                  {"gamma_factor", s.gamma_factor}};
   nlohmann::json inertia = nlohmann::json::array();
   for (int i = 0; i < 3; ++i) {
     inertia.push_back({s.inertia_kgm2(i, 0), s.inertia_kgm2(i, 1), s.inertia_kgm2(i, 2)});
   }
-  j["plant"] = {{"scenario", s.scenario},
+  // Relative to the design file, as the design file names it: the report does not depend on
+  // the directory synth ran in.
+  const std::string scenario =
+      s.scenario.empty() ? std::string()
+                         : std::filesystem::path(s.scenario)
+                               .lexically_relative(std::filesystem::path(s.source).parent_path())
+                               .lexically_normal()
+                               .string();
+  j["plant"] = {{"scenario", scenario},
                 {"inertia_kgm2", inertia},
                 {"omega0_radps", {s.omega0_radps(0), s.omega0_radps(1), s.omega0_radps(2)}},
                 {"open_loop_poles", poles_json(poles(r.plant), 0.0)}};
@@ -285,7 +316,7 @@ nlohmann::json report_json(const SynthResult& r) {
       {"discrete_observer_vs_slicot_sb10zd", tf_difference(r.disc.ks, r.disc.ks_slicot, wd)},
       {"flight_data_loop_vs_design_loop", r.flight_loop_difference}};
 
-  const StateSpace pd = sampled_plant(r);
+  const StateSpace pd = sampled_plant(r.plant, r.balance, r.spec.sample_time_s, r.spec.computation_delay);
   const MarginReport mc = margins(r.plant, r.k_cont);
   const MarginReport md = margins(pd, r.k_disc);
   auto mj = [](const MarginReport& m) {
@@ -318,7 +349,7 @@ void write_outputs(const SynthResult& r, const std::string& dir_s) {
   // Plots: G, Gs, loop gain, S and T (output side), continuous solid, discrete dashed.
   const std::vector<double> wc = grid(r, false, 300);
   const std::vector<double> wd = grid(r, true, 300);
-  const StateSpace pd = sampled_plant(r);
+  const StateSpace pd = sampled_plant(r.plant, r.balance, r.spec.sample_time_s, r.spec.computation_delay);
   auto sv = [](const std::vector<double>& ws, auto fn) {
     std::vector<Eigen::VectorXd> out;
     for (const double w : ws) {
@@ -336,11 +367,12 @@ void write_outputs(const SynthResult& r, const std::string& dir_s) {
   auto s_d = [&](double w) { return sens(pd, r.k_disc, w, false); };
   auto t_c = [&](double w) { MatrixXcd s = s_c(w); return MatrixXcd(MatrixXcd::Identity(3, 3) - s); };
   auto t_d = [&](double w) { MatrixXcd s = s_d(w); return MatrixXcd(MatrixXcd::Identity(3, 3) - s); };
-  run_gnuplot(dir, "sv_plant", "plant G (torque to rate error)", wc, sv(wc, g_c), wd, sv(wd, g_d));
-  run_gnuplot(dir, "sv_shaped", "shaped plant Gs = W2 G W1", wc, sv(wc, gs_c), wd, sv(wd, gs_d));
-  run_gnuplot(dir, "sv_loop", "loop gain -G K (output)", wc, sv(wc, l_c), wd, sv(wd, l_d));
-  run_gnuplot(dir, "sv_sensitivity", "output sensitivity S", wc, sv(wc, s_c), wd, sv(wd, s_d));
-  run_gnuplot(dir, "sv_complementary", "complementary sensitivity T", wc, sv(wc, t_c), wd, sv(wd, t_d));
+  run_gnuplot(dir, {{"sv_plant", "plant G (torque to rate error)", wc, sv(wc, g_c), wd, sv(wd, g_d)},
+                    {"sv_shaped", "shaped plant Gs = W2 G W1", wc, sv(wc, gs_c), wd, sv(wd, gs_d)},
+                    {"sv_loop", "loop gain -G K (output)", wc, sv(wc, l_c), wd, sv(wd, l_d)},
+                    {"sv_sensitivity", "output sensitivity S", wc, sv(wc, s_c), wd, sv(wd, s_d)},
+                    {"sv_complementary", "complementary sensitivity T", wc, sv(wc, t_c), wd,
+                     sv(wd, t_d)}});
 
   std::ofstream(dir / "report.json") << j.dump(2) << "\n";
   std::ofstream(dir / header_file_name(r)) << generate_header(r);
@@ -356,7 +388,10 @@ void write_outputs(const SynthResult& r, const std::string& dir_s) {
      << fmt(r.spec.integral_corner_radps) << " rad/s, T = " << fmt(r.spec.sample_time_s)
      << " s, γ factor " << fmt(r.spec.gamma_factor) << ", computation delay "
      << (r.spec.computation_delay ? "modelled" : "not modelled") << ".\n\n"
-     << "| quantity | continuous | discrete (ZOH shaped plant) |\n|---|---|---|\n"
+     << "| quantity | continuous | discrete ("
+     << (r.spec.weight_discretisation == WeightDiscretisation::kTustin ? "ZOH plant, Tustin W1"
+                                                                       : "ZOH shaped plant")
+     << ") |\n|---|---|---|\n"
      << "| γ_min | " << fmt(c["gamma_min"], 10) << " | " << fmt(d["gamma_min"], 10) << " |\n"
      << "| ε_max = 1/γ_min | " << fmt(c["epsilon_max"], 10) << " | " << fmt(d["epsilon_max"], 10) << " |\n"
      << "| γ used | " << fmt(c["gamma"], 10) << " | " << fmt(d["gamma"], 10) << " |\n"
@@ -379,13 +414,20 @@ void write_outputs(const SynthResult& r, const std::string& dir_s) {
     md << "| " << fmt(p["abs_z"], 12) << " | " << fmt(p["ln_z_over_T_re"]) << " | " << fmt(p["ln_z_over_T_im"]) << " |\n";
   }
   md << "\n## Margins (physical loop, negative-feedback convention L = −GK)\n\n"
-     << "Loop at a time (the other two loops closed); disk margin symmetric (σ = 0).\n\n"
-     << "| loop | GM [dB] | PM [deg] | crossover [rad/s] | disk α | disk GM [dB] | disk PM [deg] |\n"
-     << "|---|---|---|---|---|---|---|\n";
+     << "Loop at a time (the other two loops closed). Gain margins are signed loop-gain factors: "
+        "the loop stays stable for gains between the lower (a reduction, −∞ if none) and the upper "
+        "(an increase, +∞ if none) margin; an open-loop-unstable loop has a finite lower margin. "
+        "Disk margin symmetric (σ = 0): gains within ± the disk GM.\n\n"
+     << "| loop | GM lower [dB] | GM upper [dB] | PM [deg] | crossover [rad/s] | disk α | disk GM [dB] | disk PM [deg] |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   const char* axes[3] = {"x", "y", "z"};
   auto row = [&](const std::string& name, const nlohmann::json& m) {
-    auto v = [](const nlohmann::json& x) { return x.is_string() ? std::string("∞") : fmt(x.get<double>(), 4); };
-    md << "| " << name << " | " << v(m["gain_margin_db"]) << " | " << v(m["phase_margin_deg"]) << " | "
+    auto v = [](const nlohmann::json& x) {
+      return x.is_string() ? (x.get<std::string>() == "-inf" ? std::string("−∞") : std::string("+∞"))
+                           : fmt(x.get<double>(), 4);
+    };
+    md << "| " << name << " | " << v(m["gain_margin_lower_db"]) << " | " << v(m["gain_margin_upper_db"])
+       << " | " << v(m["phase_margin_deg"]) << " | "
        << v(m["crossover_radps"]) << " | " << v(m["disk_alpha"]) << " | " << v(m["disk_gain_margin_db"])
        << " | " << v(m["disk_phase_margin_deg"]) << " |\n";
   };

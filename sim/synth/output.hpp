@@ -15,7 +15,11 @@ std::string generate_header(const SynthResult& r);
 
 /// Margins of one loop broken at the plant input or output.
 struct LoopMargins {
-  double gain_margin_db{0.0};      ///< +∞ if the phase never crosses −180°
+  /// Loop gain factors k (in dB, signed) at which k·L first reaches −1 below and above k = 1:
+  /// lower ≤ 0 (a reduction, −∞ if none: e.g. open-loop stable), upper ≥ 0 (+∞ if none).
+  /// An open-loop-unstable loop is stable only between the two.
+  double gain_margin_lower_db{0.0};
+  double gain_margin_upper_db{0.0};
   double phase_margin_deg{0.0};
   double crossover_radps{0.0};
   double disk_alpha{0.0};          ///< symmetric (σ = 0) disk margin α

@@ -42,18 +42,10 @@ Eigen::Matrix3d disperse(const Eigen::Matrix3d& nominal, double frac, std::uint6
 RobustnessResult disperse_inertia(const SynthResult& r, int samples, std::uint64_t seed, double frac) {
   RobustnessResult res;
   std::uint64_t state = seed;
-  const Eigen::Vector3d de = r.balance.head(3);
   for (int k = 0; k < samples; ++k) {
     const Eigen::Matrix3d in = disperse(r.spec.inertia_kgm2, frac, state);
     const StateSpace g = plant_momentum_form(in, r.spec.omega0_radps);
-    StateSpace pb = g;
-    pb.a = de.cwiseInverse().asDiagonal() * g.a * de.asDiagonal();
-    pb.b = de.cwiseInverse().asDiagonal() * g.b;
-    pb.c = g.c * de.asDiagonal();
-    StateSpace pd = c2d_zoh(pb, r.spec.sample_time_s);
-    if (r.spec.computation_delay) {
-      pd = append_input_delay(pd);
-    }
+    const StateSpace pd = sampled_plant(g, r.balance, r.spec.sample_time_s, r.spec.computation_delay);
     const Eigen::VectorXcd p = Eigen::EigenSolver<Eigen::MatrixXd>(closed_loop_a(pd, r.k_disc), false).eigenvalues();
     const double rad = p.cwiseAbs().maxCoeff();
     res.worst_spectral_radius = std::max(res.worst_spectral_radius, rad);

@@ -25,8 +25,9 @@ inline std::string slurp(const std::string& path) {
   return s.str();
 }
 
-// `args` is appended to the binary's path as shell words (the tests quote what needs it).
-inline RunResult run_spinhold(const std::string& args) {
+// `args` is appended to the binary's path as shell words (the tests quote what needs it);
+// `cwd`, if given, is the working directory it runs in.
+inline RunResult run_spinhold(const std::string& args, const std::string& cwd = "") {
   const std::string dir = ::testing::TempDir();
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = std::string(info->test_suite_name()) + "." + info->name();
@@ -35,7 +36,8 @@ inline RunResult run_spinhold(const std::string& args) {
   }
   const std::string out = dir + "/spinhold_" + name + ".out";
   const std::string err = dir + "/spinhold_" + name + ".err";
-  const std::string cmd = std::string(SPINHOLD_BIN) + " " + args + " >" + out + " 2>" + err;
+  const std::string cmd = (cwd.empty() ? std::string() : "cd '" + cwd + "' && ") +
+                          std::string(SPINHOLD_BIN) + " " + args + " >" + out + " 2>" + err;
   const int w = std::system(cmd.c_str());
   RunResult r;
   r.status = (w != -1 && WIFEXITED(w)) ? WEXITSTATUS(w) : -1;

@@ -1,5 +1,5 @@
 # spinhold-fsw command line: bad arguments and bad configurations exit 2 with a message that
-# says what and where; an unusable CAN interface exits 1 (requirement TSK-40, docs/fsw.md).
+# says what and where, as does an unusable CAN interface; --version prints the version (requirement TSK-40, docs/fsw.md).
 #   cmake -DFSW=<spinhold-fsw> -DROOT=<repo> -DWORK=<dir> -P check_cli.cmake
 cmake_minimum_required(VERSION 3.25)
 file(MAKE_DIRECTORY "${WORK}")
@@ -43,8 +43,20 @@ expect(unknown_key 2 "unknown.cfg:[0-9]+: estimator.capture_gian: unknown key" $
 expect(missing_key 2 "drill.bottom_z_m: required key missing" ${FSW} --can vcan0 --config "${WORK}/missing.cfg")
 expect(overlap 2 "on-board prior rejected: boxes overlap \\(body.box.0 and body.box.1\\)" ${FSW} --can vcan0 --config "${WORK}/overlap.cfg")
 expect(period 2 "sample_time_s differs from the controller design" ${FSW} --can vcan0 --config "${WORK}/period.cfg")
-# A CAN interface that does not exist (or a kernel without CAN): exit 1, never a hang.
-expect(no_can 1 "--can nosuchcan9: " ${FSW} --can nosuchcan9 ${cfg})
+# --opt=value as well as --opt value (getopt_long).
+expect(bad_priority_eq 2 "--rt-priority: expected an integer" ${FSW} --can=vcan0 --config=${ROOT}/sim/fsw-config/reference.cfg --rt-priority=120)
+expect(no_file_eq 2 "cannot open .*nonexistent.cfg" ${FSW} --can=vcan0 --config=${WORK}/nonexistent.cfg)
+expect(missing_value 2 "unknown or incomplete argument '--config'" ${FSW} --can vcan0 --config)
+expect(stray 2 "unexpected argument 'extra'" ${FSW} --can vcan0 ${cfg} extra)
+# A CAN interface that does not exist (or a kernel without CAN): exit 2 as for `spinhold sim`,
+# never a hang.
+expect(no_can 2 "--can nosuchcan9: " ${FSW} --can nosuchcan9 ${cfg})
+expect(no_can_eq 2 "--can nosuchcan9: " ${FSW} --can=nosuchcan9 ${cfg})
+# --version: the CMake project version on stdout, exit 0.
+execute_process(COMMAND ${FSW} --version RESULT_VARIABLE rc OUTPUT_VARIABLE out TIMEOUT 20)
+if(NOT rc STREQUAL "0" OR NOT out MATCHES "^spinhold-fsw ${VERSION}\n$")
+  set(failures "${failures}version: exit ${rc}, stdout '${out}', expected 'spinhold-fsw ${VERSION}'\n")
+endif()
 
 if(failures)
   message(FATAL_ERROR "spinhold-fsw command line:\n${failures}")

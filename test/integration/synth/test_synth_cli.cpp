@@ -1,6 +1,7 @@
 // `spinhold synth` end to end (docs/sdd/synth.md SYN-01, SYN-10, SYN-14): the binary on the
 // reference design, and on bad designs (exit status 2, a message naming the problem, no header).
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <array>
 #include <cstdio>
@@ -85,6 +86,45 @@ TEST(SynthCli, ReferenceDesignReproducesCommittedHeader) {
     EXPECT_GT(fs::file_size(d / f), 100u) << f;
   }
   EXPECT_NE(slurp(d / "report.json").find("\"epsilon_max\""), std::string::npos);
+  fs::remove_all(d);
+}
+
+// Every number of a and b agrees to |a − b| ≤ 1e-6 |b| + 1e-12, every string and key exactly.
+void expect_same_report(const nlohmann::json& a, const nlohmann::json& b, const std::string& where) {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>();
+    const double y = b.get<double>();
+    EXPECT_LE(std::abs(x - y), 1e-6 * std::abs(y) + 1e-12) << where << ": " << x << " vs committed " << y;
+    return;
+  }
+  ASSERT_EQ(a.type(), b.type()) << where;
+  if (a.is_object()) {
+    for (const auto& [k, v] : b.items()) {
+      ASSERT_TRUE(a.contains(k)) << where << "." << k << " missing";
+      expect_same_report(a[k], v, where + "." + k);
+    }
+    EXPECT_EQ(a.size(), b.size()) << where << ": keys differ";
+  } else if (a.is_array()) {
+    ASSERT_EQ(a.size(), b.size()) << where;
+    for (std::size_t i = 0; i < a.size(); ++i) expect_same_report(a[i], b[i], where + "[" + std::to_string(i) + "]");
+  } else {
+    EXPECT_EQ(a, b) << where;
+  }
+}
+
+// SYN-18: the committed report of the reference design (docs/design/reference/) is what synth
+// writes today, so that it cannot go stale. To regenerate:
+//   spinhold synth sim/design/reference.toml --out docs/design/reference
+TEST(SynthCli, CommittedReferenceReportIsCurrent) {
+  const fs::path d = tmpdir("ref_report");
+  const RunResult r = run("synth " + std::string(SPINHOLD_SOURCE_DIR) + "/sim/design/reference.toml --out " + d.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path committed = fs::path(SPINHOLD_SOURCE_DIR) / "docs/design/reference";
+  expect_same_report(nlohmann::json::parse(slurp(d / "report.json")),
+                     nlohmann::json::parse(slurp(committed / "report.json")), "report.json");
+  // report.md holds the same numbers to fewer digits; its text must match as well.
+  EXPECT_EQ(slurp(d / "report.md"), slurp(committed / "report.md"))
+      << "regenerate: spinhold synth sim/design/reference.toml --out docs/design/reference";
   fs::remove_all(d);
 }
 

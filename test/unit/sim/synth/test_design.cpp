@@ -41,6 +41,9 @@ std::vector<DesignSpec> variants() {
   s.gamma_factor = 1.3;
   v.push_back(s);
   s = reference();
+  s.weight_discretisation = WeightDiscretisation::kTustin;
+  v.push_back(s);
+  s = reference();
   s.crossover_radps = 0.005;
   s.integral_corner_radps = 0.0002;
   s.gamma_factor = 1.02;

@@ -1,0 +1,108 @@
+// The report's gain margins (signed, two-sided) and the discrete weight's discretisation key
+// (docs/sdd/synth.md SYN-16, SYN-17), against closed forms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+
+#include "sim/synth/design.hpp"
+#include "sim/synth/output.hpp"
+
+namespace spinhold::synth {
+namespace {
+
+using Eigen::MatrixXd;
+using cd = std::complex<double>;
+
+DesignSpec reference() {
+  return parse_design_file(std::string(SPINHOLD_SOURCE_DIR) + "/sim/design/reference.toml");
+}
+
+// SYN-17: L = k/((s − 1)(s + 2)(s + 3)) is open-loop unstable; its closed loop
+// s³ + 4s² + s − 6 + k is stable exactly for 6 < k < 10 (Routh). With k = 8 the gain may fall
+// by 20 log10(6/8) dB (lower margin, negative: L(0) = −8/6) or rise by 20 log10(10/8) dB (upper,
+// at ω = 1 where L = −8/10). Three such decoupled loops, loop-at-a-time margins on each.
+TEST(SynthMargins, SignedTwoSidedGainMarginsOfAnUnstableLoop) {
+  StateSpace g1;  // 1/(s³ + 4s² + s − 6), controllable canonical form
+  g1.a = MatrixXd(3, 3);
+  g1.a << 0, 1, 0, 0, 0, 1, 6, -1, -4;
+  g1.b = MatrixXd::Zero(3, 1);
+  g1.b(2, 0) = 1.0;
+  g1.c = MatrixXd::Zero(1, 3);
+  g1.c(0, 0) = 1.0;
+  g1.d = MatrixXd::Zero(1, 1);
+  StateSpace g;
+  g.a = MatrixXd::Zero(9, 9);
+  g.b = MatrixXd::Zero(9, 3);
+  g.c = MatrixXd::Zero(3, 9);
+  g.d = MatrixXd::Zero(3, 3);
+  for (int i = 0; i < 3; ++i) {
+    g.a.block(3 * i, 3 * i, 3, 3) = g1.a;
+    g.b.block(3 * i, i, 3, 1) = g1.b;
+    g.c.block(i, 3 * i, 1, 3) = g1.c;
+  }
+  StateSpace k;  // positive-feedback convention u = K y: K = −8 is the negative-feedback gain 8
+  k.a = MatrixXd::Zero(0, 0);
+  k.b = MatrixXd::Zero(0, 3);
+  k.c = MatrixXd::Zero(3, 0);
+  k.d = -8.0 * MatrixXd::Identity(3, 3);
+  const MarginReport m = margins(g, k);
+  for (const LoopMargins& l : {m.input[0], m.input[1], m.input[2], m.output[0], m.output[1], m.output[2]}) {
+    EXPECT_NEAR(l.gain_margin_lower_db, 20.0 * std::log10(6.0 / 8.0), 1e-9);
+    EXPECT_NEAR(l.gain_margin_upper_db, 20.0 * std::log10(10.0 / 8.0), 1e-9);
+  }
+}
+
+// SYN-16: with weight_discretisation = "tustin" the flight W1 is the bilinear transform of
+// W·(s + a)/s: at z = e^{jωT} it equals W·(1 + a/(jΩ)), Ω = (2/T) tan(ωT/2), in closed form.
+TEST(SynthDiscretisation, TustinWeightIsTheWarpedContinuousWeight) {
+  DesignSpec s = reference();
+  s.weight_discretisation = WeightDiscretisation::kTustin;
+  const SynthResult r = synthesize(s);
+  const double t = s.sample_time_s;
+  Eigen::Matrix3d w1c, w1d;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      w1c(i, j) = r.runtime.w1_c[static_cast<std::size_t>(3 * i + j)];
+      w1d(i, j) = r.runtime.w1_d[static_cast<std::size_t>(3 * i + j)];
+    }
+  }
+  const Eigen::Matrix3d& w = r.weights.w_static;
+  const double a = r.weights.a;
+  double worst = 0.0;
+  for (const double om : log_grid(1e-3 * a, 0.99 * M_PI / t, 200)) {
+    const cd z = std::exp(cd(0.0, om * t));
+    // Runtime weight: x_w⁺ = x_w + T u_s, τ = W1c x_w + W1d u_s.
+    const Eigen::Matrix3cd flight = w1c.cast<cd>() * (t / (z - 1.0)) + w1d.cast<cd>();
+    const double big_omega = 2.0 / t * std::tan(om * t / 2.0);
+    const Eigen::Matrix3cd warped = w.cast<cd>() * (1.0 + a / cd(0.0, big_omega));
+    worst = std::max(worst, (flight - warped).norm() / warped.norm());
+  }
+  EXPECT_LT(worst, 1e-12);
+  // The default (ZOH of the whole shaped plant) is not the Tustin weight: the key matters.
+  const SynthResult zoh = synthesize(reference());
+  EXPECT_GT((Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(zoh.runtime.w1_d.data()) - w1d).norm(),
+            1e-6 * w1d.norm());
+  EXPECT_LT(r.flight_loop_difference, 1e-8);
+}
+
+TEST(SynthDiscretisation, KeyIsParsedAndChecked) {
+  const std::string base =
+      "[plant]\ninertia_kgm2 = [[5.5e8, 0, 0], [0, 5.75e8, 0], [0, 0, 1.5e8]]\n"
+      "omega0_radps = [0, 0, 0.01]\n[weights]\ncrossover_radps = 0.02\nintegral_corner_ratio = 0.1\n"
+      "[discrete]\n";
+  EXPECT_EQ(parse_design_text(base, "t").weight_discretisation, WeightDiscretisation::kZohShapedPlant);
+  EXPECT_EQ(parse_design_text(base + "weight_discretisation = \"tustin\"\n", "t").weight_discretisation,
+            WeightDiscretisation::kTustin);
+  EXPECT_EQ(parse_design_text(base + "weight_discretisation = \"zoh_shaped_plant\"\n", "t").weight_discretisation,
+            WeightDiscretisation::kZohShapedPlant);
+  try {
+    (void)parse_design_text(base + "weight_discretisation = \"bilinear\"\n", "t");
+    FAIL() << "accepted an unknown discretisation";
+  } catch (const SynthError& e) {
+    EXPECT_NE(std::string(e.what()).find("discrete.weight_discretisation"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace spinhold::synth
