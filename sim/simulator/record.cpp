@@ -152,6 +152,7 @@ set linetype 3 lc rgb '#009e73' lw 1.5
 set linetype 4 lc rgb '#000000' lw 2
 ax = 'x y z'
 set lmargin 12
+set rmargin 20
 
 set output 'rate_error.png'
 set title 'rate error w - w_ref'

@@ -190,9 +190,10 @@ struct SvPlot {
   std::vector<Eigen::VectorXd> sv_d;
 };
 
-void write_block(std::ostream& f, const std::string& name, const std::vector<double>& ws,
+// Gnuplot data block $<kind><index>: ω, then σ_i in dB.
+void write_block(std::ostream& f, char kind, std::size_t index, const std::vector<double>& ws,
                  const std::vector<Eigen::VectorXd>& sv) {
-  f << "$" << name << " << EOD\n";
+  f << "$" << kind << index << " << EOD\n";
   char buf[32];
   for (std::size_t i = 0; i < ws.size(); ++i) {
     std::snprintf(buf, sizeof buf, "%.9g", ws[i]);
@@ -213,15 +214,17 @@ void run_gnuplot(const std::filesystem::path& dir, const std::vector<SvPlot>& pl
     std::ofstream f(gp);
     f << "set terminal pngcairo size 900,560 noenhanced font ',10'\n"
       << "set logscale x\nset grid\nset key outside right\n"
-      << "set xlabel 'frequency [rad/s]'\nset ylabel 'singular values [dB]'\n"
-      // s1..s3 in three distinct colours; continuous solid, discrete dashed (dashtype renders in
-      // pngcairo), the discrete curves drawn last so they stay visible where the two coincide.
-      << "set linetype 1 lc rgb '#0072b2' lw 2\nset linetype 2 lc rgb '#d55e00' lw 2\n"
-      << "set linetype 3 lc rgb '#009e73' lw 2\n";
+      << "set xlabel 'frequency [rad/s]'\nset ylabel 'singular values [dB]'\nset format x '1e%T'\n"
+      // s1..s3 in three distinct colours; continuous wide and translucent, discrete thin and
+      // dashed (dashtype renders in pngcairo) on top, so both stay visible where they coincide.
+      << "set linetype 1 lc rgb '#0072b2'\nset linetype 2 lc rgb '#d55e00'\n"
+      << "set linetype 3 lc rgb '#009e73'\n"
+      << "set linetype 4 lc rgb '#990072b2'\nset linetype 5 lc rgb '#99d55e00'\n"
+      << "set linetype 6 lc rgb '#99009e73'\n";
     for (std::size_t p = 0; p < plots.size(); ++p) {
       const SvPlot& pl = plots[p];
-      write_block(f, "c" + std::to_string(p), pl.wc, pl.sv_c);
-      write_block(f, "d" + std::to_string(p), pl.wd, pl.sv_d);
+      write_block(f, 'c', p, pl.wc, pl.sv_c);
+      write_block(f, 'd', p, pl.wd, pl.sv_d);
       const double w_lo = std::min(pl.wc.front(), pl.wd.front());
       const double w_hi = std::max(pl.wc.back(), pl.wd.back());
       f << "set output '" << (dir / (pl.stem + ".png")).string() << "'\n"
@@ -230,12 +233,12 @@ void run_gnuplot(const std::filesystem::path& dir, const std::vector<SvPlot>& pl
         << "plot";
       const Index n = pl.sv_c.empty() ? 0 : pl.sv_c[0].size();
       for (Index j = 0; j < n; ++j) {
-        f << (j == 0 ? " " : ", ") << "$c" << p << " using 1:" << j + 2 << " with lines lt " << j + 1
-          << " title 'continuous s" << j + 1 << "'";
+        f << (j == 0 ? " " : ", ") << "$c" << p << " using 1:" << j + 2 << " with lines lt " << j + 4
+          << " lw 5 title 'continuous s" << j + 1 << "'";
       }
       for (Index j = 0; j < n; ++j) {
         f << ", $d" << p << " using 1:" << j + 2 << " with lines lt " << j + 1
-          << " dashtype (12,6) title 'discrete s" << j + 1 << "'";
+          << " lw 1.5 dashtype (10,5) title 'discrete s" << j + 1 << "'";
       }
       f << "\n";
     }

@@ -3,9 +3,12 @@
 # (docs/performance.md, "Synthesis"). Each round times, as whole processes, one
 #   spinhold synth sim/design/reference.toml --out DIR          (continuous and discrete
 #     designs, all checks, margins, 1000 dispersions, report, header and the five plots)
-#   octave-cli: pkg load control; the same plant and W1; [K, N, gamma] = ncfsyn(G, W1, [], 1.1)
-#     (continuous, gamma = ||N||inf) and the same on the ZOH discretisation of Gs (discrete)
-# alternately, and prints the medians and their ratio.
+#   octave-cli: pkg load control; the same plant and W1, Gs = prescale(G W1) (SLICOT TB01ID,
+#     as synth balances), [K, N, gamma] = ncfsyn(Gs, [], [], 1.1) (SB10ID; gamma = ||N||inf)
+# alternately, and prints the medians and their ratio. Octave does the continuous design only:
+# its discrete ncfsyn (SB10KD) refuses this shaped plant ("6: the closed-loop system is
+# unstable", SB10KD's INFO = 6, which synth does not use either: SYN-06), and on the raw
+# unscaled G W1 its continuous one fails the same way.
 #
 #   test/bench/synth_vs_octave.sh [BUILD_DIR] [ROUNDS]     (default build/host-release, 7)
 #
@@ -30,22 +33,21 @@ trap 'rm -rf "$tmp"' EXIT
 design=$root/sim/design/reference.toml
 "$bin" synth "$design" --out "$tmp/ref" >/dev/null
 
-# The design's numbers from the report: inertia about G, ω0, ωc, a, T, γ factor (inertia
+# The design's numbers from the report: inertia about G, ω0, ωc, a, γ factor (inertia
 # diagonaliser, W2 = 1: the reference design).
 cat >"$tmp/ncf.m" <<OCT
 pkg load control
 r = jsondecode(fileread('$tmp/ref/report.json'));
 I = r.plant.inertia_kgm2; w0 = r.plant.omega0_radps(:);
 wc = r.design.crossover_radps; a = r.design.integral_corner_radps;
-T = r.design.sample_time_s; f = r.design.gamma_factor;
+f = r.design.gamma_factor;
 sk = @(v) [0 -v(3) v(2); v(3) 0 -v(1); -v(2) v(1) 0];
 G = ss(sk(I * w0) / I - sk(w0), eye(3), inv(I), zeros(3));
 W = wc^2 / sqrt(wc^2 + a^2) * I;
 W1 = ss(zeros(3), eye(3), a * W, W);
-[Kc, Nc, gc] = ncfsyn(G, W1, [], f);
-Gsd = c2d(G * W1, T, 'zoh');
-[Kd, Nd, gd] = ncfsyn(Gsd, [], [], f);
-printf('octave: continuous ||N||inf = %.10g, discrete ||N||inf = %.10g\n', gc, gd);
+Gs = prescale(G * W1);
+[K, N, gamma] = ncfsyn(Gs, [], [], f);
+printf('octave: continuous ||N||inf = %.10g\n', gamma);
 OCT
 
 now_ns() { date +%s%N; }

@@ -1,4 +1,4 @@
-// The `spinhold` binary's surface (docs/sdd/cli.md CLI-06..CLI-11): --version, `sim` over CAN
+// The `spinhold` binary's surface (docs/sdd/cli.md CLI-06..CLI-09, CLI-13, CLI-14): --version, `sim` over CAN
 // on a host without the interface, the CSV columns, the progress line, the plots, and
 // `replay` from another directory with a readable difference report.
 #include <algorithm>
@@ -65,7 +65,7 @@ TEST(CliSurface, SimWithoutCanAdvisesInprocBeforeAnyOutput) {
 // <quantity>[_<qualifier>]_<unit>[_<component>], unit-free only for counts, flags and enums;
 // `sim` has a cycle column counting the rows.
 const std::regex kColumn(
-    "[a-z][a-zA-Z_]*_(s|radps|deg|Nm|kgm2|kgm2ps|m|mps|mps2|kg|Nms)(_(x|y|z|xx|yy|zz|xy|xz|yz))?");
+    "[a-z][a-zA-Z_]*_(s|radps|deg|Nm|kgm2|kgm2ps|m|mps|mps2|kg|Nms)(_(x|y|z|xx|yy|zz|xy|xz|yz|yx|zx|zy))?");
 const std::vector<std::string> kUnitFree = {"cycle", "saturated", "density_scale_est", "mode",
                                             "fault_bits"};
 
@@ -112,7 +112,7 @@ TEST(CliSurface, ProgressLine) {
   EXPECT_EQ(quiet.err.find("spinhold sim: cycle"), std::string::npos) << quiet.err;
 }
 
-// CLI-10: the plots are drawn by one gnuplot run without a warning, one PNG each.
+// CLI-13: the plots are drawn by one gnuplot run without a warning, one PNG each.
 TEST(CliSurface, PlotsWithoutWarnings) {
   const fs::path d = fresh_dir("plots");
   const RunResult r = short_run(d, "");
@@ -122,7 +122,7 @@ TEST(CliSurface, PlotsWithoutWarnings) {
   EXPECT_EQ(slurp((d / "plots.log").string()), "");
 }
 
-// CLI-11: summary.json holds absolute paths, and replay finds the configuration from any
+// CLI-14: summary.json holds absolute paths, and replay finds the configuration from any
 // directory; a changed frame is reported with its logged time and the signals that differ.
 TEST(CliSurface, ReplayFromAnyDirectoryAndReadableDifference) {
   const fs::path d = fresh_dir("replay");

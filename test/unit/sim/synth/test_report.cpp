@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <array>
 #include <complex>
 
 #include "sim/synth/design.hpp"
@@ -53,37 +54,53 @@ TEST(SynthMargins, SignedTwoSidedGainMarginsOfAnUnstableLoop) {
   }
 }
 
+Eigen::Matrix3d mat3(const std::array<double, 9>& a) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(a.data());
+}
+
 // SYN-16: with weight_discretisation = "tustin" the flight W1 is the bilinear transform of
 // W·(s + a)/s: at z = e^{jωT} it equals W·(1 + a/(jΩ)), Ω = (2/T) tan(ωT/2), in closed form.
+// The runtime's weight is x_w⁺ = x_w + T u_s, τ = W1c x_w + W1d u_s, and on the unit circle
+// T/(z − 1) = −T/2 − j (T/2) cot(ωT/2) exactly (evaluated so, not as z − 1, which cancels).
 TEST(SynthDiscretisation, TustinWeightIsTheWarpedContinuousWeight) {
   DesignSpec s = reference();
   s.weight_discretisation = WeightDiscretisation::kTustin;
   const SynthResult r = synthesize(s);
   const double t = s.sample_time_s;
-  Eigen::Matrix3d w1c, w1d;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      w1c(i, j) = r.runtime.w1_c[static_cast<std::size_t>(3 * i + j)];
-      w1d(i, j) = r.runtime.w1_d[static_cast<std::size_t>(3 * i + j)];
-    }
-  }
+  const Eigen::Matrix3d w1c = mat3(r.runtime.w1_c);
+  const Eigen::Matrix3d w1d = mat3(r.runtime.w1_d);
   const Eigen::Matrix3d& w = r.weights.w_static;
   const double a = r.weights.a;
   double worst = 0.0;
   for (const double om : log_grid(1e-3 * a, 0.99 * M_PI / t, 200)) {
-    const cd z = std::exp(cd(0.0, om * t));
-    // Runtime weight: x_w⁺ = x_w + T u_s, τ = W1c x_w + W1d u_s.
-    const Eigen::Matrix3cd flight = w1c.cast<cd>() * (t / (z - 1.0)) + w1d.cast<cd>();
+    const double cot = 1.0 / std::tan(om * t / 2.0);
+    const cd t_over_zm1(-t / 2.0, -t / 2.0 * cot);
+    const Eigen::Matrix3cd flight = w1c.cast<cd>() * t_over_zm1 + w1d.cast<cd>();
     const double big_omega = 2.0 / t * std::tan(om * t / 2.0);
     const Eigen::Matrix3cd warped = w.cast<cd>() * (1.0 + a / cd(0.0, big_omega));
     worst = std::max(worst, (flight - warped).norm() / warped.norm());
   }
   EXPECT_LT(worst, 1e-12);
-  // The default (ZOH of the whole shaped plant) is not the Tustin weight: the key matters.
-  const SynthResult zoh = synthesize(reference());
-  EXPECT_GT((Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(zoh.runtime.w1_d.data()) - w1d).norm(),
-            1e-6 * w1d.norm());
   EXPECT_LT(r.flight_loop_difference, 1e-8);
+}
+
+// SYN-16: without spin (ω0 = 0, G = I⁻¹/s) the ZOH of the whole shaped plant holds the torque
+// aW x_w + W(1 + aT/2) u_s over each period: the same weight as Tustin's, in closed form. With
+// the reference spin the two differ through the plant's gyroscopic terms only.
+TEST(SynthDiscretisation, ZohOfTheShapedPlantIsTustinForAnIntegratorPlant) {
+  DesignSpec s = reference();
+  s.omega0_radps = Eigen::Vector3d::Zero();
+  const SynthResult zoh = synthesize(s);
+  const Eigen::Matrix3d& w = zoh.weights.w_static;
+  const double a = zoh.weights.a;
+  const Eigen::Matrix3d w1c = a * w;
+  const Eigen::Matrix3d w1d = (1.0 + 0.5 * a * s.sample_time_s) * w;
+  EXPECT_LT((mat3(zoh.runtime.w1_c) - w1c).norm(), 1e-12 * w1c.norm());
+  EXPECT_LT((mat3(zoh.runtime.w1_d) - w1d).norm(), 1e-12 * w1d.norm());
+  s.weight_discretisation = WeightDiscretisation::kTustin;
+  const SynthResult tustin = synthesize(s);
+  EXPECT_LT((mat3(tustin.runtime.w1_c) - w1c).norm(), 1e-12 * w1c.norm());
+  EXPECT_LT((mat3(tustin.runtime.w1_d) - w1d).norm(), 1e-12 * w1d.norm());
 }
 
 TEST(SynthDiscretisation, KeyIsParsedAndChecked) {
