@@ -58,8 +58,9 @@ double refine(F f, double w0, double w1) {
   return std::sqrt(w0 * w1);
 }
 
+// s_grid: the sensitivity on that side at each ω of ws (computed once for the three loops).
 LoopMargins scalar_margins(const StateSpace& g, const StateSpace& k, bool at_input, int i,
-                           const std::vector<double>& ws) {
+                           const std::vector<double>& ws, const std::vector<MatrixXcd>& s_grid) {
   LoopMargins m;
   m.gain_margin_lower_db = -kInf;
   m.gain_margin_upper_db = kInf;
@@ -84,9 +85,10 @@ LoopMargins scalar_margins(const StateSpace& g, const StateSpace& k, bool at_inp
     crossing(l(kPi / g.ts));
   }
   double worst_st = 0.0;
-  cd prev = l(ws[0]);
+  auto on_grid = [&](std::size_t j) { return 1.0 / s_grid[j](i, i) - 1.0; };  // = l(ws[j])
+  cd prev = on_grid(0);
   for (std::size_t j = 0; j < ws.size(); ++j) {
-    const cd cur = j == 0 ? prev : l(ws[j]);
+    const cd cur = j == 0 ? prev : on_grid(j);
     worst_st = std::max(worst_st, std::abs((1.0 - cur) / (1.0 + cur)));
     if (j > 0) {
       if ((std::abs(prev) - 1.0) * (std::abs(cur) - 1.0) < 0.0) {
@@ -258,15 +260,26 @@ MarginReport margins(const StateSpace& g, const StateSpace& k) {
   const double w_lo = 1e-8;
   const double w_hi = g.discrete() ? kPi / g.ts * 0.999999 : 1e3;
   const std::vector<double> ws = log_grid(w_lo, w_hi, 3000);
+  std::vector<MatrixXcd> s_in, s_out;  // sens(g, k, w, true / false) on the grid
+  s_in.reserve(ws.size());
+  s_out.reserve(ws.size());
+  for (const double w : ws) {
+    const MatrixXcd gj = freq(g, w);
+    const MatrixXcd kj = freq(k, w);
+    const MatrixXcd l_in = -kj * gj;
+    const MatrixXcd l_out = -gj * kj;
+    s_in.push_back((MatrixXcd::Identity(l_in.rows(), l_in.cols()) + l_in).inverse());
+    s_out.push_back((MatrixXcd::Identity(l_out.rows(), l_out.cols()) + l_out).inverse());
+  }
   for (int i = 0; i < 3; ++i) {
-    mr.input[i] = scalar_margins(g, k, true, i, ws);
-    mr.output[i] = scalar_margins(g, k, false, i, ws);
+    mr.input[i] = scalar_margins(g, k, true, i, ws, s_in);
+    mr.output[i] = scalar_margins(g, k, false, i, ws, s_out);
   }
   double wi = 0.0;
   double wo = 0.0;
-  for (const double w : ws) {
+  for (std::size_t j = 0; j < ws.size(); ++j) {
     for (int side = 0; side < 2; ++side) {
-      const MatrixXcd s = sens(g, k, w, side == 0);
+      const MatrixXcd& s = side == 0 ? s_in[j] : s_out[j];
       const MatrixXcd smt = 2.0 * s - MatrixXcd::Identity(s.rows(), s.cols());   // S − T
       const double v = Eigen::JacobiSVD<MatrixXcd>(smt).singularValues()(0);
       (side == 0 ? wi : wo) = std::max(side == 0 ? wi : wo, v);

@@ -107,7 +107,7 @@ TEST(CliSurface, ProgressLine) {
   const RunResult r = short_run(d, "--no-plots --progress");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("spinhold sim: cycle 1 of "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("(100 %)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(", 100 %)"), std::string::npos) << r.err;
   const RunResult quiet = short_run(fresh_dir("quiet"), "--no-plots");
   EXPECT_EQ(quiet.err.find("spinhold sim: cycle"), std::string::npos) << quiet.err;
 }

@@ -91,8 +91,8 @@ TEST(SimLoop, SummaryWithoutTimeSeriesEqualsSummaryWithIt) {
     j->erase("realtime_factor");
   }
   EXPECT_EQ(bare.dump(), full.dump());
-  // The case is exercised: many angles lie clearly below the peak before them (column 12 of
-  // the time series), where the bound (within 1e-12 + angle^2 / 12 of the angle) leaves them
+  // The case is exercised: many angles lie clearly below the peak before them (column 13 of
+  // the time series, attitude_error_deg), where the bound (within 1e-12 + angle^2 / 12 of the angle) leaves them
   // out.
   std::istringstream rows(with_csv.csv);
   std::string line;
@@ -102,7 +102,7 @@ TEST(SimLoop, SummaryWithoutTimeSeriesEqualsSummaryWithIt) {
   while (std::getline(rows, line)) {
     std::istringstream fields(line);
     std::string f;
-    for (int i = 0; i < 12; ++i) std::getline(fields, f, ',');
+    for (int i = 0; i < 13; ++i) std::getline(fields, f, ',');
     const double a = std::stod(f);
     if (a * (1.0 + 1e-9) < peak) ++below;
     peak = std::max(peak, a);

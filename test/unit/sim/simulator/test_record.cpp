@@ -17,10 +17,16 @@ TEST(Csv, RowHasOneFieldPerHeaderColumnAndExactNumbers) {
   sim::write_csv_row(r, rec);
   auto count = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
   EXPECT_EQ(count(h.str()), count(r.str()));
-  // 17 significant digits read back exactly.
-  const std::string row = r.str();
-  const std::string second = row.substr(row.find(',') + 1, row.find(',', row.find(',') + 1) - row.find(',') - 1);
-  EXPECT_EQ(std::stod(second), 1.0 / 3.0);
+  // cycle, t_s, omega_radps_x, ...; 17 significant digits read back exactly.
+  EXPECT_EQ(h.str().rfind("cycle,t_s,omega_radps_x,", 0), 0u) << h.str();
+  std::istringstream row(r.str());
+  std::string cycle, t, wx;
+  std::getline(row, cycle, ',');
+  std::getline(row, t, ',');
+  std::getline(row, wx, ',');
+  EXPECT_EQ(cycle, "0");
+  EXPECT_EQ(std::stod(t), 0.1);
+  EXPECT_EQ(std::stod(wx), 1.0 / 3.0);
 }
 
 TEST(Summary, PeakRmsImpulseSaturationAndTransitions) {
