@@ -13,6 +13,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CROSSCOMPILING)
   add_library(spinhold_fsw_callgraph OBJECT ${_fsw_sources})
   target_include_directories(spinhold_fsw_callgraph PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(spinhold_fsw_callgraph PRIVATE Eigen3::Eigen)
+  target_compile_definitions(spinhold_fsw_callgraph PRIVATE SPINHOLD_VERSION="${PROJECT_VERSION}")  # fsw/app/main.cpp
   target_compile_options(spinhold_fsw_callgraph PRIVATE -O0 -fcallgraph-info=su -fno-exceptions -fno-rtti)
   # ccache does not reproduce the .ci side outputs on a cache hit: compile these directly.
   # With -flto GCC writes no call graph (only IR), so never link-time-optimise these.
