@@ -1,6 +1,6 @@
 # Board support: the only door to the operating system.
 # Built with the flight rules (no exceptions, no RTTI): the flight task links it.
-add_library(spinhold_bsp STATIC clock.cpp realtime.cpp socketcan.cpp memory_bus.cpp file.cpp stop.cpp)
+add_library(spinhold_bsp STATIC clock.cpp realtime.cpp socketcan.cpp memory_bus.cpp file.cpp stop.cpp options.cpp)
 target_include_directories(spinhold_bsp PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spinhold_bsp PUBLIC spinhold_fsw_can)
 spinhold_warnings(spinhold_bsp)

@@ -14,10 +14,9 @@
 #include <cstdint>
 #include <cstring>
 
-#include <getopt.h>  // command-line parsing only (libc, before the task starts)
-
 #include "bsp/clock.hpp"
 #include "bsp/file.hpp"
+#include "bsp/options.hpp"
 #include "bsp/realtime.hpp"
 #include "bsp/socketcan.hpp"
 #include "bsp/stop.hpp"
@@ -76,43 +75,35 @@ struct Args {
 
 int parse_args(int argc, char** argv, Args& a) {
   enum : int { kCan = 1, kConfig, kLockstep, kRtPriority, kTimingLog, kHelp, kVersion };
-  static const option kOptions[] = {
-      {"can", required_argument, nullptr, kCan},
-      {"config", required_argument, nullptr, kConfig},
-      {"lockstep", no_argument, nullptr, kLockstep},
-      {"rt-priority", required_argument, nullptr, kRtPriority},
-      {"timing-log", required_argument, nullptr, kTimingLog},
-      {"help", no_argument, nullptr, kHelp},
-      {"version", no_argument, nullptr, kVersion},
-      {nullptr, 0, nullptr, 0}};
-  opterr = 0;  // our messages, not getopt's
-  for (;;) {
-    const int previous = optind;
-    const int c = getopt_long(argc, argv, "+h", kOptions, nullptr);
-    if (c == -1) break;
+  static constexpr bsp::LongOption kOptions[] = {
+      {"can", true, kCan},           {"config", true, kConfig},
+      {"lockstep", false, kLockstep}, {"rt-priority", true, kRtPriority},
+      {"timing-log", true, kTimingLog}, {"help", false, kHelp},
+      {"version", false, kVersion}};
+  bsp::OptionParser p(argc, argv, kOptions, sizeof kOptions / sizeof kOptions[0]);
+  const char* value = nullptr;
+  const char* word = nullptr;
+  for (int c = p.next(value, word); c != bsp::kOptionsEnd; c = p.next(value, word)) {
     switch (c) {
-      case kCan: a.iface = optarg; break;
-      case kConfig: a.config = optarg; break;
+      case kCan: a.iface = value; break;
+      case kConfig: a.config = value; break;
       case kLockstep: a.lockstep = true; break;
       case kRtPriority: {
-        const char* end = optarg + std::strlen(optarg);
-        const auto r = std::from_chars(optarg, end, a.rt_priority);
+        const char* end = value + std::strlen(value);
+        const auto r = std::from_chars(value, end, a.rt_priority);
         if (r.ec != std::errc{} || r.ptr != end || a.rt_priority < 0 || a.rt_priority > 99)
           return usage_error("--rt-priority: expected an integer in [0, 99]");
         break;
       }
-      case kTimingLog: a.timing_log = optarg; break;
-      case kHelp:
-      case 'h': bsp::write_stdout(kUsage); return 0;
+      case kTimingLog: a.timing_log = value; break;
+      case kHelp: bsp::write_stdout(kUsage); return 0;
       case kVersion: bsp::write_stdout("spinhold-fsw " SPINHOLD_VERSION "\n"); return 0;
-      default: {  // unknown, ambiguous, or missing its value
-        const char* bad = previous < argc ? argv[previous] : "?";
-        return usage_error(Msg().add("unknown or incomplete argument '").add(bad).add("'").text);
-      }
+      default:  // unknown, or missing its value
+        return usage_error(Msg().add("unknown or incomplete argument '").add(word).add("'").text);
     }
   }
-  if (optind < argc)
-    return usage_error(Msg().add("unexpected argument '").add(argv[optind]).add("'").text);
+  if (p.first_operand() < argc)
+    return usage_error(Msg().add("unexpected argument '").add(argv[p.first_operand()]).add("'").text);
   if (a.iface == nullptr) return usage_error("--can IFACE is required");
   if (a.config == nullptr) return usage_error("--config FILE is required");
   return -1;  // go on
