@@ -31,7 +31,9 @@ class ProgressLink final : public FswLink {
     if (!inner_.receive(out, timeout_ns)) return false;
     if (out.id == can::kIdTorqueCommand) {
       ++commands_;
-      const auto percent = static_cast<int>(100 * commands_ / std::max<std::int64_t>(cycles_, 1));
+      // Real time: the free-running FSW may answer a cycle more than the run has.
+      const auto percent = static_cast<int>(
+          std::min<std::int64_t>(100, 100 * commands_ / std::max<std::int64_t>(cycles_, 1)));
       if (percent != shown_) {
         shown_ = percent;
         std::fprintf(stderr, "%sspinhold sim: cycle %lld of %lld (%.1f of %.1f s simulated, %d %%)%s",
