@@ -13,6 +13,8 @@ target_include_directories(spinhold_plant PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spinhold_plant PUBLIC spinhold_fsw_massprops Eigen3::Eigen)
 spinhold_warnings(spinhold_plant)
 add_subdirectory(simulator)
+# Robustness campaigns: `spinhold campaign` (docs/campaign.md, docs/sdd/campaign.md).
+add_subdirectory(campaign)
 
 # synth: H∞ loop-shaping synthesis, `spinhold synth` (engineer synth)
 add_subdirectory(synth)

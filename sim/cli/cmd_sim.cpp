@@ -96,6 +96,9 @@ void register_sim(CLI::App& app) {
   sub->add_option("--timeout-ms", o->timeout_ms,
                   "lockstep: longest wait for the FSW's answer to a tick (default 2000)");
   sub->add_flag("--no-plots", o->no_plots, "skip the PNG plots");
+  sub->add_flag("--open-loop", o->session.run.open_loop,
+                "the FSW runs and estimates, the thrusters get zero (the perturbation the "
+                "controller removes)");
   sub->add_option("--rt-priority", o->rt_priority,
                   "SCHED_FIFO priority 1..99 and locked memory for the simulator (0: none, the "
                   "default); fails if not permitted");

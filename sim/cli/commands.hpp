@@ -23,5 +23,6 @@ void register_massprops(CLI::App& app);  // spinhold massprops SCENARIO [--dt S]
 void register_synth(CLI::App& app);      // spinhold synth DESIGN.toml --out DIR
 void register_sim(CLI::App& app);        // spinhold sim SCENARIO [--can IFACE] ... (docs/sim.md)
 void register_replay(CLI::App& app);     // spinhold replay LOG [--fsw-config FILE]
+void register_campaign(CLI::App& app);   // spinhold campaign FILE [--runs N] ... (docs/campaign.md)
 
 }  // namespace spinhold::cli

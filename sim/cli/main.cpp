@@ -9,5 +9,6 @@ int main(int argc, char** argv) {
   spinhold::cli::register_synth(app);
   spinhold::cli::register_sim(app);
   spinhold::cli::register_replay(app);
+  spinhold::cli::register_campaign(app);
   return spinhold::cli::run(app, argc, argv);
 }

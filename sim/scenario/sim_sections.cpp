@@ -81,6 +81,45 @@ void read_sim_sections(TableReader& root, SimSection& sim, const std::string& sc
     }
     sensors->finish();
   }
+  if (auto b = root.table("bus", false)) {
+    auto& f = p.bus;
+    auto probability = [&](std::string_view key, double& field) {
+      if (auto v = b->number_or(key, field))
+        if (b->check(*v >= 0.0 && *v <= 1.0, key,
+                     "a probability must be in [0, 1] (got " + format_number(*v) + ")"))
+          field = *v;
+    };
+    auto cycles = [&](std::string_view key, int& field) {
+      if (auto v = b->number_or(key, field))
+        if (b->check(*v >= 0.0 && *v <= 1000.0 && std::floor(*v) == *v, key,
+                     "must be a whole number of cycles in [0, 1000] (got " + format_number(*v) +
+                         ")"))
+          field = static_cast<int>(*v);
+    };
+    probability("loss_p", f.loss_p);
+    probability("burst_p", f.burst_p);
+    if (auto v = b->number_or("burst_mean_frames", f.burst_mean_frames))
+      if (b->check(*v == 0.0 || *v >= 1.0, "burst_mean_frames",
+                   "a burst is at least one frame (0: no bursts; got " + format_number(*v) + ")"))
+        f.burst_mean_frames = *v;
+    cycles("delay_cycles", f.delay_cycles);
+    cycles("jitter_cycles", f.jitter_cycles);
+    probability("duplicate_p", f.duplicate_p);
+    probability("reorder_p", f.reorder_p);
+    probability("corrupt_p", f.corrupt_p);
+    probability("wrong_length_p", f.wrong_length_p);
+    cycles("flood_frames_per_cycle", f.flood_frames_per_cycle);
+    if (auto v = b->number_or("flood_id", f.flood_id))
+      if (b->check(*v >= 0.0 && *v <= 0x7ff && std::floor(*v) == *v, "flood_id",
+                   "must be an 11-bit identifier"))
+        f.flood_id = static_cast<std::uint32_t>(*v);
+    if (auto v = b->number_or("bus_off_start_s", f.bus_off_start_s)) f.bus_off_start_s = *v;
+    non_negative(*b, "bus_off_s", f.bus_off_s);
+    if (auto v = b->number_or("start_s", f.start_s)) f.start_s = *v;
+    if (auto v = b->number_or("end_s", f.end_s)) f.end_s = *v;
+    b->check(f.start_s < f.end_s, "end_s", "the fault window must end after it starts");
+    b->finish();
+  }
   if (auto t = root.table("thrusters", false)) {
     auto& th = p.thrusters;
     optional_vec3(*t, "limit_Nm", th.limit_Nm);

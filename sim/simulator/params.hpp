@@ -38,6 +38,31 @@ struct ThrusterParams {
   Vec3 scale_error{Vec3::Zero()};         ///< fractional gain error per axis
 };
 
+/// Bus faults on the frames the simulator sends to the FSW (SIM-17, sim/simulator/faults.hpp;
+/// the scenario's [bus] section). Probabilities are per frame; all zero: no fault model.
+struct BusFaultParams {
+  double loss_p{0.0};              ///< independent loss
+  double burst_p{0.0};             ///< Gilbert–Elliott: good -> bad, per frame
+  double burst_mean_frames{0.0};   ///< mean frames lost per bad state (> 0 enables bursts)
+  int delay_cycles{0};             ///< every frame arrives this many cycles late ...
+  int jitter_cycles{0};            ///< ... plus a uniform 0..jitter more
+  double duplicate_p{0.0};
+  double reorder_p{0.0};           ///< swapped with the frame after it
+  double corrupt_p{0.0};           ///< one payload bit flipped (the E2E CRC sees it)
+  double wrong_length_p{0.0};      ///< one byte short
+  int flood_frames_per_cycle{0};   ///< foreign-identifier frames before each tick
+  std::uint32_t flood_id{0x7f0};
+  double bus_off_start_s{0.0};     ///< scenario time of a window where no frame passes
+  double bus_off_s{0.0};           ///< its length (0: none)
+  double start_s{-1e300};          ///< faults apply in [start_s, end_s) (scenario time)
+  double end_s{1e300};
+  bool any() const {
+    return loss_p > 0.0 || burst_mean_frames > 0.0 || delay_cycles > 0 || jitter_cycles > 0 ||
+           duplicate_p > 0.0 || reorder_p > 0.0 || corrupt_p > 0.0 || wrong_length_p > 0.0 ||
+           flood_frames_per_cycle > 0 || bus_off_s > 0.0;
+  }
+};
+
 /// Truth-plant model level (physics note §4).
 enum class PlantVariant { kFull, kQuasiStatic, kThesis };
 
@@ -48,6 +73,7 @@ struct SimParams {
   GyroParams gyro{};
   DrillSensorParams drill{};
   ThrusterParams thrusters{};
+  BusFaultParams bus{};
 };
 
 }  // namespace spinhold::simulator

@@ -12,6 +12,7 @@
 
 #include "fsw/can/candump.hpp"
 #include "fsw/can/dictionary.hpp"
+#include "sim/simulator/faults.hpp"
 #include "sim/simulator/record.hpp"
 #include "sim/simulator/sensors.hpp"
 #include "sim/simulator/stats.hpp"
@@ -241,244 +242,343 @@ void validate(const SimParams& p, const RunOptions& o) {
   need(p.gyro.rate_hz > 0.0 && p.drill.rate_hz > 0.0, "sensor rates must be positive");
   need(o.speed > 0.0 && std::isfinite(o.speed), "--speed must be positive");
   need(p.standby_s >= 0.0 && std::isfinite(p.standby_s), "[sim].standby_s must not be negative");
+  need(!p.bus.any() || o.time == TimeMode::kLockstep,
+       "the [bus] fault model counts cycles by the tick frames: it needs lockstep");
 }
+
+/// One run of the closed loop: the state its steps share, and the steps of a cycle in order
+/// (send_sensor_frames, exchange_lockstep, record_row, advance_truth; summary at the end).
+class ClosedLoop {
+ public:
+  ClosedLoop(const scenario::Scenario& scenario, const SimParams& params, FswLink& link,
+             const RunOptions& opt, const RunSinks& sinks)
+      : params_(params),
+        link_(link),
+        opt_(opt),
+        sinks_(sinks),
+        duration_s_(opt.duration_s > 0.0 ? opt.duration_s : scenario.run.duration_s),
+        cycle_ns_(period_ns(1.0 / opt.cycle_s)),
+        // Simulated time runs from -standby_s (the FSW captures the spin) to the run's end;
+        // event times below are counted from the start, truth times are scenario times.
+        t0_s_(-params.standby_s),
+        cycles_(static_cast<std::int64_t>(std::ceil((duration_s_ - t0_s_) / opt.cycle_s - 1e-9))),
+        lockstep_(opt.time == TimeMode::kLockstep),
+        // In process the answer is there when send() returns: no waiting, so no clock for the
+        // time left, and no round trip to report (it would be the flight cycle's CPU time).
+        round_trip_(lockstep_ && !link.answers_within_send()),
+        truth_(scenario, params.plant, opt.cycle_s, t0_s_, plant::Midpoint::kHermite,
+               kTruthResample_s),
+        sensors_(params),
+        thrusters_(params.thrusters),
+        log_(sinks.candump, opt.iface),
+        summary_(opt.cycle_s, truth_.omega0_norm()),
+        wall0_(Clock::now()) {
+    outbox_.reserve(16);
+    rtt_us_.reserve(round_trip_ ? static_cast<std::size_t>(cycles_) : 0);
+  }
+
+  nlohmann::json run() {
+    if (sinks_.csv != nullptr) write_csv_header(*sinks_.csv);
+    now_ = truth_.sample();
+    sensors_.sample(0, now_, outbox_);
+    for (std::int64_t k = 0; k < cycles_; ++k) {
+      send_sensor_frames();
+      if (lockstep_) exchange_lockstep(k);
+      const Vec3 applied = record_row(k);
+      advance_truth(k, applied);
+    }
+    return summary_json(seconds(wall_ns()));
+  }
+
+ private:
+  std::int64_t wall_ns() const {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - wall0_).count();
+  }
+  // Log time: simulated in lockstep (reproducible), wall clock since start in real time.
+  std::int64_t log_time(std::int64_t sim_ns) const { return lockstep_ ? sim_ns : wall_ns(); }
+
+  /// Takes one frame from the FSW: logs and decodes it; real time: its arrival statistics.
+  /// Returns its identifier when it was usable, else 0. Inlined at its three call sites (four
+  /// calls a cycle, each saving and restoring six registers around a few dozen instructions).
+  [[gnu::always_inline]] std::uint32_t on_frame(const can::CanFrame& f, std::int64_t sim_ns) {
+    if (log_.enabled()) log_.write(f, log_time(sim_ns));
+    const std::uint32_t id = rx_.take(f);
+    if (id == can::kIdFswStatus && !have_first_status_) {
+      have_first_status_ = true;
+      first_overruns_ = rx_.status().overruns;
+    }
+    if (!lockstep_ && id == can::kIdTorqueCommand) note_arrival(f);
+    return id;
+  }
+
+  /// Real time: when a torque command reached our socket (the port's arrival stamp, on the same
+  /// monotonic clock as Clock), not when this loop got round to reading it.
+  void note_arrival(const can::CanFrame& f) {
+    ++commands_received_;
+    const std::int64_t now =
+        f.time_ns > 0 ? f.time_ns - std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        wall0_.time_since_epoch()).count()
+                      : wall_ns();
+    const std::uint32_t c = rx_.torque().cycle;
+    if (first_arrival_ns_ < 0) {
+      first_arrival_ns_ = now;
+      first_arrival_cycle_ = c;
+    } else {
+      // Offset from the FSW's ideal cycle grid as seen at the bus (jitter of cycle start plus
+      // the variation of the bus latency).
+      const double ideal = static_cast<double>(first_arrival_ns_) +
+                           static_cast<double>(c - first_arrival_cycle_) * opt_.cycle_s * 1e9;
+      arrival_jitter_us_.push_back((static_cast<double>(now) - ideal) * 1e-3);
+    }
+    last_arrival_cycle_ = c;
+  }
+
+  void send_outbox(std::int64_t sim_ns) {
+    for (const auto& f : outbox_) {
+      if (!link_.send(f)) ++tx_refused_;
+      if (log_.enabled()) log_.write(f, log_time(sim_ns));
+    }
+    outbox_.clear();
+  }
+
+  // Real time: receive until the wall clock reaches the deadline of simulated time sim_ns.
+  void wait_until(std::int64_t sim_ns) {
+    const auto deadline = static_cast<std::int64_t>(static_cast<double>(sim_ns) / opt_.speed);
+    can::CanFrame f;
+    for (;;) {
+      const std::int64_t now = wall_ns();
+      if (now >= deadline) {
+        const double late = seconds(now - deadline);
+        if (late > 0.5 * opt_.cycle_s / opt_.speed) ++late_events_;
+        max_lateness_s_ = std::max(max_lateness_s_, late);
+        while (link_.receive(f, 0)) on_frame(f, sim_ns);
+        return;
+      }
+      if (link_.receive(f, deadline - now)) on_frame(f, sim_ns);
+    }
+  }
+
+  /// Step 1: the sensor frames of the samples of (t_{k-1}, t_k], with the repeats of sensors
+  /// slower than the FSW (real time: once the wall clock reaches t_k).
+  void send_sensor_frames() {
+    sensors_.complete_cycle(outbox_);
+    if (!lockstep_) wait_until(t_ns_);
+    send_outbox(t_ns_);
+  }
+
+  /// Steps 2-3 in lockstep: the tick of cycle k, then the FSW's four frames of that cycle.
+  void exchange_lockstep(std::int64_t k) {
+    can::LockstepTick tick;
+    tick.step = static_cast<std::uint32_t>(k);
+    can::CanFrame f;
+    if (!can::encode_protected(tick, tick_tx_, f).ok())
+      throw std::logic_error("tick frame cannot be encoded");
+    // The round trip runs from the tick's write to the command's read: logging and decoding
+    // on this side stay outside it.
+    if (log_.enabled()) log_.write(f, log_time(t_ns_));
+    const auto sent = round_trip_ ? Clock::now() : Clock::time_point{};
+    if (!link_.send(f)) ++tx_refused_;
+    // The four frames of this cycle: torque command, status, mass properties A and B.
+    const std::int64_t timeout_ns = opt_.timeout_ns;  // not reloaded through opt_ every frame
+    bool done[4] = {false, false, false, false};
+    int got = 0;
+    can::CanFrame in;
+    while (got < 4) {
+      const std::int64_t left =
+          !round_trip_ ? timeout_ns
+                       : timeout_ns - std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                          Clock::now() - sent)
+                                          .count();
+      if (left <= 0 || !link_.receive(in, left))
+        throw std::runtime_error("lockstep: the FSW did not answer tick " + std::to_string(k) +
+                                 " within " + std::to_string(opt_.timeout_ns / 1000000) +
+                                 " ms (" + std::to_string(got) + " of its 4 frames arrived)");
+      const auto arrived_at = round_trip_ && in.id == can::kIdTorqueCommand ? Clock::now() : sent;
+      const std::uint32_t id = on_frame(in, t_ns_);
+      const int slot = FswReceiver::slot_of(id);
+      if (slot < 0 || done[slot] || rx_.cycle_of(id) != tick.step) continue;
+      if (round_trip_ && id == can::kIdTorqueCommand)
+        rtt_us_.push_back(std::chrono::duration<double, std::micro>(arrived_at - sent).count());
+      done[slot] = true;
+      ++got;
+    }
+  }
+
+  /// Step 4a: the row of t_k. Passes the command to the thrusters (zero in open loop) and
+  /// returns the torque they apply during the cycle.
+  Vec3 record_row(std::int64_t k) {
+    const TruthSample& ts = now_;
+    const Vec3 command = rx_.have_torque() ? rx_.torque().torque_Nm : Vec3::Zero();
+    const Vec3 applied = thrusters_.step(opt_.open_loop ? Vec3::Zero() : command);
+    CycleRecord& r = row_;
+    // The fields the summary reads, each cycle; the others only for a row that is written.
+    r.t_s = ts.t_s;
+    r.omega_radps = ts.omega_radps;
+    r.omega_ref_radps = ts.omega_ref_radps;
+    // The attitude error costs an atan2. It is computed for a row that is written, for the
+    // last one (the summary's final value) and wherever its bound reaches the summary's peak
+    // so far; elsewhere it is below that peak and cannot change the summary, which gets NaN.
+    const bool angle = sinks_.csv != nullptr || k + 1 == cycles_ ||
+                       !(angle_bound_rad(ts.attitude_offset) < summary_.peak_attitude_error_rad());
+    r.attitude_error_rad = angle ? angle_rad(ts.attitude_offset)
+                                 : std::numeric_limits<double>::quiet_NaN();
+    r.applied_Nm = applied;
+    r.feedforward_ideal_Nm = ts.feedforward_ideal_Nm;
+    r.saturated = thrusters_.saturated();
+    r.mode = static_cast<int>(rx_.torque().mode);
+    summary_.add(r);
+    if (sinks_.observer != nullptr) observe(k, command, applied);
+    if (sinks_.csv != nullptr) {
+      r.command_Nm = command;
+      r.inertia_true_kgm2 = ts.inertia_kgm2;
+      r.cg_true_m = ts.cg_m;
+      r.mass_true_kg = ts.mass_kg;
+      r.inertia_est_kgm2 = rx_.estimate().inertia_kgm2;
+      r.cg_est_m = rx_.estimate().cg_m;
+      r.mass_est_kg = rx_.estimate().mass_kg;
+      r.density_scale_est = rx_.estimate().density_scale;
+      r.fault_bits = rx_.status().faults;
+      write_csv_row(*sinks_.csv, r);
+    }
+    return applied;
+  }
+
+  [[gnu::noinline]] void observe(std::int64_t k, const Vec3& command, const Vec3& applied) {
+    CycleView v;
+    v.cycle = k;
+    v.t_s = row_.t_s;
+    v.command_Nm = &command;
+    v.applied_Nm = &applied;
+    v.feedforward_ideal_Nm = &row_.feedforward_ideal_Nm;
+    v.rate_error_radps = (row_.omega_radps - row_.omega_ref_radps).norm();
+    v.fsw_saturated_axes = rx_.torque().saturated_axes;
+    v.thruster_saturated = row_.saturated;
+    v.mode = row_.mode;
+    v.fault_bits = rx_.status().faults;
+    sinks_.observer->on_cycle(v);
+  }
+
+  /// Step 4b: the truth to t_{k+1}, stopping at each sensor sample instant. Samples at t_{k+1}
+  /// go out with the next tick; in real time those between ticks go out when their time comes.
+  void advance_truth(std::int64_t k, const Vec3& applied) {
+    const std::int64_t t_next = (k + 1) * cycle_ns_;
+    while (t_ns_ < t_next) {
+      const std::int64_t t_event = std::min(sensors_.next_sample_ns(), t_next);
+      truth_.advance_to(t0_s_ + seconds(t_event), applied);
+      t_ns_ = t_event;
+      const bool sampling = sensors_.is_sample_time(t_ns_);
+      if (sampling || t_ns_ == t_next) truth_.sample(now_);
+      if (!sampling) continue;
+      sensors_.sample(t_ns_, now_, outbox_);
+      if (!lockstep_ && t_ns_ < t_next) {
+        wait_until(t_ns_);
+        send_outbox(t_ns_);
+      }
+    }
+  }
+
+  nlohmann::json summary_json(double wall_s) const {
+    nlohmann::json extra;
+    extra["mode"] = lockstep_ ? "lockstep" : "realtime";
+    extra["plant"] = params_.plant == PlantVariant::kFull          ? "full"
+                     : params_.plant == PlantVariant::kQuasiStatic ? "quasi-static"
+                                                                   : "thesis";
+    extra["cycle_s"] = opt_.cycle_s;
+    if (opt_.open_loop) extra["open_loop"] = true;
+    extra["overruns"] = static_cast<long long>(rx_.status().overruns);
+    extra["frames_lost"] = static_cast<long long>(rx_.lost() + link_.rx_dropped());
+    extra["e2e_errors"] = static_cast<long long>(rx_.e2e_errors());
+    extra["encode_errors"] = static_cast<long long>(sensors_.encode_errors());
+    extra["tx_refused"] = static_cast<long long>(tx_refused_);
+    extra["final_fault_bits"] = rx_.status().faults;
+    extra["wall_time_s"] = wall_s;
+    extra["realtime_factor"] = wall_s > 0.0 ? duration_s_ / wall_s : 0.0;
+    if (lockstep_) {
+      if (round_trip_) extra["round_trip_us"] = to_json(percentiles(rtt_us_));
+      return summary_.to_json(extra);
+    }
+    extra["speed"] = opt_.speed;
+    extra["late_events"] = static_cast<long long>(late_events_);
+    extra["max_lateness_s"] = max_lateness_s_;
+    // Offsets from the FSW's cycle grid, counted from the earliest arrival (the best case:
+    // release on time, quickest bus transfer).
+    double earliest = 0.0;
+    for (double j : arrival_jitter_us_) earliest = std::min(earliest, j);
+    std::vector<double> jitter;
+    for (double j : arrival_jitter_us_) jitter.push_back(j - earliest);
+    extra["command_arrival_jitter_us"] = to_json(percentiles(jitter));
+    extra["fsw_commands_received"] = static_cast<long long>(commands_received_);
+    extra["fsw_cycle_span"] =
+        commands_received_ == 0
+            ? 0LL
+            : static_cast<long long>(last_arrival_cycle_ - first_arrival_cycle_) + 1;
+    extra["fsw_overruns_during_run"] =
+        static_cast<long long>(rx_.status().overruns - first_overruns_);
+    return summary_.to_json(extra);
+  }
+
+  const SimParams& params_;
+  FswLink& link_;
+  const RunOptions& opt_;
+  const RunSinks& sinks_;
+  const double duration_s_;
+  const std::int64_t cycle_ns_;
+  const double t0_s_;
+  const std::int64_t cycles_;
+  const bool lockstep_;
+  const bool round_trip_;
+
+  Truth truth_;
+  SensorSide sensors_;
+  Thrusters thrusters_;
+  FswReceiver rx_;
+  BusLog log_;
+  SummaryBuilder summary_;
+  const Clock::time_point wall0_;
+
+  std::int64_t t_ns_{0};
+  TruthSample now_{};   // the truth at t_ns_, computed once per instant
+  CycleRecord row_{};   // the row of the cycle, rewritten each cycle
+  can::E2eP01ProtectState tick_tx_{};
+  std::vector<can::CanFrame> outbox_;
+
+  std::vector<double> rtt_us_, arrival_jitter_us_;
+  std::uint64_t late_events_{0}, tx_refused_{0};
+  double max_lateness_s_{0.0};
+  std::int64_t first_arrival_ns_{-1};  // real time: arrival of the first torque command
+  std::uint32_t first_arrival_cycle_{0}, last_arrival_cycle_{0};
+  std::uint64_t commands_received_{0};
+  bool have_first_status_{false};
+  std::uint32_t first_overruns_{0};
+};
 
 }  // namespace
 
 nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimParams& params,
                                FswLink& link, const RunOptions& opt, const RunSinks& sinks) {
   validate(params, opt);
-  const double duration = opt.duration_s > 0.0 ? opt.duration_s : scenario.run.duration_s;
-  const std::int64_t cycle_ns = period_ns(1.0 / opt.cycle_s);
-  // Simulated time runs from -standby_s (the FSW captures the spin) to the run's end; event
-  // times below are counted from the start, truth times are scenario times.
-  const double t0 = -params.standby_s;
-  const auto cycles =
-      static_cast<std::int64_t>(std::ceil((duration - t0) / opt.cycle_s - 1e-9));
-  const bool lockstep = opt.time == TimeMode::kLockstep;
-  // In process the answer is there when send() returns: no waiting, so no clock for the time
-  // left, and no round trip to report (it would be the flight cycle's CPU time).
-  const bool in_process = link.answers_within_send();
-  const bool round_trip = lockstep && !in_process;
-
-  Truth truth(scenario, params.plant, opt.cycle_s, t0, plant::Midpoint::kHermite, kTruthResample_s);
-  SensorSide sensors(params);
-  Thrusters thrusters(params.thrusters);
-  FswReceiver rx;
-  BusLog log(sinks.candump, opt.iface);
-  SummaryBuilder summary(opt.cycle_s, truth.omega0_norm());
-  if (sinks.csv != nullptr) write_csv_header(*sinks.csv);
-
-  std::vector<can::CanFrame> outbox;
-  outbox.reserve(16);
-  std::vector<double> rtt_us, arrival_jitter_us;
-  rtt_us.reserve(round_trip ? static_cast<std::size_t>(cycles) : 0);
-  std::uint64_t late_events = 0, tx_refused = 0;
-  double max_lateness_s = 0.0;
-  std::int64_t first_arrival_ns = -1;  // real time: arrival of the first torque command
-  std::uint32_t first_arrival_cycle = 0, last_arrival_cycle = 0;
-  std::uint64_t commands_received = 0;
-  bool have_first_status = false;
-  std::uint32_t first_overruns = 0;
-
-  const auto wall0 = Clock::now();
-  auto wall_ns = [&wall0]() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - wall0).count();
-  };
-  // Log time: simulated in lockstep (reproducible), wall clock since start in real time.
-  auto log_time = [&](std::int64_t sim_ns) { return lockstep ? sim_ns : wall_ns(); };
-  auto deadline_ns = [&](std::int64_t sim_ns) {
-    return static_cast<std::int64_t>(static_cast<double>(sim_ns) / opt.speed);
-  };
-
-  // Inlined at its three call sites: four calls a cycle, each saving and restoring six
-  // registers around a few dozen instructions.
-  auto on_frame = [&](const can::CanFrame& f, std::int64_t sim_ns) __attribute__((always_inline)) {
-    if (log.enabled()) log.write(f, log_time(sim_ns));
-    const std::uint32_t id = rx.take(f);
-    if (id == can::kIdFswStatus && !have_first_status) {
-      have_first_status = true;
-      first_overruns = rx.status().overruns;
-    }
-    if (!lockstep && id == can::kIdTorqueCommand) {
-      ++commands_received;
-      // When the command reached our socket (the port's arrival stamp, on the same monotonic
-      // clock as Clock), not when this loop got round to reading it.
-      const std::int64_t now =
-          f.time_ns > 0 ? f.time_ns - std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                          wall0.time_since_epoch()).count()
-                        : wall_ns();
-      const std::uint32_t c = rx.torque().cycle;
-      if (first_arrival_ns < 0) {
-        first_arrival_ns = now;
-        first_arrival_cycle = c;
-      } else {
-        // Offset from the FSW's ideal cycle grid as seen at the bus (jitter of cycle start
-        // plus the variation of the bus latency).
-        const double ideal = static_cast<double>(first_arrival_ns) +
-                             static_cast<double>(c - first_arrival_cycle) * opt.cycle_s * 1e9;
-        arrival_jitter_us.push_back((static_cast<double>(now) - ideal) * 1e-3);
-      }
-      last_arrival_cycle = c;
-    }
-    return id;
-  };
-  auto send_all = [&](std::int64_t sim_ns) {
-    for (const auto& f : outbox) {
-      if (!link.send(f)) ++tx_refused;
-      if (log.enabled()) log.write(f, log_time(sim_ns));
-    }
-    outbox.clear();
-  };
-  // Real time: receive until the wall clock reaches the deadline of simulated time sim_ns.
-  auto wait_until = [&](std::int64_t sim_ns) {
-    const std::int64_t deadline = deadline_ns(sim_ns);
-    can::CanFrame f;
-    for (;;) {
-      const std::int64_t now = wall_ns();
-      if (now >= deadline) {
-        const double late = seconds(now - deadline);
-        if (late > 0.5 * opt.cycle_s / opt.speed) ++late_events;
-        max_lateness_s = std::max(max_lateness_s, late);
-        while (link.receive(f, 0)) on_frame(f, sim_ns);
-        return;
-      }
-      if (link.receive(f, deadline - now)) on_frame(f, sim_ns);
-    }
-  };
-
-  std::int64_t t_ns = 0;
-  const std::int64_t timeout_ns = opt.timeout_ns;  // not reloaded through opt for every frame
-  can::E2eP01ProtectState tick_tx{};
-  TruthSample now = truth.sample();  // the truth at t_ns, computed once per instant
-  CycleRecord r;                      // the row of the cycle, rewritten each cycle
-  sensors.sample(0, now, outbox);
-  for (std::int64_t k = 0; k < cycles; ++k) {
-    sensors.complete_cycle(outbox);
-    if (!lockstep) wait_until(t_ns);
-    send_all(t_ns);
-    if (lockstep) {
-      can::LockstepTick tick;
-      tick.step = static_cast<std::uint32_t>(k);
-      can::CanFrame f;
-      if (!can::encode_protected(tick, tick_tx, f).ok())
-        throw std::logic_error("tick frame cannot be encoded");
-      // The round trip runs from the tick's write to the command's read: logging and
-      // decoding on this side stay outside it.
-      if (log.enabled()) log.write(f, log_time(t_ns));
-      const auto sent = round_trip ? Clock::now() : Clock::time_point{};
-      if (!link.send(f)) ++tx_refused;
-      // The four frames of this cycle: torque command, status, mass properties A and B.
-      bool done[4] = {false, false, false, false};
-      int got = 0;
-      can::CanFrame in;
-      while (got < 4) {
-        const std::int64_t left =
-            !round_trip ? timeout_ns
-                        : timeout_ns - std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                           Clock::now() - sent)
-                                           .count();
-        if (left <= 0 || !link.receive(in, left))
-          throw std::runtime_error("lockstep: the FSW did not answer tick " + std::to_string(k) +
-                                   " within " + std::to_string(opt.timeout_ns / 1000000) +
-                                   " ms (" + std::to_string(got) + " of its 4 frames arrived)");
-        const auto arrived_at = round_trip && in.id == can::kIdTorqueCommand ? Clock::now() : sent;
-        const std::uint32_t id = on_frame(in, t_ns);
-        const int slot = FswReceiver::slot_of(id);
-        if (slot < 0 || done[slot] || rx.cycle_of(id) != tick.step) continue;
-        if (round_trip && id == can::kIdTorqueCommand)
-          rtt_us.push_back(std::chrono::duration<double, std::micro>(arrived_at - sent).count());
-        done[slot] = true;
-        ++got;
-      }
-    }
-
-    // Row of t_k.
-    const TruthSample& ts = now;
-    const Vec3 command = rx.have_torque() ? rx.torque().torque_Nm : Vec3::Zero();
-    const Vec3 applied = thrusters.step(command);
-    // The fields the summary reads, each cycle; the others only for a row that is written.
-    r.t_s = ts.t_s;
-    r.omega_radps = ts.omega_radps;
-    r.omega_ref_radps = ts.omega_ref_radps;
-    // The attitude error costs an atan2. It is computed for a row that is written, for the
-    // last one (the summary's final value) and wherever its bound reaches the summary's peak so
-    // far; elsewhere it is below that peak and cannot change the summary, which gets NaN then.
-    const bool angle = sinks.csv != nullptr || k + 1 == cycles ||
-                       !(angle_bound_rad(ts.attitude_offset) < summary.peak_attitude_error_rad());
-    r.attitude_error_rad = angle ? angle_rad(ts.attitude_offset)
-                                 : std::numeric_limits<double>::quiet_NaN();
-    r.applied_Nm = applied;
-    r.feedforward_ideal_Nm = ts.feedforward_ideal_Nm;
-    r.saturated = thrusters.saturated();
-    r.mode = static_cast<int>(rx.torque().mode);
-    summary.add(r);
-    if (sinks.csv != nullptr) {
-      r.command_Nm = command;
-      r.inertia_true_kgm2 = ts.inertia_kgm2;
-      r.cg_true_m = ts.cg_m;
-      r.mass_true_kg = ts.mass_kg;
-      r.inertia_est_kgm2 = rx.estimate().inertia_kgm2;
-      r.cg_est_m = rx.estimate().cg_m;
-      r.mass_est_kg = rx.estimate().mass_kg;
-      r.density_scale_est = rx.estimate().density_scale;
-      r.fault_bits = rx.status().faults;
-      write_csv_row(*sinks.csv, r);
-    }
-
-    // Advance to t_{k+1}, stopping at each sensor sample instant. Samples at t_{k+1} go out
-    // with the next tick; in real time those between ticks go out when their time comes.
-    const std::int64_t t_next = (k + 1) * cycle_ns;
-    while (t_ns < t_next) {
-      const std::int64_t t_event = std::min(sensors.next_sample_ns(), t_next);
-      truth.advance_to(t0 + seconds(t_event), applied);
-      t_ns = t_event;
-      const bool sampling = sensors.is_sample_time(t_ns);
-      if (sampling || t_ns == t_next) truth.sample(now);
-      if (!sampling) continue;
-      sensors.sample(t_ns, now, outbox);
-      if (!lockstep && t_ns < t_next) {
-        wait_until(t_ns);
-        send_all(t_ns);
-      }
-    }
+  if (!params.bus.any()) {
+    ClosedLoop loop(scenario, params, link, opt, sinks);
+    return loop.run();
   }
-  const double wall_s = seconds(wall_ns());
-
-  nlohmann::json extra;
-  extra["mode"] = lockstep ? "lockstep" : "realtime";
-  extra["plant"] = params.plant == PlantVariant::kFull          ? "full"
-                   : params.plant == PlantVariant::kQuasiStatic ? "quasi-static"
-                                                                : "thesis";
-  extra["cycle_s"] = opt.cycle_s;
-  extra["overruns"] = static_cast<long long>(rx.status().overruns);
-  extra["frames_lost"] = static_cast<long long>(rx.lost() + link.rx_dropped());
-  extra["e2e_errors"] = static_cast<long long>(rx.e2e_errors());
-  extra["encode_errors"] = static_cast<long long>(sensors.encode_errors());
-  extra["tx_refused"] = static_cast<long long>(tx_refused);
-  extra["final_fault_bits"] = rx.status().faults;
-  extra["wall_time_s"] = wall_s;
-  extra["realtime_factor"] = wall_s > 0.0 ? duration / wall_s : 0.0;
-  if (lockstep) {
-    if (round_trip) extra["round_trip_us"] = to_json(percentiles(rtt_us));
-  } else {
-    extra["speed"] = opt.speed;
-    extra["late_events"] = static_cast<long long>(late_events);
-    extra["max_lateness_s"] = max_lateness_s;
-    // Offsets from the FSW's cycle grid, counted from the earliest arrival (the best case:
-    // release on time, quickest bus transfer).
-    double earliest = 0.0;
-    for (double j : arrival_jitter_us) earliest = std::min(earliest, j);
-    std::vector<double> jitter;
-    for (double j : arrival_jitter_us) jitter.push_back(j - earliest);
-    extra["command_arrival_jitter_us"] = to_json(percentiles(jitter));
-    extra["fsw_commands_received"] = static_cast<long long>(commands_received);
-    extra["fsw_cycle_span"] =
-        commands_received == 0 ? 0LL
-                               : static_cast<long long>(last_arrival_cycle - first_arrival_cycle) + 1;
-    extra["fsw_overruns_during_run"] = static_cast<long long>(rx.status().overruns - first_overruns);
-  }
-  return summary.to_json(extra);
+  // The bus fault model between the loop and the link, its own random stream (SIM-17).
+  FaultyLink faulty(link, params.bus, stream_seed(params.seed, 2), opt.cycle_s,
+                    -params.standby_s);
+  ClosedLoop loop(scenario, params, faulty, opt, sinks);
+  nlohmann::json j = loop.run();
+  const BusFaultCounters& c = faulty.counters();
+  j["bus_faults"] = {{"frames", c.frames},
+                     {"lost", c.lost},
+                     {"burst_lost", c.burst_lost},
+                     {"bursts", c.bursts},
+                     {"delayed", c.delayed},
+                     {"duplicated", c.duplicated},
+                     {"reordered", c.reordered},
+                     {"corrupted", c.corrupted},
+                     {"wrong_length", c.wrong_length},
+                     {"flood_frames", c.flood_frames},
+                     {"bus_off_dropped", c.bus_off_dropped}};
+  return j;
 }
 
 }  // namespace spinhold::simulator

@@ -24,6 +24,7 @@
 
 #include "sim/scenario/scenario.hpp"
 #include "sim/simulator/link.hpp"
+#include "fsw/common/linalg.hpp"
 #include "sim/simulator/params.hpp"
 
 namespace spinhold::simulator {
@@ -37,11 +38,36 @@ struct RunOptions {
   double duration_s{0.0};          ///< simulated time; <= 0: the scenario's [run] duration
   std::int64_t timeout_ns{2'000'000'000};  ///< lockstep: longest wait for a cycle's frames
   std::string iface{"vcan0"};      ///< interface name written in the candump log
+  /// Open loop (SIM-15): the FSW runs and estimates as always, the thrusters get zero, so the
+  /// summary shows the perturbation the controller would remove.
+  bool open_loop{false};
+};
+
+/// What one cycle's row holds, for an observer that computes its own figures (the campaign
+/// engine, sim/campaign). References are valid during the call only.
+struct CycleView {
+  std::int64_t cycle{0};
+  double t_s{0.0};
+  const Vec3* command_Nm{nullptr};    ///< as decoded from the FSW's torque frame
+  const Vec3* applied_Nm{nullptr};    ///< what the thrusters put on the body
+  const Vec3* feedforward_ideal_Nm{nullptr};
+  double rate_error_radps{0.0};       ///< |omega - omega_ref| against the true body's reference
+  std::uint8_t fsw_saturated_axes{0}; ///< the FSW's own clipping, from the torque frame
+  bool thruster_saturated{false};     ///< the thrusters' limit
+  int mode{0};                        ///< FSW mode in the torque frame
+  std::uint32_t fault_bits{0};        ///< FSW status
+};
+
+class CycleObserver {
+ public:
+  virtual ~CycleObserver() = default;
+  virtual void on_cycle(const CycleView& view) = 0;
 };
 
 struct RunSinks {
   std::ostream* csv{nullptr};      ///< time series (SIM-10), or none
   std::ostream* candump{nullptr};  ///< bus log (SIM-12), or none
+  CycleObserver* observer{nullptr};  ///< told every cycle's row, or none
 };
 
 /// Runs the closed loop and returns the JSON summary (SIM-11). Throws std::runtime_error

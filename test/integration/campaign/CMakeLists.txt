@@ -1,0 +1,10 @@
+# Campaign engine: runs in process, determinism, open loop; the command line end to end
+# (smoke campaign, job/shard/MPI byte comparison, bad files).
+spinhold_gtest(test_campaign_runs LABELS integration campaign SOURCES test_campaign_runs.cpp
+  LIBS spinhold_campaign)
+target_compile_definitions(test_campaign_runs PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_test(NAME campaign_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_cli.sh $<TARGET_FILE:spinhold>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+set_tests_properties(campaign_cli PROPERTIES LABELS "integration;campaign" TIMEOUT 240)

@@ -1,0 +1,3 @@
+spinhold_gtest(test_sim_campaign LABELS unit SOURCES test_campaign_spec.cpp test_bus_faults.cpp
+  LIBS spinhold_campaign)
+target_compile_definitions(test_sim_campaign PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
