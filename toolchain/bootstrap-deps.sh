@@ -10,6 +10,7 @@ core=(build-essential cmake ninja-build pkg-config git
       gnuplot-nox valgrind ccache)
 core+=(python3-canmatrix)  # independent DBC reader for the frame-dictionary check
 core+=(libopenmpi-dev openmpi-bin)  # campaigns over MPI ranks (docs/campaign.md)
+core+=(slurmctld slurmd slurm-client munge)  # the one-node Slurm array test of campaigns
 hil=(qemu-system-x86 busybox-static cpio kmod xz-utils iproute2 can-utils rt-tests binutils)
 cross=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static binutils-aarch64-linux-gnu
        binutils-arm-linux-gnueabihf)

@@ -175,7 +175,7 @@ void apply_fsw(std::vector<std::pair<std::string, std::string>>& lines, const Di
     int i = 0;
     while (in >> b) {
       const double xv = d.shape == Shape::kVector ? x[i] : x[0];
-      out += (out.empty() ? "" : " ") + format_number(applied(d.apply, b, xv));
+      append_word(out, format_number(applied(d.apply, b, xv)));
       ++i;
     }
     v = out;
@@ -184,7 +184,7 @@ void apply_fsw(std::vector<std::pair<std::string, std::string>>& lines, const Di
   // apply = set on a key the configuration does not have (checked when the file was read).
   std::string out;
   const int n = d.shape == Shape::kVector ? 3 : 1;
-  for (int i = 0; i < n; ++i) out += (out.empty() ? "" : " ") + format_number(x[i]);
+  for (int i = 0; i < n; ++i) append_word(out, format_number(x[i]));
   lines.emplace_back(d.path, out);
 }
 

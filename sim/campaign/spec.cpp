@@ -45,7 +45,7 @@ std::string fsw_value_text(const toml::node& v) {
     for (const auto& e : *a) {
       const auto d = num(e);
       if (!d) return {};
-      out += (out.empty() ? "" : " ") + format_number(*d);
+      append_word(out, format_number(*d));
     }
   }
   return out;

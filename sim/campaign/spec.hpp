@@ -89,6 +89,12 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& source_na
 /// format). Throws scenario::ScenarioError for a line without '='.
 std::vector<std::pair<std::string, std::string>> read_fsw_lines(std::string_view text,
                                                                 const std::string& file);
+/// Appends `word` to `line`, a space between (the configuration's vectors).
+inline void append_word(std::string& line, const std::string& word) {
+  if (!line.empty()) line += ' ';
+  line += word;
+}
+
 /// The lines back as a configuration file.
 std::string format_fsw_lines(const std::vector<std::pair<std::string, std::string>>& lines);
 

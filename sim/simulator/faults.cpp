@@ -78,7 +78,8 @@ bool FaultyLink::send(const can::CanFrame& frame) {
     ++c_.corrupted;
   }
   if (f.len > 1 && chance(p_.wrong_length_p)) {
-    f.len = static_cast<std::uint8_t>(f.len - 1);
+    // The next shorter length a CAN FD frame can have (a socket refuses others).
+    f.len = static_cast<std::uint8_t>(f.len <= 8 ? f.len - 1 : f.len <= 12 ? 8 : f.len <= 24 ? f.len - 4 : f.len <= 32 ? 24 : f.len <= 48 ? 32 : 48);
     ++c_.wrong_length;
   }
   const int delay =

@@ -49,8 +49,9 @@ struct BusFaultParams {
   double duplicate_p{0.0};
   double reorder_p{0.0};           ///< swapped with the frame after it
   double corrupt_p{0.0};           ///< one payload bit flipped (the E2E CRC sees it)
-  double wrong_length_p{0.0};      ///< one byte short
-  int flood_frames_per_cycle{0};   ///< foreign-identifier frames before each tick
+  double wrong_length_p{0.0};      ///< the next shorter CAN FD length
+  int flood_frames_per_cycle{0};   ///< foreign-identifier frames before each tick (over CAN the
+                                   ///< FSW's acceptance filter may drop them before the task)
   std::uint32_t flood_id{0x7f0};
   double bus_off_start_s{0.0};     ///< scenario time of a window where no frame passes
   double bus_off_s{0.0};           ///< its length (0: none)

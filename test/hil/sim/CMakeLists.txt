@@ -18,4 +18,11 @@ if(SPINHOLD_GROUND AND TARGET spinhold-fsw)
   set_tests_properties(hil_sim_realtime_60s PROPERTIES
     LABELS hil RUN_SERIAL TRUE SKIP_RETURN_CODE 77 TIMEOUT 300
     FIXTURES_REQUIRED hil_rt_baseline)
+  # SIM-17: the same bus faults in process and over CAN (bus_faults.sh).
+  add_test(NAME hil_sim_bus_faults_inproc_equals_can
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus_faults.sh $<TARGET_FILE:spinhold>
+                   $<TARGET_FILE:spinhold-fsw> ${PROJECT_SOURCE_DIR}/sim/campaigns/faults.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/bus_faults)
+  set_tests_properties(hil_sim_bus_faults_inproc_equals_can PROPERTIES
+    LABELS hil RUN_SERIAL TRUE SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()

@@ -8,3 +8,8 @@ add_test(NAME campaign_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_cli.sh $<TARGET_FILE:spinhold>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 set_tests_properties(campaign_cli PROPERTIES LABELS "integration;campaign" TIMEOUT 240)
+add_test(NAME campaign_slurm_array
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array.sh $<TARGET_FILE:spinhold>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm)
+set_tests_properties(campaign_slurm_array PROPERTIES LABELS "integration;campaign" TIMEOUT 180
+  SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

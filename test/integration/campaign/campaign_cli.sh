@@ -37,8 +37,7 @@ compare() {
 }
 compare j2
 compare merged
-if command -v mpirun >/dev/null && [ "${SPINHOLD_CAMPAIGN_MPI:-1}" = 1 ] && \
-   "$spinhold" campaign --help | grep -q -- '--jobs'; then
+if command -v mpirun >/dev/null; then
   if ldd "$spinhold" | grep -q libmpi; then
     OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
       mpirun --oversubscribe -n 2 "$spinhold" campaign "$robust" --runs 16 --jobs 1 --no-plots \
