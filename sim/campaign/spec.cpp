@@ -97,7 +97,9 @@ class DispersionReader {
                                                                     : fsw_shape(d, key);
     const bool any_array = is_array("min") || is_array("max") || is_array("mean") ||
                            is_array("sigma") || is_array("value");
-    d.shape = base ? *base : (any_array ? Shape::kVector : Shape::kScalar);
+    d.shape = base ? *base
+                   : (any_array || optional_vector(d)) ? Shape::kVector
+                                                       : Shape::kScalar;
     if (d.shape == Shape::kMatrix && d.apply == Apply::kSet)
       t_.fail("apply", "a matrix takes one draw for all its elements: apply = \"scale\" or "
                        "\"offset\"");
@@ -109,6 +111,18 @@ class DispersionReader {
   }
 
  private:
+  // The scenario's optional vector keys (docs/scenario.md): a dispersion may set one the base
+  // scenario leaves at its default.
+  static bool optional_vector(const Dispersion& d) {
+    static const char* const kKeys[] = {"sensors.gyro.bias_radps", "thrusters.limit_Nm",
+                                        "thrusters.misalignment_rad", "thrusters.scale_error",
+                                        "spin.omega0_radps"};
+    if (d.target != Target::kScenario) return false;
+    for (const char* k : kKeys)
+      if (d.path == k) return true;
+    return false;
+  }
+
   bool is_array(const char* k) const {
     const toml::node* n = raw_.get(k);
     return n != nullptr && n->is_array();
