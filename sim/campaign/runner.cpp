@@ -90,7 +90,9 @@ RunResult run_one(const Campaign& c, const ResolvedRun& run, const simulator::Ru
     m[kSafeS] = audit.safe_s;
     m[kTransitions] = static_cast<double>(j.at("mode_transitions").size());
     m[kFaultBits] = static_cast<double>(audit.faults);
-    m[kFramesLost] = j.at("frames_lost").get<double>();
+    m[kFramesLost] = j.at("frames_lost").get<double>() +
+                     (j.contains("fsw_frames_missing") ? j.at("fsw_frames_missing").get<double>()
+                                                       : 0.0);
     m[kFramesRejected] = j.at("e2e_errors").get<double>();
     m[kNonFiniteCmds] = static_cast<double>(audit.nonfinite);
     m[kOutOfLimitCmds] = static_cast<double>(audit.out_of_limit);

@@ -389,10 +389,17 @@ class ClosedLoop {
                        : timeout_ns - std::chrono::duration_cast<std::chrono::nanoseconds>(
                                           Clock::now() - sent)
                                           .count();
-      if (left <= 0 || !link_.receive(in, left))
+      if (left <= 0 || !link_.receive(in, left)) {
+        // In process the cycle's frames are all there when send() returns: a frame the task
+        // did not send (it could not encode a value) is missing, not late.
+        if (link_.answers_within_send()) {
+          frames_missing_ += static_cast<std::uint64_t>(4 - got);
+          return;
+        }
         throw std::runtime_error("lockstep: the FSW did not answer tick " + std::to_string(k) +
                                  " within " + std::to_string(opt_.timeout_ns / 1000000) +
                                  " ms (" + std::to_string(got) + " of its 4 frames arrived)");
+      }
       const auto arrived_at = round_trip_ && in.id == can::kIdTorqueCommand ? Clock::now() : sent;
       const std::uint32_t id = on_frame(in, t_ns_);
       const int slot = FswReceiver::slot_of(id);
@@ -490,6 +497,7 @@ class ClosedLoop {
     extra["e2e_errors"] = static_cast<long long>(rx_.e2e_errors());
     extra["encode_errors"] = static_cast<long long>(sensors_.encode_errors());
     extra["tx_refused"] = static_cast<long long>(tx_refused_);
+    if (frames_missing_ > 0) extra["fsw_frames_missing"] = static_cast<long long>(frames_missing_);
     extra["final_fault_bits"] = rx_.status().faults;
     extra["wall_time_s"] = wall_s;
     extra["realtime_factor"] = wall_s > 0.0 ? duration_s_ / wall_s : 0.0;
@@ -544,6 +552,7 @@ class ClosedLoop {
 
   std::vector<double> rtt_us_, arrival_jitter_us_;
   std::uint64_t late_events_{0}, tx_refused_{0};
+  std::uint64_t frames_missing_{0};  // in process: frames of a cycle the task did not send
   double max_lateness_s_{0.0};
   std::int64_t first_arrival_ns_{-1};  // real time: arrival of the first torque command
   std::uint32_t first_arrival_cycle_{0}, last_arrival_cycle_{0};

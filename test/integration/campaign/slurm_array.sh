@@ -50,7 +50,7 @@ stop() {
 }
 trap stop EXIT
 munged --socket="$work/munge.socket" --pid-file="$work/munged.pid" \
-  --log-file="$work/log/munged.log" --seed-file="$work/munge.seed"
+  --log-file="$work/log/munged.log" --seed-file="$work/munge.seed" --force  # root-run daemon, key owned by munge
 slurmctld -f "$conf"
 slurmd -f "$conf"
 for _ in $(seq 1 30); do sinfo -h -o %t 2>/dev/null | grep -q idle && break; sleep 1; done
