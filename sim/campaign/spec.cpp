@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "sim/scenario/parse_toml.hpp"
 #include "sim/scenario/reader.hpp"
 
 namespace spinhold::campaign {
@@ -333,15 +334,7 @@ std::string format_fsw_lines(const std::vector<std::pair<std::string, std::strin
 }
 
 Campaign parse_campaign(std::string_view toml_text, const std::string& source_name) {
-  toml::table doc;
-  try {
-    doc = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    const auto& pos = e.source().begin;
-    throw ScenarioError(source_name,
-                        {Diagnostic{"", static_cast<int>(pos.line), static_cast<int>(pos.column),
-                                    "malformed TOML: " + std::string(e.description())}});
-  }
+  toml::table doc = scenario::parse_toml(toml_text, source_name);
   Campaign c;
   c.file = source_name;
   Diagnostics diag;
@@ -383,13 +376,8 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& source_na
   if (!diag.empty()) throw ScenarioError(source_name, diag.list());
 
   // The base scenario as a tree, with [patch.scenario] merged in.
-  try {
-    c.base_scenario = toml::parse(read_text(c.scenario_file, "base scenario"), c.scenario_file);
-  } catch (const toml::parse_error& e) {
-    throw ScenarioError(c.scenario_file,
-                        {Diagnostic{"", static_cast<int>(e.source().begin.line), 0,
-                                    "malformed TOML: " + std::string(e.description())}});
-  }
+  c.base_scenario =
+      scenario::parse_toml(read_text(c.scenario_file, "base scenario"), c.scenario_file);
   if (c.fsw_config_file.empty()) {
     const auto* f = c.base_scenario["sim"]["fsw_config"].as_string();
     if (f == nullptr)

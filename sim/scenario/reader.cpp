@@ -7,6 +7,8 @@
 #include <sstream>
 #include <utility>
 
+#include "sim/scenario/parse_toml.hpp"
+
 namespace spinhold::scenario {
 
 namespace {
@@ -317,6 +319,17 @@ void TableReader::finish() {
     if (!best.empty()) reason += " (did you mean '" + best + "'?)";
     reason += "; docs/scenario.md lists the keys";
     diagnostics_->add(key_path(k.str()), k.source(), reason);
+  }
+}
+
+toml::table parse_toml(std::string_view text, const std::string& source_name) {
+  try {
+    return toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto& pos = e.source().begin;
+    throw ScenarioError(source_name,
+                        {Diagnostic{"", static_cast<int>(pos.line), static_cast<int>(pos.column),
+                                    "malformed TOML: " + std::string(e.description())}});
   }
 }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "sim/scenario/parse_toml.hpp"
 #include "sim/scenario/reader.hpp"
 #include "sim/scenario/sim_sections.hpp"
 #include "sim/scenario/validate.hpp"
@@ -183,15 +184,7 @@ std::string base_name(const std::string& path) {
 }  // namespace
 
 Scenario parse_scenario(std::string_view toml_text, const std::string& source_name) {
-  toml::table doc;
-  try {
-    doc = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    const auto& pos = e.source().begin;
-    throw ScenarioError(source_name,
-                        {Diagnostic{"", static_cast<int>(pos.line), static_cast<int>(pos.column),
-                                    "malformed TOML: " + std::string(e.description())}});
-  }
+  toml::table doc = parse_toml(toml_text, source_name);
 
   Scenario s;
   s.file = source_name;
