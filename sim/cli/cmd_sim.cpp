@@ -124,6 +124,9 @@ void register_sim(CLI::App& app) {
                   "from 0, which log2asc of can-utils before 2025.01 cannot take)");
   sub->add_flag("--progress", o->progress,
                 "a progress line on stderr (always on with --realtime)");
+  sub->add_flag("--open-loop", o->session.run.open_loop,
+                "the FSW runs and estimates, the thrusters get zero (the perturbation the "
+                "controller removes)");
   sub->add_option("--rt-priority", o->rt_priority,
                   "SCHED_FIFO priority 1..99 and locked memory for the simulator (0: none, the "
                   "default); fails if not permitted");
