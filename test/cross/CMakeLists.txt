@@ -38,3 +38,12 @@ else()
       $<TARGET_FILE:spinhold_fsw_trace> ${CMAKE_CURRENT_BINARY_DIR}/trace_a.txt)
   set_tests_properties(trace.deterministic PROPERTIES LABELS unit)
 endif()
+
+# XC-14: the flight task fed with a recorded lockstep bus log; writes the bus log it would have
+# produced (fsw_replay.cpp). A cross build's output must equal the host's log byte for byte.
+if(TARGET spinhold_fsw_task)
+  add_executable(spinhold_fsw_replay fsw_replay.cpp)
+  target_include_directories(spinhold_fsw_replay PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(spinhold_fsw_replay PRIVATE spinhold_fsw_task)
+  spinhold_warnings(spinhold_fsw_replay)
+endif()
