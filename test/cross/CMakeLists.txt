@@ -46,4 +46,14 @@ if(TARGET spinhold_fsw_task)
   target_include_directories(spinhold_fsw_replay PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(spinhold_fsw_replay PRIVATE spinhold_fsw_task)
   spinhold_warnings(spinhold_fsw_replay)
+  if(CMAKE_CROSSCOMPILING)
+    set(SPINHOLD_HOST_SPINHOLD ${PROJECT_SOURCE_DIR}/build/host-release/sim/spinhold
+        CACHE FILEPATH "the host build's spinhold (simulator), whose bus log the target must reproduce")
+    add_test(NAME cross.bus_log_matches_host
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay_matches_host.sh ${SPINHOLD_HOST_SPINHOLD}
+        ${PROJECT_SOURCE_DIR}/sim/scenarios/reference.toml ${PROJECT_SOURCE_DIR}/sim/fsw-config/reference.cfg
+        ${CMAKE_CURRENT_BINARY_DIR}/replay ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:spinhold_fsw_replay>)
+    set_tests_properties(cross.bus_log_matches_host PROPERTIES
+      LABELS "unit;cross" SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endif()
 endif()

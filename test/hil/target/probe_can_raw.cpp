@@ -5,11 +5,11 @@
 // of one interface, and prints one line per call: "probe: <call>: ok" or
 // "probe: <call>: FAILED (<errno name>: <text>)". Then sends a classic and a CAN FD frame from
 // the first socket and checks that the second receives them through its filter with the
-// ancillary data the board support reads (SO_RXQ_OVFL count, SCM_TIMESTAMPNS stamp).
+// arrival stamp the board support reads (SCM_TIMESTAMPNS).
 //
 // Usage: probe_can_raw [IFACE]   (default vcan0)
-// Exit: 0 every call and the round trip worked; 1 some failed (all are still tried);
-//       77 no such interface here (skip); 2 usage.
+// Exit: 0 every call and the round trip worked; 1 some failed (all are still tried), or no
+//       such interface while SPINHOLD_HIL_REQUIRE_CAN=1; 77 no such interface (skip); 2 usage.
 #include <linux/can.h>
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
@@ -22,6 +22,7 @@
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 
@@ -120,8 +121,9 @@ void receive_like_bsp(int s, canid_t want_id, unsigned want_len, std::uint8_t wa
   ::clock_gettime(CLOCK_REALTIME, &now);
   const double age_s = static_cast<double>(now.tv_sec - arrived.tv_sec) +
                        1e-9 * static_cast<double>(now.tv_nsec - arrived.tv_nsec);
-  std::snprintf(what, sizeof what, "  ancillary SO_RXQ_OVFL present");
-  report(what, ovfl);
+  // The kernel attaches SO_RXQ_OVFL only once the socket has dropped a frame: information.
+  std::printf("probe:   ancillary SO_RXQ_OVFL %s (the kernel sends it only after a drop)\n",
+              ovfl ? "present" : "absent");
   std::snprintf(what, sizeof what, "  ancillary SCM_TIMESTAMPNS present, age %.6f s", stamp ? age_s : -1.0);
   report(what, stamp && age_s >= 0.0 && age_s < 5.0);
 }
@@ -136,8 +138,10 @@ int main(int argc, char** argv) {
   const char* iface = argc == 2 ? argv[1] : "vcan0";
   const unsigned ifindex = if_nametoindex(iface);
   if (ifindex == 0) {
-    std::printf("probe: SKIPPED: no CAN interface %s here\n", iface);
-    return 77;
+    const char* required = std::getenv("SPINHOLD_HIL_REQUIRE_CAN");  // set by the HIL harness
+    const bool must = required != nullptr && std::strcmp(required, "1") == 0;
+    std::printf("probe: %s: no CAN interface %s here\n", must ? "FAILED" : "SKIPPED", iface);
+    return must ? 1 : 77;
   }
   const canid_t rx_ids[2] = {0x120, 0x121};
   const int tx = open_like_bsp(static_cast<int>(ifindex), iface, nullptr, 0, "tx:");

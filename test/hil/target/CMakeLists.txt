@@ -1,0 +1,16 @@
+# HIL-13 (docs/sdd/hil.md): can this build's programs, as they run here (natively, or under the
+# cross build's qemu-user), use a CAN_RAW socket with every option bsp/socketcan.cpp sets?
+# Label hil-target: run in the HIL VM (toolchain/test.sh, one boot with the hil label).
+add_executable(spinhold_probe_can_raw probe_can_raw.cpp)
+spinhold_warnings(spinhold_probe_can_raw)
+add_test(NAME hil_target_can_raw_probe COMMAND spinhold_probe_can_raw)
+if(CMAKE_CROSSCOMPILING)
+  # Debian 12's qemu-user (QEMU 7.2) translates no SOL_CAN_RAW option and neither SO_RXQ_OVFL
+  # nor SO_TIMESTAMPNS: it answers ENOPROTOOPT itself, without asking the kernel (docs/hil.md).
+  # The test asserts exactly that refusal, so it fails, pointing here, the day the emulator
+  # serves the socket and the flight binary can close the loop over vcan0 under it.
+  set_tests_properties(hil_target_can_raw_probe PROPERTIES LABELS hil-target SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "rx: setsockopt\\(SOL_CAN_RAW, CAN_RAW_FD_FRAMES\\): FAILED \\(ENOPROTOOPT")
+else()
+  set_tests_properties(hil_target_can_raw_probe PROPERTIES LABELS hil-target SKIP_RETURN_CODE 77)
+endif()
