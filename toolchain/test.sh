@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh clone on a fresh Debian 12 machine (as root):
 #   installs the Debian packages it needs, builds the host release preset, runs the unit and
-#   integration tests, the HIL tests over real SocketCAN (in a throw-away VM where the host
-#   kernel has no CAN), and the cross builds' tests under emulation.
+#   integration tests, the cross builds' tests under emulation, and the HIL tests over real
+#   SocketCAN (in a throw-away VM where the host kernel has no CAN; label hil, and hil-target
+#   for the cross builds' programs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,11 +12,6 @@ toolchain/bootstrap-deps.sh
 cmake --preset host-release >/dev/null
 cmake --build --preset host-release -j "$(nproc)"
 ctest --preset host-release -L 'unit|integration' -j "$(nproc)"
-
-# HIL: real SocketCAN on vcan0 — directly where the host has it, else one throw-away QEMU VM
-# for the whole label (docs/hil.md). A missing VM prerequisite fails here, it is never skipped.
-echo "==== hil: ctest -L hil on real SocketCAN (vcan0; in a QEMU VM when the host kernel has no CAN) ===="
-test/hil/vm/run-in-vm.sh --share "$PWD" --timeout 1200 -- ctest --preset host-release -L hil
 
 # Cross stage (docs/flight-build.md): the flight code, board support, flight task and their
 # tests built for both lander targets and run under qemu-user.
@@ -27,3 +23,12 @@ for preset in cross-aarch64 cross-armhf; do
   ctest --preset "$preset" -j "$(nproc)"
   echo "test.sh: $preset built and tested in $((SECONDS - stage_start)) s" >&2
 done
+
+# HIL: real SocketCAN on vcan0 — directly where the host has it, else one throw-away QEMU VM
+# for the whole label (docs/hil.md). A missing VM prerequisite fails here, it is never skipped.
+# The same boot runs the cross builds' hil-target tests: their programs under qemu-user on the
+# VM's vcan0 (HIL-13; the host build's hil-target tests are part of -L hil).
+echo "==== hil: ctest -L hil on real SocketCAN (vcan0; in a QEMU VM when the host kernel has no CAN), then hil-target ===="
+test/hil/vm/run-in-vm.sh --share "$PWD" --timeout 1200 -- sh -c '
+  ctest --preset host-release -L hil && for preset in cross-aarch64 cross-armhf; do
+    ctest --test-dir "build/$preset" -L hil-target --output-on-failure || exit 1; done'

@@ -14,3 +14,12 @@ if(CMAKE_CROSSCOMPILING)
 else()
   set_tests_properties(hil_target_can_raw_probe PROPERTIES LABELS hil-target SKIP_RETURN_CODE 77)
 endif()
+# The flight binary itself under the emulator on vcan0: the board support refuses the socket
+# with a clear error naming the call and the interface, and spinhold-fsw exits 1 (no hang, no
+# crash). Same future as the probe: it fails here once qemu-user serves CAN_RAW.
+if(CMAKE_CROSSCOMPILING AND TARGET spinhold-fsw)
+  add_test(NAME hil_target_fsw_on_vcan0 COMMAND spinhold-fsw --can vcan0
+           --config ${PROJECT_SOURCE_DIR}/sim/fsw-config/reference.cfg --lockstep)
+  set_tests_properties(hil_target_fsw_on_vcan0 PROPERTIES LABELS hil-target TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "setsockopt\\(CAN_RAW_FD_FRAMES\\) on CAN interface 'vcan0': Protocol not available")
+endif()
