@@ -30,4 +30,4 @@ add_test(NAME hil_harness_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/test-harnes
 set_tests_properties(hil_harness_cli PROPERTIES LABELS unit)
 add_subdirectory(bsp)
 add_subdirectory(sim)
-add_subdirectory(target)  # HIL-13: label hil-target
+add_subdirectory(target)  # HIL-12: label hil-target

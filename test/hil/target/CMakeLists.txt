@@ -1,4 +1,4 @@
-# HIL-13 (docs/sdd/hil.md): can this build's programs, as they run here (natively, or under the
+# HIL-12 (docs/sdd/hil.md): can this build's programs, as they run here (natively, or under the
 # cross build's qemu-user), use a CAN_RAW socket with every option bsp/socketcan.cpp sets?
 # Label hil-target: run in the HIL VM (toolchain/test.sh, one boot with the hil label).
 add_executable(spinhold_probe_can_raw probe_can_raw.cpp)
@@ -20,6 +20,8 @@ endif()
 if(CMAKE_CROSSCOMPILING AND TARGET spinhold-fsw)
   add_test(NAME hil_target_fsw_on_vcan0 COMMAND spinhold-fsw --can vcan0
            --config ${PROJECT_SOURCE_DIR}/sim/fsw-config/reference.cfg --lockstep)
+  # Outside the VM (no vcan0) it skips; in it the probe's test fails if vcan0 is missing.
   set_tests_properties(hil_target_fsw_on_vcan0 PROPERTIES LABELS hil-target TIMEOUT 60
+    SKIP_REGULAR_EXPRESSION "no such interface on CAN interface|Address family not supported"
     PASS_REGULAR_EXPRESSION "setsockopt\\(CAN_RAW_FD_FRAMES\\) on CAN interface 'vcan0': Protocol not available")
 endif()

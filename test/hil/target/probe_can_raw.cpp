@@ -1,4 +1,4 @@
-// HIL-13 probe: does this process's kernel interface (a real kernel, or qemu-user translating
+// HIL-12 probe: does this process's kernel interface (a real kernel, or qemu-user translating
 // for a target binary) serve a CAN_RAW socket with every option bsp/socketcan.cpp sets?
 //
 // Makes the same calls as SocketCanPort::open/send/receive, in the same order, on two sockets
