@@ -27,7 +27,7 @@ done
 # HIL: real SocketCAN on vcan0 — directly where the host has it, else one throw-away QEMU VM
 # for the whole label (docs/hil.md). A missing VM prerequisite fails here, it is never skipped.
 # The same boot runs the cross builds' hil-target tests: their programs under qemu-user on the
-# VM's vcan0 (HIL-13; the host build's hil-target tests are part of -L hil).
+# VM's vcan0 (HIL-12; the host build's hil-target tests are part of -L hil).
 echo "==== hil: ctest -L hil on real SocketCAN (vcan0; in a QEMU VM when the host kernel has no CAN), then hil-target ===="
 test/hil/vm/run-in-vm.sh --share "$PWD" --timeout 1200 -- sh -c '
   ctest --preset host-release -L hil && for preset in cross-aarch64 cross-armhf; do
