@@ -21,7 +21,7 @@ while [ $# -gt 0 ] && [ "$1" != -- ]; do qemu="$qemu $1"; shift; done
 replay="$2"
 n="${SPINHOLD_CYCLE_COST_FROM:-200}"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
-lines_per_cycle=$(awk '$3 ~ /^100#/ { print NR; exit }' "$log")  # the first tick ends cycle 0's inputs
+# Lines per cycle: from the first tick to the second.
 per=$(awk '$3 ~ /^100#/ { c++ } c == 2 { print NR - first; exit } c == 1 && !first { first = NR }' "$log")
 count() {  # instructions executed by the replay of file $1
   # shellcheck disable=SC2086
@@ -33,7 +33,7 @@ for c in "$n" $((n + 100)); do
   eval "i$c=\$(count \"\$tmp/c$c.log\")"; eval "t$c=\$(count \"\$tmp/t$c.log\")"
 done
 eval "a=\$i$n; b=\$t$n; c=\$i$((n + 100)); d=\$t$((n + 100))"
-echo "emulated: $(( ((c - d) - (a - b)) / 100 )) instructions per cycle (cycles $n..$((n + 99)); log $lines_per_cycle lines before the first tick, $per per cycle)"
+echo "emulated: $(( ((c - d) - (a - b)) / 100 )) instructions per cycle (cycles $n..$((n + 99)), $per log lines per cycle)"
 # Wall time per cycle, the whole log, no instruction logging.
 # shellcheck disable=SC2086
 $qemu "$replay" "$log" "$cfg" "$tmp/out.log" --cycle-times "$tmp/ns.txt" >/dev/null
