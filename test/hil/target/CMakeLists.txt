@@ -1,0 +1,27 @@
+# HIL-12 (docs/sdd/hil.md): can this build's programs, as they run here (natively, or under the
+# cross build's qemu-user), use a CAN_RAW socket with every option bsp/socketcan.cpp sets?
+# Label hil-target: run in the HIL VM (toolchain/test.sh, one boot with the hil label).
+add_executable(spinhold_probe_can_raw probe_can_raw.cpp)
+spinhold_warnings(spinhold_probe_can_raw)
+add_test(NAME hil_target_can_raw_probe COMMAND spinhold_probe_can_raw)
+if(CMAKE_CROSSCOMPILING)
+  # Debian 12's qemu-user (QEMU 7.2) translates no SOL_CAN_RAW option and neither SO_RXQ_OVFL
+  # nor SO_TIMESTAMPNS: it answers ENOPROTOOPT itself, without asking the kernel (docs/hil.md).
+  # The test asserts exactly that refusal, so it fails, pointing here, the day the emulator
+  # serves the socket and the flight binary can close the loop over vcan0 under it.
+  set_tests_properties(hil_target_can_raw_probe PROPERTIES LABELS hil-target SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "rx: setsockopt\\(SOL_CAN_RAW, CAN_RAW_FD_FRAMES\\): FAILED \\(ENOPROTOOPT")
+else()
+  set_tests_properties(hil_target_can_raw_probe PROPERTIES LABELS hil-target SKIP_RETURN_CODE 77)
+endif()
+# The flight binary itself under the emulator on vcan0: the board support refuses the socket
+# with a clear error naming the call and the interface, and spinhold-fsw exits 1 (no hang, no
+# crash). Same future as the probe: it fails here once qemu-user serves CAN_RAW.
+if(CMAKE_CROSSCOMPILING AND TARGET spinhold-fsw)
+  add_test(NAME hil_target_fsw_on_vcan0 COMMAND spinhold-fsw --can vcan0
+           --config ${PROJECT_SOURCE_DIR}/sim/fsw-config/reference.cfg --lockstep)
+  # Outside the VM (no vcan0) it skips; in it the probe's test fails if vcan0 is missing.
+  set_tests_properties(hil_target_fsw_on_vcan0 PROPERTIES LABELS hil-target TIMEOUT 60
+    SKIP_REGULAR_EXPRESSION "no such interface on CAN interface|Address family not supported"
+    PASS_REGULAR_EXPRESSION "setsockopt\\(CAN_RAW_FD_FRAMES\\) on CAN interface 'vcan0': Protocol not available")
+endif()
