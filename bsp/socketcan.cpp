@@ -31,15 +31,33 @@ OpenResult fail(OpenStatus s, int err, const char* what, const char* iface) {
   return r;
 }
 
+std::int64_t ns_of(const timespec& t) {
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
 // The kernel stamps arrivals on CLOCK_REALTIME; moved onto CLOCK_MONOTONIC by the two clocks'
-// offset read now (mono_now_ns was read just before). Both advance at the same rate unless the
-// real-time clock is stepped between arrival and now.
+// offset. The real-time read is bracketed by two monotonic reads and the offset taken at their
+// midpoint, from the narrowest of a few tries: a preemption between the reads (a loaded
+// one-CPU VM) would otherwise shift the arrival by the time the task was off the CPU. Both
+// clocks advance at the same rate unless the real-time clock is stepped in between. Never
+// later than mono_now_ns, when the frame was dequeued.
 std::int64_t monotonic_from_realtime(const timespec& stamp, const std::int64_t mono_now_ns) {
-  timespec real_now{};
-  if (::clock_gettime(CLOCK_REALTIME, &real_now) != 0) return mono_now_ns;
-  const std::int64_t age_ns = (static_cast<std::int64_t>(real_now.tv_sec) - stamp.tv_sec) * 1'000'000'000 +
-                              (real_now.tv_nsec - stamp.tv_nsec);
-  return age_ns >= 0 ? mono_now_ns - age_ns : mono_now_ns;  // never later than the dequeue
+  constexpr int kTries = 3;
+  std::int64_t best_width = -1;
+  std::int64_t offset_ns = 0;  // realtime - monotonic
+  for (int i = 0; i < kTries; ++i) {
+    timespec real_now{};
+    const std::int64_t before = monotonic_ns();
+    if (::clock_gettime(CLOCK_REALTIME, &real_now) != 0) return mono_now_ns;
+    const std::int64_t after = monotonic_ns();
+    const std::int64_t width = after - before;
+    if (best_width < 0 || width < best_width) {
+      best_width = width;
+      offset_ns = ns_of(real_now) - (before + width / 2);
+    }
+  }
+  const std::int64_t arrived_ns = ns_of(stamp) - offset_ns;
+  return arrived_ns <= mono_now_ns ? arrived_ns : mono_now_ns;
 }
 
 }  // namespace
