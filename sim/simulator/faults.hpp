@@ -10,7 +10,7 @@
 #include <limits>
 #include <vector>
 
-#include "fsw/can/frame.hpp"
+#include "bsp/can_frame.hpp"
 #include "sim/simulator/link.hpp"
 #include "sim/simulator/params.hpp"
 #include "sim/simulator/rng.hpp"

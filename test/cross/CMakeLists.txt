@@ -44,7 +44,7 @@ endif()
 if(TARGET spinhold_fsw_task)
   add_executable(spinhold_fsw_replay fsw_replay.cpp)
   target_include_directories(spinhold_fsw_replay PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(spinhold_fsw_replay PRIVATE spinhold_fsw_task)
+  target_link_libraries(spinhold_fsw_replay PRIVATE spinhold_fsw_task spinhold_candump)
   spinhold_warnings(spinhold_fsw_replay)
   if(CMAKE_CROSSCOMPILING)
     set(SPINHOLD_HOST_SPINHOLD ${PROJECT_SOURCE_DIR}/build/host-release/sim/spinhold

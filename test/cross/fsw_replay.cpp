@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "fsw/can/candump.hpp"
+#include "sim/can/candump.hpp"
 #include "fsw/can/dictionary.hpp"
 #include "fsw/hinf/generated/reference_controller.hpp"
 #include "fsw/task/config_parser.hpp"
