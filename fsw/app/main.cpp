@@ -204,8 +204,8 @@ void send_all(bsp::CanPort& port, const can::CanFrame* tx, int n) {
   for (int i = 0; i < n; ++i) (void)port.send(tx[i]);
 }
 
-// One cycle, its frames sent as they are made: the torque command first, then the next
-// cycle's input-free work and the telemetry (task::cycle's order and numbers). A lockstep
+// One cycle, its frames sent as they are made: the torque command first, then the telemetry
+// (task::cycle's order and numbers). A lockstep
 // simulator reads the command while the rest is computed, and it waits for all four frames
 // before its next tick, so nothing moves onto the tick-to-command path.
 // command_sent_ns (if given) gets the time the command was handed to the port.
@@ -216,7 +216,6 @@ void run_cycle(bsp::CanPort& port, int n, std::uint32_t cycle, std::uint32_t mis
   const task::Outputs out = task::step(g_state, in);
   send_all(port, tx.data(), task::transmit_command(g_state, out, tx.data()));
   if (command_sent_ns != nullptr) *command_sent_ns = bsp::monotonic_ns();
-  task::prepare_next(g_state);
   send_all(port, tx.data(), task::transmit_telemetry(g_state, out, tx.data()));
 }
 

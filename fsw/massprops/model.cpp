@@ -1,8 +1,6 @@
 #include "fsw/massprops/model.hpp"
 
 #include <cmath>
-#include <cstring>
-#include <type_traits>
 
 #include "fsw/common/quadrature.hpp"
 #include "fsw/common/small_sort.hpp"
@@ -64,22 +62,12 @@ void add_scaled(Moments& acc, const Moments& m, const double k) {
   acc.p_kgm2 += k * m.p_kgm2;
 }
 
-// Calls f(i, j) for the upper triangle (i <= j) of a 3x3 matrix, row by row (unrolled).
-template <class F>
-void for_upper(F&& f) {
-  for (int i = 0; i < 3; ++i) {
-    for (int j = i; j < 3; ++j) f(i, j);
-  }
-}
-
+// A point mass m at d: (m, m d, m d d^T), P exactly symmetric (MP-40).
 Moments point(const double m, const Vec3& d) {
   Moments p;
   p.m_kg = m;
   p.s_kgm = m * d;
-  for_upper([&](const int i, const int j) {  // exactly symmetric (MP-40)
-    p.p_kgm2(i, j) = d(j) * (m * d(i));
-    p.p_kgm2(j, i) = p.p_kgm2(i, j);
-  });
+  p.p_kgm2 = m * (d * d.transpose());
   return p;
 }
 
@@ -342,7 +330,6 @@ void Model::rebuild_tables() {
   add_scaled(fixed_, core0_, -1.0);
   add_scaled(fixed_, point(cfg_.lander.mass_kg, cfg_.lander.center_m), 1.0);
   total_mass_kg_ = fixed_.m_kg + core0_.m_kg;
-  build_lane_tables();
 
   ExtractionState s0{};
   s0.core_bottom_z_m = zeta_[0];
@@ -375,7 +362,7 @@ void Model::accumulate(Cumulative& c, const AreaMoments& s, const double d0, con
   c.jxy += s.xy * d0;
 }
 
-inline Model::Cumulative Model::cumulative_at(const double zeta_top_m, const int seg) const {
+Model::Cumulative Model::cumulative_at(const double zeta_top_m, const int seg) const {
   Cumulative c = cum_[static_cast<std::size_t>(seg)];
   const AreaMoments& s = section_[static_cast<std::size_t>(seg)];
   const double a = zeta_[static_cast<std::size_t>(seg)];
@@ -387,7 +374,7 @@ inline Model::Cumulative Model::cumulative_at(const double zeta_top_m, const int
   return c;
 }
 
-inline Moments Model::core_moments(const Cumulative& c, const double lift_m) const {
+Moments Model::core_moments(const Cumulative& c, const double lift_m) const {
   const double s = lift_m;
   Moments m;
   m.m_kg = c.m0;
@@ -398,6 +385,14 @@ inline Moments Model::core_moments(const Cumulative& c, const double lift_m) con
   return m;
 }
 
+void Model::core_from_drill(const double drill_z_m, const double drill_rate_mps,
+                            const double drill_accel_mps2, ExtractionState& out) const {
+  const bool lifting = drill_z_m >= zeta_[0];
+  out.core_bottom_z_m = lifting ? drill_z_m : zeta_[0];
+  out.core_bottom_rate_mps = lifting ? drill_rate_mps : 0.0;
+  out.core_bottom_accel_mps2 = lifting ? drill_accel_mps2 : 0.0;
+}
+
 double Model::core_mass_at_kg(const double core_bottom_z_m) const {
   const double zeta_top = zeta_[0] - core_bottom_z_m;
   return cumulative_at(zeta_top, segment_at(zeta_top)).m0;
@@ -406,16 +401,17 @@ double Model::core_mass_at_kg(const double core_bottom_z_m) const {
 Status Model::evaluate(const ExtractionState& st, MassProperties& out) const {
   if (!initialised_) return Status::kNotInitialised;
   const double zlow = zeta_[0];
-  // x * 0 is NaN exactly when x is infinite or NaN: the sum of the products is 0 exactly when
-  // every input is finite (one pass, no branch per value).
-  double probe = st.core_bottom_z_m * 0.0 + st.core_bottom_rate_mps * 0.0 +
-                 st.core_bottom_accel_mps2 * 0.0 + st.stored_fraction * 0.0 +
-                 st.stored_fraction_rate_ps * 0.0;
-  for (const PathState* p : {&st.store, &st.discard}) {
-    probe += p->arrived_kg * 0.0 + p->transit_kg * 0.0 + p->transit_u1_kg * 0.0 +
-             p->transit_u2_kg * 0.0 + p->arrival_kgps * 0.0 + p->arrival_rate_kgps2 * 0.0;
+  if (!finite(st.core_bottom_z_m) || !finite(st.core_bottom_rate_mps) ||
+      !finite(st.core_bottom_accel_mps2) || !finite(st.stored_fraction) ||
+      !finite(st.stored_fraction_rate_ps)) {
+    return Status::kNonFinite;
   }
-  if (probe != 0.0) return Status::kNonFinite;
+  for (const PathState* p : {&st.store, &st.discard}) {
+    if (!finite(p->arrived_kg) || !finite(p->transit_kg) || !finite(p->transit_u1_kg) ||
+        !finite(p->transit_u2_kg) || !finite(p->arrival_kgps) || !finite(p->arrival_rate_kgps2)) {
+      return Status::kNonFinite;
+    }
+  }
   const double ztol = kStateTol * (1.0 - zlow);
   if (st.core_bottom_z_m < zlow - ztol || st.core_bottom_z_m > ztol) return Status::kStateOutOfRange;
   if (st.stored_fraction < -kStateTol || st.stored_fraction > 1.0 + kStateTol) {
@@ -431,254 +427,104 @@ Moments Model::core_moments_at(const double core_bottom_z_m, const int seg) cons
   return core_moments(cumulative_at(-lift, seg), lift);
 }
 
-namespace {
-
-// Pair q of an upper triangle (00|01, 02|11, 12|22) into a column-major 3 x 3 matrix (Eigen's
-// layout): symmetric, or from its elements (i, j) in `up` and (j, i) in `lo` (on the diagonal
-// the two are equal).
-template <int Q>
-[[gnu::always_inline]] inline void store_two_sided(double* m, const Pair up, const Pair lo) {
-  if constexpr (Q == 0) {
-    store2(m, lo);  // 00, 10
-    m[3] = up[1];   // 01
-  } else if constexpr (Q == 1) {
-    m[2] = lo[0];  // 20
-    m[4] = up[1];  // 11
-    m[6] = up[0];  // 02
-  } else {
-    m[5] = lo[0];       // 21
-    store2(m + 7, up);  // 12, 22
-  }
-}
-
-// Elements i and j of upper pair Q of a 3-vector given as (x, y) and z.
-template <int Q>
-[[gnu::always_inline]] inline Pair lanes_i(const Pair xy, const double z) {
-  if constexpr (Q == 0) return Pair{xy[0], xy[0]};
-  else if constexpr (Q == 1) return xy;
-  else return Pair{xy[1], z};
-}
-
-template <int Q>
-[[gnu::always_inline]] inline Pair lanes_j(const Pair xy, const double z) {
-  if constexpr (Q == 0) return xy;
-  else if constexpr (Q == 1) return Pair{z, xy[1]};
-  else return Pair{z, z};
-}
-
-template <int Q>
-[[gnu::always_inline]] inline void store_symmetric(double* m, const Pair u) {
-  store_two_sided<Q>(m, u, u);
-}
-
-}  // namespace
-
-void Model::build_lane_tables() {
-  static constexpr int kI[6] = {0, 0, 0, 1, 1, 2};
-  static constexpr int kJ[6] = {0, 1, 2, 1, 2, 2};
-  const Mat3& lander = cfg_.lander.inertia_about_center_kgm2;
-  for (std::size_t k = 0; k < 6; ++k) {
-    const int i = kI[k];
-    const int j = kJ[k];
-    lanes_.fixed_p[k] = fixed_.p_kgm2(i, j);
-    lanes_.lander_ij[k] = lander(i, j);
-    lanes_.lander_ji[k] = lander(j, i);
-  }
-  const auto path = [&](const Vec3& d, LaneTables::Path& p) {
-    for (std::size_t i = 0; i < 3; ++i) p.d[i] = d(static_cast<int>(i));
-    p.d[3] = 0.0;
-    for (std::size_t k = 0; k < 6; ++k) {
-      const double di = d(kI[k]);
-      const double dj = d(kJ[k]);
-      p.di[k] = di;
-      p.dj[k] = dj;
-      p.dd[k] = dj * di;
-    }
-  };
-  path(cfg_.transfer.store_m, lanes_.store);
-  path(cfg_.transfer.discard_m, lanes_.discard);
-}
-
 void Model::compute(const ExtractionState& st, MassProperties& out) const {
-  const double zlow = zeta_[0];
   const double tau = cfg_.transfer.transit_time_s;
 
-  // Core: original depths [zeta_low, zeta_top] lifted by s (thesis 1.60; note section 3).
-  const double lift = st.core_bottom_z_m - zlow;
+  // Lifted core (docs/model.md §2, "Depth tables"): original depths [zeta_low, zeta_top]
+  // raised by the lift s.
+  const double lift = st.core_bottom_z_m - zeta_[0];
   const double zeta_top = -lift;
   const int seg = st.mouth_segment >= 0 ? st.mouth_segment : segment_at(zeta_top);
-  const AreaMoments& sec = section_[static_cast<std::size_t>(seg)];
-  // cumulative_at and core_moments, term by term (no Cumulative or Moments copied).
-  const Cumulative& c0 = cum_[static_cast<std::size_t>(seg)];
-  const double za = zeta_[static_cast<std::size_t>(seg)];
-  const double dz0 = zeta_top - za;
-  const double dz1 = 0.5 * (zeta_top - za) * (zeta_top + za);
-  const double dz2 = (zeta_top - za) * (zeta_top * zeta_top + za * zeta_top + za * za) / 3.0;
-  const double c_m0 = c0.m0 + sec.a * dz0;
-  const double c_m1 = c0.m1 + sec.a * dz1;
-  const double c_m2 = c0.m2 + sec.a * dz2;
-  const double c_x0 = c0.x0 + sec.x * dz0;
-  const double c_x1 = c0.x1 + sec.x * dz1;
-  const double c_y0 = c0.y0 + sec.y * dz0;
-  const double c_y1 = c0.y1 + sec.y * dz1;
-  const double c_jxx = c0.jxx + sec.xx * dz0;
-  const double c_jyy = c0.jyy + sec.yy * dz0;
-  const double c_jxy = c0.jxy + sec.xy * dz0;
-  struct {
-    double m_kg;
-    Vec3 s_kgm;
-  } core{c_m0, Vec3(c_x0, c_y0, c_m1 + lift * c_m0)};
-  const double core_p[6] = {c_jxx, c_jxy, c_x1 + lift * c_x0, c_jyy, c_y1 + lift * c_y0,
-                            c_m2 + lift * (2.0 * c_m1 + lift * c_m0)};
+  const Moments core = core_moments(cumulative_at(zeta_top, seg), lift);
+  const AreaMoments& sec = section_[static_cast<std::size_t>(seg)];  // lambda, mu, j at the mouth
   const double zd = st.core_bottom_rate_mps;
   const double zdd = st.core_bottom_accel_mps2;
   const double alpha = st.stored_fraction;
   const double alpha_d = st.stored_fraction_rate_ps;
 
-  // Flow at the mouth and into each path (store, discard).
-  const double outflow = sec.a * zd;
-  const double outflow_d = sec.a * zdd;
-
-  // Core rates (material leaves exactly at z = 0, so boundary terms cancel).
+  // Core rates (§2, "Rates"): M_c' = -lambda z', S_c' = (-mu_x z', -mu_y z', M_c z'),
+  // P_c' = [[-j_xx, -j_xy, X0], [-j_xy, -j_yy, Y0], [X0, Y0, 2 S_c,z]] z'; S_c'' adds the
+  // z'' terms.
   const double core_m_d = -sec.a * zd;
   const Vec3 core_s_d(-sec.x * zd, -sec.y * zd, core.m_kg * zd);
   const Vec3 core_s_dd(-sec.x * zdd, -sec.y * zdd, core_m_d * zd + core.m_kg * zdd);
+  Mat3 core_p_d;
+  core_p_d << -sec.xx, -sec.xy, core.s_kgm.x(),
+              -sec.xy, -sec.yy, core.s_kgm.y(),
+              core.s_kgm.x(), core.s_kgm.y(), 2.0 * core.s_kgm.z();
+  core_p_d *= zd;
 
-  // Paths: end points, material in transit, and the path momentum
-  // Pi = sum_k d_k w_k (w_k = m_k / tau, or the inflow for tau = 0), which is both the rate of
-  // the paths' static moment and what enters h.
-  // Second moments and inertias are symmetric: their upper triangle (i <= j) is formed and
-  // mirrored (MP-40). Sums that start from zero keep the explicit 0.0 + x so that signed
-  // zeros come out as before.
-  // The sums run in locals and each output is stored once (accumulated in `out`, every term
-  // would be a load and a store). 3-vectors are a pair (x, y) and a scalar z; upper
-  // triangles are three pairs (00|01, 02|11, 12|22) whose lane partners (d_i, d_j, d_j d_i,
-  // the fixed part, the lander) rebuild_tables lays out in the same order (lanes_). Each
-  // lane's operations and their order are those of the element-wise formulas (MP-41).
-  const Pair e[3] = {{1.0, 0.0}, {0.0, 1.0}, {0.0, 1.0}};  // identity, upper triangle
-  double sys_m = fixed_.m_kg + core.m_kg;
-  Pair sys_s = load2(fixed_.s_kgm.data()) + Pair{core.s_kgm.x(), core.s_kgm.y()};
-  double sys_s2 = fixed_.s_kgm.z() + core.s_kgm.z();
-  Pair sys_p[3] = {
-      load2(&lanes_.fixed_p[0]) + load2(&core_p[0]), load2(&lanes_.fixed_p[2]) + load2(&core_p[2]),
-      load2(&lanes_.fixed_p[4]) + load2(&core_p[4])};
-  // The core's dP/dt, upper triangle.
-  Pair p_d[3] = {Pair{-sec.xx, -sec.xy} * zd, Pair{core.s_kgm.x(), -sec.yy} * zd,
-                 Pair{core.s_kgm.y(), 2.0 * core.s_kgm.z()} * zd};
-  Pair pi = {0.0, 0.0};
-  double pi2 = 0.0;
-  Pair pi_d = {0.0, 0.0};
-  double pi_d2 = 0.0;
+  // Mouth flow m' = lambda z' and its rate, split alpha : 1 - alpha into store and discard.
+  const double outflow = sec.a * zd;
+  const double outflow_d = sec.a * zdd;
+  const std::array<double, 2> in{alpha * outflow, (1.0 - alpha) * outflow};
+  const std::array<double, 2> in_d{alpha_d * outflow + alpha * outflow_d,
+                                   -alpha_d * outflow + (1.0 - alpha) * outflow_d};
+  const std::array<const PathState*, 2> paths{&st.store, &st.discard};
+  const std::array<const Vec3*, 2> ends{&cfg_.transfer.store_m, &cfg_.transfer.discard_m};
+
+  // The system's moments about D (§1, §2): fixed part + lifted core + per path (§3) the
+  // arrived point mass (m_a, m_a d, m_a d d^T) and the material in transit
+  // (m_k, U1_k d, U2_k d d^T); Pi is the paths' momentum, Sum (m_k / tau) d_k, or
+  // Sum m_k' d_k for tau = 0, and the rate of their static moment.
+  Moments sys = fixed_;
+  add_scaled(sys, core, 1.0);
+  Vec3 s_d = core_s_d;
+  Vec3 s_dd = core_s_dd;
+  Mat3 p_d = core_p_d;
+  Vec3 pi = Vec3::Zero();
+  Vec3 pi_d = Vec3::Zero();
   double transit_m = 0.0;
-  // One path (store, then discard): p its state, k its end point's lanes, in_k and in_d_k
-  // its inflow and the inflow's rate.
-  const auto add_path = [&](const PathState& p, const LaneTables::Path& k, const double in_k,
-                            const double in_d_k) {
-    const Pair d = load2(&k.d[0]);
-    const double d2 = k.d[2];
-    const auto di = [&](const int q) { return load2(&k.di[static_cast<std::size_t>(2 * q)]); };
-    const auto dj = [&](const int q) { return load2(&k.dj[static_cast<std::size_t>(2 * q)]); };
-    const auto dd = [&](const int q) { return load2(&k.dd[static_cast<std::size_t>(2 * q)]); };
-    // Arrived mass: a point mass at d.
-    const double ma = p.arrived_kg;
-    sys_m += ma;
-    sys_s += ma * d;
-    sys_s2 += ma * d2;
-    for (int q = 0; q < 3; ++q) sys_p[q] += dj(q) * (ma * di(q));
+  for (std::size_t k = 0; k < 2; ++k) {
+    const PathState& p = *paths[k];
+    const Vec3& d = *ends[k];
+    const Mat3 dd = d * d.transpose();  // exactly symmetric: d_i d_j = d_j d_i
+    sys.m_kg += p.arrived_kg;
+    sys.s_kgm += p.arrived_kg * d;
+    sys.p_kgm2 += p.arrived_kg * dd;
     if (tau > 0.0) {
-      sys_m += p.transit_kg;
-      const double u1 = p.transit_u1_kg;
-      const double u2 = p.transit_u2_kg;
-      sys_s += u1 * d;
-      sys_s2 += u1 * d2;
+      sys.m_kg += p.transit_kg;
+      sys.s_kgm += p.transit_u1_kg * d;
+      sys.p_kgm2 += p.transit_u2_kg * dd;
       transit_m += p.transit_kg;
-      const double w = p.transit_kg / tau;
-      const double w_d = (in_k - p.arrival_kgps) / tau;
-      pi += w * d;
-      pi2 += w * d2;
-      pi_d += w_d * d;
-      pi_d2 += w_d * d2;
-      // d/dt of the u^2 moment: -arrival + 2 u1 / tau; arrivals add d d^T.
-      const double c = 2.0 * u1 / tau;
-      for (int q = 0; q < 3; ++q) {
-        sys_p[q] += u2 * dd(q);
-        p_d[q] += c * dd(q);
-      }
+      // Pi' = Sum (m_k'(t) - m_k'(t - tau)) d_k / tau; d/dt U2_k = 2 U1_k / tau - arrivals,
+      // and the arrivals add the same d d^T to the arrived point mass.
+      pi += (p.transit_kg / tau) * d;
+      pi_d += ((in[k] - p.arrival_kgps) / tau) * d;
+      p_d += (2.0 * p.transit_u1_kg / tau) * dd;
     } else {
-      pi += in_k * d;
-      pi2 += in_k * d2;
-      pi_d += in_d_k * d;
-      pi_d2 += in_d_k * d2;
-      for (int q = 0; q < 3; ++q) p_d[q] += in_k * dd(q);
+      pi += in[k] * d;
+      pi_d += in_d[k] * d;
+      p_d += in[k] * dd;
     }
-  };
-  add_path(st.store, lanes_.store, alpha * outflow, alpha_d * outflow + alpha * outflow_d);
-  add_path(st.discard, lanes_.discard, (1.0 - alpha) * outflow,
-           -alpha_d * outflow + (1.0 - alpha) * outflow_d);
-  const Pair s_d = Pair{core_s_d.x(), core_s_d.y()} + pi;
-  const double s_d2 = core_s_d.z() + pi2;
-  const Pair s_dd = Pair{core_s_dd.x(), core_s_dd.y()} + pi_d;
-  const double s_dd2 = core_s_dd.z() + pi_d2;
+  }
+  s_d += pi;
+  s_dd += pi_d;
 
-  const double mass = sys_m;
-  const Pair dg = sys_s / mass;
-  const double dg2 = sys_s2 / mass;
-  const Pair dg_d = s_d / mass;
-  const double dg_d2 = s_d2 / mass;
-  const Pair dg_dd = s_dd / mass;
-  const double dg_dd2 = s_dd2 / mass;
-  // I_D = tr(P) 1 - P (+ lander), I_G = I_D - m (|d_G|^2 1 - d_G d_G^T) and their rates; the
-  // identity is multiplied in (x * 0.0, not 0.0) so that signed zeros come out as before.
-  const double tr_p = sys_p[0][0] + (sys_p[1][1] + sys_p[2][1]);  // trace()'s order
-  const double tr_pd = p_d[0][0] + (p_d[1][1] + p_d[2][1]);
-  const double dgsq = (dg[0] * dg[0] + dg[1] * dg[1]) + dg2 * dg2;
-  const double two_dgdgd = 2.0 * ((dg[0] * dg_d[0] + dg[1] * dg_d[1]) + dg2 * dg_d2);
-  // The lander's inertia is symmetric only to 1e-12 (validated): both of its elements.
-  Moments& sys = out.about_D;
-  const auto element_pair = [&](auto qc) {
-    constexpr int q = decltype(qc)::value;
-    constexpr auto k = static_cast<std::size_t>(2 * q);
-    const Pair id_rock = tr_p * e[q] - sys_p[q];
-    const Pair id_ij = id_rock + load2(&lanes_.lander_ij[k]);
-    const Pair id_ji = id_rock + load2(&lanes_.lander_ji[k]);
-    const Pair id_d = tr_pd * e[q] - p_d[q];
-    const Pair gi = lanes_i<q>(dg, dg2);  // d_G(i), d_G(j) and their rates
-    const Pair gj = lanes_j<q>(dg, dg2);
-    const Pair gdi = lanes_i<q>(dg_d, dg_d2);
-    const Pair gdj = lanes_j<q>(dg_d, dg_d2);
-    const Pair shift = mass * (dgsq * e[q] - gj * gi);
-    const Pair ig_d = id_d - mass * ((two_dgdgd * e[q] - gj * gdi) - gdj * gi);
-    store_symmetric<q>(sys.p_kgm2.data(), sys_p[q]);
-    store_two_sided<q>(out.inertia_D_kgm2.data(), id_ij, id_ji);
-    store_symmetric<q>(out.inertia_D_rate_kgm2ps.data(), id_d);
-    store_two_sided<q>(out.inertia_G_kgm2.data(), id_ij - shift, id_ji - shift);
-    store_symmetric<q>(out.inertia_G_rate_kgm2ps.data(), ig_d);
-  };
-  element_pair(std::integral_constant<int, 0>{});
-  element_pair(std::integral_constant<int, 1>{});
-  element_pair(std::integral_constant<int, 2>{});
-  sys.m_kg = mass;
-  store2(sys.s_kgm.data(), sys_s);
-  sys.s_kgm.z() = sys_s2;
-  store2(out.barycenter_m.data(), dg);
-  out.barycenter_m.z() = dg2;
-  store2(out.barycenter_velocity_mps.data(), dg_d);
-  out.barycenter_velocity_mps.z() = dg_d2;
-  store2(out.barycenter_acceleration_mps2.data(), dg_dd);
-  out.barycenter_acceleration_mps2.z() = dg_dd2;
+  // Barycentre and inertias (§1): d_G = S / M, I_D = tr(P) 1 - P + lander,
+  // I_G = I_D - M (|d_G|^2 1 - d_G d_G^T), and their time derivatives (§2, "Rates").
+  const Mat3 one = Mat3::Identity();
+  const double mass = sys.m_kg;
+  const Vec3 dg = sys.s_kgm / mass;
+  const Vec3 dg_d = s_d / mass;
+  const Vec3 dg_dd = s_dd / mass;
+  const Mat3 id = (sys.p_kgm2.trace() * one - sys.p_kgm2) + cfg_.lander.inertia_about_center_kgm2;
+  const Mat3 id_d = p_d.trace() * one - p_d;
+  const Mat3 ig = id - mass * (dg.squaredNorm() * one - dg * dg.transpose());
+  // The bracket's two outer products are summed first, so that the result stays exactly
+  // symmetric (MP-40).
+  const Mat3 ig_d = id_d - mass * (2.0 * dg.dot(dg_d) * one -
+                                   (dg_d * dg.transpose() + dg * dg_d.transpose()));
 
-  // Relative angular momentum about G of the moving mass (note section 3 / 3b).
-  const Vec3 ez(0.0, 0.0, 1.0);
-  const Vec3 dgv(dg[0], dg[1], dg2);
-  const Vec3 dg_dv(dg_d[0], dg_d[1], dg_d2);
-  const Vec3 piv(pi[0], pi[1], pi2);
-  const Vec3 pi_dv(pi_d[0], pi_d[1], pi_d2);
-  const Vec3 arm = core.s_kgm - core.m_kg * dgv;  // integral (rho - d_G) dm over the core
-  const Vec3 arm_d = core_s_d - core_m_d * dgv - core.m_kg * dg_dv;
+  // Relative angular momentum of the moving mass about G (§3):
+  // h = (S_c - M_c d_G) x z' e_z + Pi x d_G, and h' by the product rule.
+  const Vec3 ez = Vec3::UnitZ();
+  const Vec3 arm = core.s_kgm - core.m_kg * dg;
+  const Vec3 arm_d = core_s_d - core_m_d * dg - core.m_kg * dg_d;
   const Vec3 h_core = arm.cross(zd * ez);
   const Vec3 h_core_d = arm_d.cross(zd * ez) + arm.cross(zdd * ez);
-  const Vec3 h_tr = piv.cross(dgv);
-  const Vec3 h_tr_d = pi_dv.cross(dgv) + piv.cross(dg_dv);
+  const Vec3 h_tr = pi.cross(dg);
+  const Vec3 h_tr_d = pi_d.cross(dg) + pi.cross(dg_d);
 
   out.mass_kg = mass;
   out.core_mass_kg = core.m_kg;
@@ -688,6 +534,14 @@ void Model::compute(const ExtractionState& st, MassProperties& out) const {
   out.bookkeeping_residual_kg =
       core0_.m_kg - (core.m_kg + transit_m + st.store.arrived_kg + st.discard.arrived_kg);
   out.outflow_kgps = outflow;
+  out.barycenter_m = dg;
+  out.barycenter_velocity_mps = dg_d;
+  out.barycenter_acceleration_mps2 = dg_dd;
+  out.about_D = sys;
+  out.inertia_D_kgm2 = id;
+  out.inertia_D_rate_kgm2ps = id_d;
+  out.inertia_G_kgm2 = ig;
+  out.inertia_G_rate_kgm2ps = ig_d;
   out.h_core_Nms = h_core;
   out.h_transit_Nms = h_tr;
   out.h_rel_Nms = h_core + h_tr;

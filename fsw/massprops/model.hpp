@@ -60,8 +60,8 @@ struct PathState {
   double transit_u1_kg{0.0};       // integral of mdot(s) u ds
   double transit_u2_kg{0.0};       // integral of mdot(s) u^2 ds
   double arrival_kgps{0.0};        // mdot(t - tau): rate of arrival at the end point
-  double arrival_rate_kgps2{0.0};  // its time derivative (informational; evaluate() needs only
-                                   // the rate itself, the arrivals' second-order terms cancel)
+  double arrival_rate_kgps2{0.0};  // its time derivative (checked, not needed by evaluate():
+                                   // the arrivals' second-order terms cancel)
 };
 
 /// Everything that changes during extraction, at one instant.
@@ -125,12 +125,7 @@ class Model {
   /// reaches the lowest material (thesis's -25 m case); below it the core is at rest at
   /// zeta_low. The stored fraction and path fields of `out` are left unchanged.
   void core_from_drill(double drill_z_m, double drill_rate_mps, double drill_accel_mps2,
-                       ExtractionState& out) const {  // inline: called every cycle, twice
-    const bool lifting = drill_z_m >= zeta_[0];
-    out.core_bottom_z_m = lifting ? drill_z_m : zeta_[0];
-    out.core_bottom_rate_mps = lifting ? drill_rate_mps : 0.0;
-    out.core_bottom_accel_mps2 = lifting ? drill_accel_mps2 : 0.0;
-  }
+                       ExtractionState& out) const;
 
   // --- Derived constants -----------------------------------------------------------------
   double core_bottom_min_z_m() const { return zeta_[0]; }  // zeta_low
@@ -166,11 +161,11 @@ class Model {
   Cumulative cumulative_at(double zeta_top_m, int seg) const;
   /// Adds a section's moments over a depth interval (d0, d1, d2: integrals of 1, zeta, zeta^2).
   static void accumulate(Cumulative& c, const AreaMoments& s, double d0, double d1, double d2);
-  // evaluate() after its checks: the state is inside the domain.
+  // evaluate() after its checks (the state is inside the domain): docs/model.md §1-§3.
   void compute(const ExtractionState& state, MassProperties& out) const;
+  // The lifted core's (m, S, P) from the cumulative integrals (docs/model.md §2).
   Moments core_moments(const Cumulative& c, double lift_m) const;
   void rebuild_tables();
-  void build_lane_tables();  // lanes_ from fixed_ and the configuration
 
   Config cfg_{};
   DensityScale scale_{};
@@ -184,22 +179,6 @@ class Model {
   std::array<Cumulative, kMaxSegments + 1> cum_{};
   Moments core0_{};
   Moments fixed_{};
-  // compute()'s constants laid out for its two-lane sums (rebuild_tables). Upper triangles
-  // in the order 00, 01, 02, 11, 12, 22 (lane pairs 00|01, 02|11, 12|22).
-  struct LaneTables {
-    alignas(16) std::array<double, 6> fixed_p{};    // fixed_.p_kgm2
-    alignas(16) std::array<double, 6> lander_ij{};  // lander inertia (i, j)
-    alignas(16) std::array<double, 6> lander_ji{};  // and (j, i)
-    struct Path {  // one conveyor end point d (store, discard)
-      alignas(16) std::array<double, 4> d{};   // d0, d1, d2, 0
-      alignas(16) std::array<double, 6> di{};  // d(i) of each upper element
-      alignas(16) std::array<double, 6> dj{};  // d(j)
-      alignas(16) std::array<double, 6> dd{};  // d(j) * d(i)
-    };
-    Path store{};
-    Path discard{};
-  };
-  LaneTables lanes_{};
   double total_mass_kg_{0.0};
   MassProperties initial_{};
 };

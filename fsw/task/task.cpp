@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstddef>
-#include <cstring>
 
 #include "fsw/feedforward/feedforward.hpp"
 
@@ -76,30 +74,6 @@ std::uint8_t clamp_axes(Vec3& v, const Vec3& limit) {
 
 bool engaged(modes::Mode m) { return m == modes::Mode::kActive || m == modes::Mode::kSafe; }
 
-// memcmp(a, b, n) == 0 for n a multiple of 8, inline: the 8-byte words XORed and ORed
-// together in one pass (no library call, no early exit: equal is the usual answer here).
-template <std::size_t N>
-bool same_bytes(const void* a, const void* b) {
-  static_assert(N % 8 == 0);
-  const auto* pa = static_cast<const unsigned char*>(a);
-  const auto* pb = static_cast<const unsigned char*>(b);
-  std::uint64_t diff = 0;
-  for (std::size_t i = 0; i < N; i += 8) {
-    std::uint64_t x = 0, y = 0;
-    std::memcpy(&x, pa + i, 8);
-    std::memcpy(&y, pb + i, 8);
-    diff |= x ^ y;
-  }
-  return diff == 0;
-}
-
-bool same_bits(const reference::TorqueFree& a, const reference::TorqueFree& b) {
-  static_assert(offsetof(reference::TorqueFree, inertia_inv_perkgm2) == sizeof(Mat3) &&
-                offsetof(reference::TorqueFree, momentum_Nms) == 2 * sizeof(Mat3));
-  constexpr std::size_t kBytes = 2 * sizeof(Mat3) + sizeof(Vec3);  // both matrices, H_r
-  return a.valid == b.valid && same_bytes<kBytes>(&a, &b);
-}
-
 }  // namespace
 
 InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
@@ -110,10 +84,6 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   estimator::capture_reset(s.capture);
   s.reference = reference::TorqueFree{};
   s.reference_revision = 0;
-  s.reference_ahead = reference::TorqueFree{};
-  s.reference_ahead_from = reference::TorqueFree{};
-  s.reference_ahead_ok = false;
-  s.reference_ahead_ready = false;
   s.controller = hinf::reset();
   s.torque_fb_Nm.setZero();
   s.faults = modes::FaultState{};
@@ -176,8 +146,6 @@ Inputs receive(State& s, const can::CanFrame* frames, int count, std::uint32_t c
 Outputs step(State& s, const Inputs& in) {
   Outputs out;
   out.cycle = in.cycle;
-  const bool ahead_ready = s.reference_ahead_ready;
-  s.reference_ahead_ready = false;  // good for this step only
   if (!s.initialised) return out;  // zero torque, standby
   const FswConfig& c = s.config;
   const double elapsed_s = c.sample_time_s * (1.0 + static_cast<double>(in.missed_cycles));
@@ -257,14 +225,7 @@ Outputs step(State& s, const Inputs& in) {
     s.controller = hinf::reset();
     s.torque_fb_Nm.setZero();
   } else if (engaged(before) && engaged(s.mode.mode)) {
-    // prepare_next ran propagate(reference_ahead_from, sample_time_s): the same call, if the
-    // reference is still that one (only the branches above change it, and they exclude this).
-    if (ahead_ready && elapsed_s == c.sample_time_s && same_bits(s.reference, s.reference_ahead_from)) {
-      s.reference = s.reference_ahead;
-      if (!s.reference_ahead_ok) s.reference.valid = false;
-    } else if (!reference::propagate(s.reference, elapsed_s)) {
-      s.reference.valid = false;
-    }
+    if (!reference::propagate(s.reference, elapsed_s)) s.reference.valid = false;
   }
   // A better density estimate gives a better initial inertia: re-base the reference on it,
   // keeping the reference rate continuous.
@@ -285,8 +246,6 @@ Outputs step(State& s, const Inputs& in) {
       invalid = true;
     } else {
       rate_ref = reference::rate_radps(s.reference);
-      // From the estimate where it is kept: a MassState copy read back at once stalls on
-      // store forwarding (the copy's packets do not line up with the products' columns).
       const massprops::MassProperties& mp = s.estimator.properties();
       ff = feedforward::torque_Nm(mp.inertia_G_kgm2, mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
                                   mp.h_rel_rate_Nm, rate_ref,
@@ -298,7 +257,6 @@ Outputs step(State& s, const Inputs& in) {
       if (obs.rate_valid) {
         // In safe mode the controller keeps running with a zero limit: its observer and W1
         // are conditioned on the zero torque actually applied, so the return is bumpless.
-        // In place (hinf::step allows it): no state copied in and out every cycle.
         hinf::Output o;
         const Vec3 lim = active ? fb_limit : Vec3::Zero();
         if (hinf::step(*s.design, s.controller, rate - rate_ref, lim, s.controller, o) ==
@@ -405,22 +363,12 @@ int transmit(State& s, const Outputs& out, std::array<can::CanFrame, kTxFrames>&
   return n + transmit_telemetry(s, out, tx.data() + n);
 }
 
-void prepare_next(State& s) {
-  s.reference_ahead_ready = false;
-  if (!s.initialised || !engaged(s.mode.mode) || !s.reference.valid) return;
-  s.reference_ahead_from = s.reference;
-  s.reference_ahead = s.reference;
-  s.reference_ahead_ok = reference::propagate(s.reference_ahead, s.config.sample_time_s);
-  s.reference_ahead_ready = true;
-}
-
 Outputs cycle(State& s, const can::CanFrame* frames, int count, std::uint32_t cycle_number,
               std::uint32_t missed_cycles, bool bus_off, std::array<can::CanFrame, kTxFrames>& tx,
               int& tx_count) {
   const Inputs in = receive(s, frames, count, cycle_number, missed_cycles, bus_off);
   const Outputs out = step(s, in);
   const int n = transmit_command(s, out, tx.data());
-  prepare_next(s);
   tx_count = n + transmit_telemetry(s, out, tx.data() + n);
   return out;
 }

@@ -6,13 +6,12 @@
 //   receive(state, frames, n) -> Inputs    E2E check + decode of this cycle's frames
 //   step(state, inputs) -> Outputs         the algorithm (pure in (state, inputs))
 //   transmit(state, outputs, tx)           encode + E2E-protect the outgoing frames
-//   prepare_next(state)                    the next cycle's input-free work, done ahead
 //   cycle(...)                             all of it in order: receive, step, the torque
-//                                          frame, prepare_next, the telemetry frames
+//                                          frame, the telemetry frames
 //
 // A caller that sends frames as they are made (spinhold-fsw) puts the torque command on the
-// bus right after step and does prepare_next and the telemetry before it waits again: the
-// same calls in the same order as cycle, so the same numbers (TSK-21).
+// bus right after step and encodes the telemetry before it waits again: the same calls in
+// the same order as cycle, so the same numbers (TSK-21).
 //
 // Bit-identical: the same (state, inputs) always give the same outputs and next state; no
 // clock, no OS, no heap, no hidden globals.
@@ -98,13 +97,6 @@ struct State {
   estimator::SpinCapture capture{};
   reference::TorqueFree reference{};
   std::uint32_t reference_revision{0};  ///< estimator correction the reference was built on
-  /// prepare_next's result: `reference_ahead_from` (the reference then) propagated by one
-  /// sample period, for the next step (used there only if the reference is still, bit for
-  /// bit, reference_ahead_from and no cycle was missed).
-  reference::TorqueFree reference_ahead{};
-  reference::TorqueFree reference_ahead_from{};
-  bool reference_ahead_ok{false};       ///< what propagate returned for it
-  bool reference_ahead_ready{false};    ///< set by prepare_next, consumed by the next step
   hinf::State controller{};
   Vec3 torque_fb_Nm{Vec3::Zero()};      ///< last feedback torque (held over a missing sample)
   modes::FaultState faults{};
@@ -145,13 +137,7 @@ int transmit_command(State& state, const Outputs& out, can::CanFrame* tx);
 /// The other three, status and mass properties A and B, into tx[0..3). Returns how many.
 int transmit_telemetry(State& state, const Outputs& out, can::CanFrame* tx);
 
-/// Work of the next cycle that needs none of its inputs, done now: the reference propagated
-/// by one sample period while engaged. The next step uses it if it would have computed the
-/// same thing (the same reference bit for bit, no missed cycle), else it computes as before; so
-/// calling this or not never changes a number (TSK-21). Bounded: one propagate.
-void prepare_next(State& state);
-
-/// receive, step, transmit_command, prepare_next, transmit_telemetry: tx[0..tx_count) holds
+/// receive, step, transmit_command, transmit_telemetry: tx[0..tx_count) holds
 /// the frames in transmit's order.
 Outputs cycle(State& state, const can::CanFrame* frames, int count, std::uint32_t cycle,
               std::uint32_t missed_cycles, bool bus_off, std::array<can::CanFrame, kTxFrames>& tx,

@@ -252,14 +252,12 @@ TEST(TaskDeterminism, BitIdenticalForIdenticalInputs) {
   EXPECT_EQ(o1.faults_active, o2.faults_active);
 }
 
-// TSK-21: prepare_next never changes a number. Inputs recorded over engagement, missed
+// TSK-21: task::cycle is its parts in order. Inputs recorded over engagement, missed
 // cycles, a disarm / re-engagement and a safe-mode spell are replayed into two fresh states:
-// one through task::cycle (which does the next cycle's reference propagation ahead), one
-// through receive + step + transmit alone (which propagates inline, as before). Commands,
-// telemetry and frames agree bit for bit in every cycle (also after the reference was changed
-// between two cycles), and the prepared reference was really used in the engaged cycles
-// without a missed cycle.
-TEST(TaskDeterminism, ReferencePreparedAheadChangesNothing) {
+// one through task::cycle, one through receive + step + transmit_command +
+// transmit_telemetry (spinhold-fsw's order, each frame sent as it is made). Commands,
+// telemetry and frames agree bit for bit in every cycle.
+TEST(TaskDeterminism, CycleEqualsItsPartsInOrder) {
   ClosedLoop loop(LoopOptions{}, reference_fsw_config(), hinf::generated::kReference);
   loop.record(true);
   GroundSender ground;
@@ -277,32 +275,23 @@ TEST(TaskDeterminism, ReferencePreparedAheadChangesNothing) {
   ASSERT_EQ(loop.last().mode, Mode::kActive);
 
   const task::FswConfig cfg = reference_fsw_config();
-  auto ahead = std::make_unique<task::State>();
-  auto inline_only = std::make_unique<task::State>();
-  ASSERT_EQ(task::init(*ahead, cfg, hinf::generated::kReference).status, task::InitStatus::kOk);
-  ASSERT_EQ(task::init(*inline_only, cfg, hinf::generated::kReference).status, task::InitStatus::kOk);
-  int used = 0;
-  int engaged_on_time = 0;
+  auto whole = std::make_unique<task::State>();
+  auto parts = std::make_unique<task::State>();
+  ASSERT_EQ(task::init(*whole, cfg, hinf::generated::kReference).status, task::InitStatus::kOk);
+  ASSERT_EQ(task::init(*parts, cfg, hinf::generated::kReference).status, task::InitStatus::kOk);
+  int engaged_cycles = 0;
   const auto& rec = loop.recorded();
   for (std::size_t k = 0; k < rec.size(); ++k) {
     const auto& r = rec[k];
     const int n = static_cast<int>(r.frames.size());
     const auto cyc = static_cast<std::uint32_t>(k);
-    const bool was_engaged = ahead->mode.mode == Mode::kActive || ahead->mode.mode == Mode::kSafe;
-    if (k == 300) {
-      // Someone changes the reference between two cycles (both states alike): the prepared
-      // value no longer fits and must not be used.
-      ASSERT_TRUE(was_engaged && ahead->reference_ahead_ready);
-      ahead->reference.momentum_Nms *= 1.0 + 1e-9;
-      inline_only->reference.momentum_Nms *= 1.0 + 1e-9;
-    }
-    const bool ready = ahead->reference_ahead_ready && k != 300;
     std::array<can::CanFrame, task::kTxFrames> tx_a{}, tx_b{};
     int na = 0;
-    const task::Outputs a = task::cycle(*ahead, r.frames.data(), n, cyc, r.missed, r.bus_off, tx_a, na);
-    const task::Inputs in = task::receive(*inline_only, r.frames.data(), n, cyc, r.missed, r.bus_off);
-    const task::Outputs b = task::step(*inline_only, in);
-    const int nb = task::transmit(*inline_only, b, tx_b);
+    const task::Outputs a = task::cycle(*whole, r.frames.data(), n, cyc, r.missed, r.bus_off, tx_a, na);
+    const task::Inputs in = task::receive(*parts, r.frames.data(), n, cyc, r.missed, r.bus_off);
+    const task::Outputs b = task::step(*parts, in);
+    int nb = task::transmit_command(*parts, b, tx_b.data());
+    nb += task::transmit_telemetry(*parts, b, tx_b.data() + nb);
     ASSERT_EQ(std::memcmp(a.torque_Nm.data(), b.torque_Nm.data(), sizeof(Vec3)), 0) << k;
     ASSERT_EQ(std::memcmp(a.telemetry.rate_ref_radps.data(), b.telemetry.rate_ref_radps.data(), sizeof(Vec3)), 0) << k;
     ASSERT_EQ(std::memcmp(a.telemetry.torque_ff_Nm.data(), b.telemetry.torque_ff_Nm.data(), sizeof(Vec3)), 0) << k;
@@ -316,13 +305,9 @@ TEST(TaskDeterminism, ReferencePreparedAheadChangesNothing) {
       ASSERT_EQ(fa.len, fb.len) << k;
       ASSERT_EQ(std::memcmp(fa.data.data(), fb.data.data(), fa.len), 0) << k << " frame " << i;
     }
-    if (was_engaged && r.missed == 0 && a.mode != Mode::kStandby) {
-      ++engaged_on_time;
-      if (ready) ++used;
-    }
+    if (a.mode != Mode::kStandby) ++engaged_cycles;
   }
-  EXPECT_GT(engaged_on_time, 300);
-  EXPECT_GE(used, engaged_on_time - 2);  // all but the re-engagement's first cycles
+  EXPECT_GT(engaged_cycles, 300);
 }
 
 }  // namespace
