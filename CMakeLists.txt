@@ -20,14 +20,6 @@ endif()
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake")
 include(SpinholdTargets)
 
-# x86-64 hosts: every function starts on a 64-byte line, so a hot function's placement in the
-# instruction fetch lines is its own and does not move when unrelated code elsewhere grows by
-# a few bytes. Without it the in-process closed loop's time swung by up to 15 % between
-# builds that differed in one constant of another file (docs/performance.md, "Third pass").
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_compile_options(-falign-functions=64)
-endif()
-
 # Ground tools need SLICOT, LAPACK, toml++, CLI11 and nlohmann-json, which exist only on the
 # host. A cross build (CMAKE_CROSSCOMPILING) builds flight code, board support, the flight task
 # and their unit tests, and says so.

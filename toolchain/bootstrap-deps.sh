@@ -7,7 +7,7 @@ core=(build-essential cmake ninja-build pkg-config git
       libeigen3-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
       libslicot-dev libslicot-doc liblapack-dev libblas-dev gfortran
-      gnuplot-nox valgrind ccache)
+      gnuplot-nox valgrind ccache clang)
 core+=(python3-canmatrix)  # independent DBC reader for the frame-dictionary check
 hil=(qemu-system-x86 busybox-static cpio kmod xz-utils iproute2 can-utils rt-tests binutils)
 cross=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static binutils-aarch64-linux-gnu

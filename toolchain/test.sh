@@ -12,6 +12,12 @@ cmake --preset host-release >/dev/null
 cmake --build --preset host-release -j "$(nproc)"
 ctest --preset host-release -L 'unit|integration' -j "$(nproc)"
 
+# Flight code, board support and their tests built with clang as well (warnings are errors).
+echo "==== clang: flight code and its tests built with clang++ ===="
+cmake --preset host-clang >/dev/null
+cmake --build --preset host-clang -j "$(nproc)"
+ctest --preset host-clang -j "$(nproc)"
+
 # HIL: real SocketCAN on vcan0 — directly where the host has it, else one throw-away QEMU VM
 # for the whole label (docs/hil.md). A missing VM prerequisite fails here, it is never skipped.
 echo "==== hil: ctest -L hil on real SocketCAN (vcan0; in a QEMU VM when the host kernel has no CAN) ===="

@@ -72,9 +72,6 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
   quarantine_cycles_ =
       static_cast<int>(std::min(std::ceil(kQuarantineAfter_s / dt_s - 1e-9), 1.0e6));  // dt_s > 0
   revision_ = 0;
-  core_mass_z_m_ = core_z_m_;
-  core_mass_kg_ = model_.core_mass_at_kg(core_z_m_);
-  core_mass_revision_ = revision_;
   const Entry start{core_z_m_, 0.0, 0.0, 0.0, 0.0, -1.0};
   moments_.fill(0.0);
   history_.fill(start);
@@ -92,20 +89,18 @@ const Estimator::Entry& Estimator::back(int age) const {
                   static_cast<std::size_t>(kMaxHistory)];
 }
 
-void Estimator::add_extracted_prior_mass(double core_z_m, double* a) const {
-  const double zeta_top = model_.core_bottom_min_z_m() - core_z_m;  // depth now at the mouth
+ZoneVector Estimator::extracted_prior_mass_kg(double core_z_m) const {
+  // Each crossed box's prior line density times its extracted length (above the depth now at
+  // the mouth), summed per zone.
+  ZoneVector a = ZoneVector::Zero();
+  const double zeta_top = model_.core_bottom_min_z_m() - core_z_m;
   for (int c = 0; c < crossed_boxes_ && c < kBoxes; ++c) {
     const auto uc = static_cast<std::size_t>(c);
     const auto ub = static_cast<std::size_t>(crossed_box_[uc]);
     const double top = crossed_top_m_[uc];
     const double bottom = std::max(crossed_bottom_m_[uc], zeta_top);
-    if (top > bottom) a[zone_of_box_[ub]] += box_line_density_kgpm_[ub] * (top - bottom);
+    if (top > bottom) a(zone_of_box_[ub]) += box_line_density_kgpm_[ub] * (top - bottom);
   }
-}
-
-ZoneVector Estimator::extracted_prior_mass_kg(double core_z_m) const {
-  ZoneVector a = zero_zones_;  // a copy, not a fill (which compiles to a slow rep stos)
-  add_extracted_prior_mass(core_z_m, a.data());
   return a;
 }
 
@@ -126,24 +121,16 @@ feedforward::MassState Estimator::mass_state() const {
 }
 
 void Estimator::measurement_update(const DrillSample& s) {
-  // Mass on the load cells now left the mouth one transit time ago.
-  const int n = zones_;  // only the zones in use (<= kMaxBoxes): plain bounded loops
-  // Zone arrays of the n zones in use only (no 16-element vectors copied in and out).
-  double a[kBoxes];
-  double pa[kBoxes];
-  for (int i = 0; i < n && i < kBoxes; ++i) a[i] = pa[i] = 0.0;
-  add_extracted_prior_mass(back(transit_cycles_).core_z_m, a);
+  // Scalar measurement of the zone scales k (docs/sdd/estimator.md, "Density correction"):
+  // the load cells weigh y = a^T k + noise, a the prior-density zone masses that left the
+  // mouth one transit time ago.
+  const ZoneVector a = extracted_prior_mass_kg(back(transit_cycles_).core_z_m);
   const double measured = s.stored_kg + s.discarded_kg;
-  double predicted = 0.0;
-  for (int i = 0; i < n; ++i) {
-    predicted += k_(i) * a[i];
-    for (int j = 0; j < n; ++j) pa[i] += p_(i, j) * a[j];
-  }
-  double apa = 0.0;
-  for (int i = 0; i < n; ++i) apa += a[i] * pa[i];
+  const double predicted = k_.dot(a);                                  // y^ = a^T k
+  const ZoneVector pa = p_ * a;                                        // P a
   const double lc = cfg_.load_cell_sigma_kg, mf = cfg_.model_sigma_fraction * predicted;
-  const double spread2 = apa + 2.0 * lc * lc + mf * mf;
-  innovation_kg_ = measured - predicted;
+  const double spread2 = a.dot(pa) + 2.0 * lc * lc + mf * mf;          // S = a^T P a + R
+  innovation_kg_ = measured - predicted;                               // nu = y - y^
   innovation_sigma_kg_ = std::sqrt(spread2);
   const double limit = cfg_.consistency_sigmas * innovation_sigma_kg_;
   const bool rejected = !(std::abs(innovation_kg_) <= limit);
@@ -152,16 +139,12 @@ void Estimator::measurement_update(const DrillSample& s) {
   inconsistent_ = rejected || quarantined_;
   // Never let an outlier, or cells that kept disagreeing, move the densities.
   if (inconsistent_) return;
-  // Kalman update with the symmetric form P - (P a)(P a)^T / S. P stays exactly symmetric
-  // (it starts so, and pa_i pa_j = pa_j pa_i): the upper triangle is updated and mirrored,
-  // the same numbers as updating both halves.
-  for (int i = 0; i < n; ++i) {
-    k_(i) += pa[i] / spread2 * innovation_kg_;
-    for (int j = i; j < n; ++j) {
-      p_(i, j) -= pa[i] * pa[j] / spread2;
-      p_(j, i) = p_(i, j);
-    }
-  }
+  // Kalman update with the gain K = P a / S: k+ = k + K nu, and P+ = P - (P a)(P a)^T / S,
+  // the symmetric form of (1 - K a^T) P. The outer product is formed first, so that P stays
+  // exactly symmetric.
+  k_ += pa / spread2 * innovation_kg_;
+  const ZoneMatrix pa_pa = pa * pa.transpose();
+  p_ -= pa_pa / spread2;
 }
 
 void Estimator::split_update() {
@@ -228,32 +211,15 @@ void Estimator::transit_sums(double& s0, double& s1, double& s2, double& d0, dou
     s1 = a0 * m[1] - r_tau * m[2];
     s2 = a0 * m[2] - r_tau * m[3];
   } else {
-    // split_at_age(u tau) entry by entry, with its terms and the sums in locals: stores
-    // through the reference parameters could alias the members, which the loop would then
-    // reload every entry. The same operations in the same order as the plain form
-    // s0 += a m, s1 += a m u, s2 += a m u u (a m and a m u are shared subexpressions).
-    const bool seen = alpha_seen_ != 0;
-    const double a_fixed = cfg_.stored_fraction0;
-    const double a_arr = alpha_arrived_, a_rate = alpha_rate_ps_, lead = split_lead_s_;
-    const Entry* const hist = history_.data();
-    double t0 = s0, t1 = s1, t2 = s2;
-    u = 0.5 * du;
-    idx = head_;
     for (int j = 0; j < window; ++j) {  // bounded by kMaxHistory
-      const double mj = hist[idx].out_kg;
-      const double raw = seen ? a_arr + a_rate * (lead - u * tau_s) : a_fixed;
-      const double a = std::min(std::max(raw, 0.0), 1.0);
-      const double am = a * mj;
-      const double amu = am * u;
-      t0 += am;
-      t1 += amu;
-      t2 += amu * u;
+      const double a = split_at_age(u * tau_s);
+      const double mj = history_[static_cast<std::size_t>(idx)].out_kg;
+      s0 += a * mj;
+      s1 += a * mj * u;
+      s2 += a * mj * u * u;
       u += du;
       idx = idx == 0 ? kMaxHistory - 1 : idx - 1;
     }
-    s0 = t0;
-    s1 = t1;
-    s2 = t2;
   }
   d0 = m[0] - s0;
   d1 = m[1] - s1;
@@ -293,7 +259,7 @@ Status Estimator::update(const DrillSample* sample) {
     // Map the drill bottom onto the core (the drill lifts nothing until it reaches material),
     // and keep the core inside its domain: the task's range check has already rejected
     // anything beyond the configured margin, what is left is sensor noise at the ends.
-    massprops::ExtractionState cs = blank_state_;
+    massprops::ExtractionState cs{};
     model_.core_from_drill(sample->core_bottom_z_m, sample->core_bottom_rate_mps, 0.0, cs);
     z = cs.core_bottom_z_m;
     rate = cs.core_bottom_rate_mps;
@@ -304,15 +270,7 @@ Status Estimator::update(const DrillSample* sample) {
   }
   z = std::min(std::max(z, low), 0.0);
 
-  // The core mass at the previous position was computed last cycle, unless the densities
-  // were corrected since (the same call on the same tables: the same value).
-  const bool reuse = core_mass_revision_ == revision_ && core_mass_z_m_ == core_z_m_;
-  const double mass_before = reuse ? core_mass_kg_ : model_.core_mass_at_kg(core_z_m_);
-  const double mass_after = model_.core_mass_at_kg(z);
-  core_mass_z_m_ = z;
-  core_mass_kg_ = mass_after;
-  core_mass_revision_ = revision_;
-  const double out_kg = mass_before - mass_after;
+  const double out_kg = model_.core_mass_at_kg(core_z_m_) - model_.core_mass_at_kg(z);
   const int nb = std::min(cfg_.accel_baseline_cycles, count_ - 1);
   accel_mps2_ = nb > 0 ? (rate - back(nb - 1).rate_mps) / (nb * dt_s_) : 0.0;
   head_ = (head_ + 1) % kMaxHistory;
@@ -332,7 +290,7 @@ Status Estimator::update(const DrillSample* sample) {
   // u of their mid-cycle age, split by the stored fraction of their time.
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, d0 = 0.0, d1 = 0.0, d2 = 0.0;
   transit_sums(s0, s1, s2, d0, d1, d2);
-  massprops::ExtractionState st = blank_state_;
+  massprops::ExtractionState st{};
   model_.core_from_drill(z, rate, accel_mps2_, st);
   st.core_bottom_z_m = z;
   st.stored_fraction = split_at_age(0.0);

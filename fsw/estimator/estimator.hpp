@@ -105,8 +105,6 @@ class Estimator {
   };
   const Entry& back(int age) const;  // age 0: newest; clamped to the oldest kept
   void measurement_update(const DrillSample& s);
-  // Adds each crossed box's extracted prior-density mass to a[its zone] (a: zones_ entries).
-  void add_extracted_prior_mass(double core_z_m, double* a) const;
   void split_update();
   double split_at_age(double age_s) const;  // stored fraction at the mouth age_s ago
   double split_at_age_unclipped(double age_s) const;
@@ -129,10 +127,6 @@ class Estimator {
   std::array<int, massprops::kMaxBoxes> crossed_box_{};
   std::array<double, massprops::kMaxBoxes> crossed_top_m_{};     // min(box top, 0)
   std::array<double, massprops::kMaxBoxes> crossed_bottom_m_{};  // max(box bottom, zeta_low)
-  // All zeros, copied to start a zone vector: cheaper than filling one with zeros, which
-  // compiles to a string store with a long start-up on x86.
-  ZoneVector zero_zones_{ZoneVector::Zero()};
-  massprops::ExtractionState blank_state_{};  // likewise for the per-cycle extraction state
   ZoneVector k_{ZoneVector::Ones()};
   ZoneVector k_applied_{ZoneVector::Ones()};
   ZoneMatrix p_{ZoneMatrix::Zero()};
@@ -156,10 +150,6 @@ class Estimator {
   int rejected_run_{0};       // consecutive failed consistency tests
   int quarantine_cycles_{1};  // kQuarantineAfter_s in cycles
   std::uint32_t revision_{0};
-  // Core mass at core_mass_z_m_ with the tables of correction core_mass_revision_.
-  double core_mass_z_m_{0.0};
-  double core_mass_kg_{0.0};
-  std::uint32_t core_mass_revision_{0};
   // Two buffers: update() evaluates into the spare one and switches only on success, so a
   // refused state keeps the last estimate without copying the whole result every cycle.
   std::array<massprops::MassProperties, 2> props_{};

@@ -1,6 +1,7 @@
 #include "fsw/reference/torque_free.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace spinhold::reference {
 namespace {
@@ -16,35 +17,23 @@ bool is_spd(const Mat3& m) {
   return m1 > 0.0 && m2 > 0.0 && m.determinant() > 0.0;
 }
 
-// One implicit-midpoint step H1 = H0 - h * (I^-1 Hm) x Hm, Hm = (H0 + H1)/2, solved by
-// fixed-point iteration from an explicit Euler guess. The map's Lipschitz constant is at most
-// lip = |h| ||I^-1|| |Hm| (about h|w|, 1e-4 at 10 Hz), so after an iterate that moved by
-// `change` the fixed point is within lip / (1 - lip) * change of it: once that is below a
-// quarter of an ulp of the largest component the iterate is accepted, without the extra
-// iteration that would only confirm it. inv_norm bounds ||I^-1|| (2-norm) from above.
-// `guess`: a first iterate (the previous substep's increment, scaled to this one's length,
-// is as close as an Euler step and costs no evaluation); null: the Euler step.
-Vec3 midpoint_step(const Mat3& inv, double inv_norm, const Vec3& h0, double h,
-                   const Vec3* guess) {
-  const double scale = h0.cwiseAbs().maxCoeff();
-  // |Hm| <= sqrt(3) max|Hm_i| and Hm stays within a fraction lip of H0: 1.75 covers both.
-  const double lip = std::abs(h) * inv_norm * 1.75 * scale;
-  // lip / (1 - lip) <= 2 lip while lip <= 1/2; beyond that only the exact test applies.
-  const double gain = lip <= 0.5 ? 2.0 * 1.75 * lip : HUGE_VAL;  // 1.75 >= sqrt(3): 2- to max-norm
-  const double quarter_ulp = 0x1.0p-55 * scale;
-  Vec3 h1 = guess != nullptr ? Vec3(h0 + *guess) : Vec3(h0 - h * (inv * h0).cross(h0));
+// One implicit-midpoint step (docs/sdd/reference.md, "Method"):
+// H1 = H0 - h (I^-1 Hm) x Hm, Hm = (H0 + H1) / 2, solved by fixed-point iteration from the
+// explicit Euler step. The map contracts by about |h| |w| (1e-4 at 10 Hz), so once an
+// iteration moves the iterate by at most an ulp of its largest component the fixed point
+// is within rounding of it.
+Vec3 midpoint_step(const Mat3& inv, const Vec3& h0, const double h) {
+  const double tol = std::numeric_limits<double>::epsilon() * h0.cwiseAbs().maxCoeff();
+  Vec3 h1 = h0 - h * (inv * h0).cross(h0);
   for (int i = 0; i < kMaxIterations; ++i) {
     const Vec3 hm = 0.5 * (h0 + h1);
     const Vec3 next = h0 - h * (inv * hm).cross(hm);
     const double change = (next - h1).cwiseAbs().maxCoeff();
     h1 = next;
-    if (change <= 1e-17 * scale || gain * change <= quarter_ulp) break;
+    if (change <= tol) break;
   }
   return h1;
 }
-
-// Upper bound of the 2-norm of a symmetric matrix: its largest absolute row sum.
-double norm_bound(const Mat3& m) { return m.cwiseAbs().rowwise().sum().maxCoeff(); }
 
 }  // namespace
 
@@ -64,20 +53,15 @@ bool propagate(TorqueFree& ref, double dt_s) {
   if (!ref.valid || !std::isfinite(dt_s)) return false;
   const double rate = rate_radps(ref).norm();
   if (std::abs(dt_s) * rate > 0.1) return false;
-  // Yoshida's triple jump: w1, w0, w1 with 2 w1 + w0 = 1 raises the symmetric second-order
-  // midpoint rule to fourth order and keeps it symplectic.
+  // Yoshida's triple jump: substeps w1, w0, w1 with 2 w1 + w0 = 1 raise the symmetric
+  // second-order midpoint rule to fourth order and keep it symplectic.
   const double cbrt2 = std::cbrt(2.0);
   const double w1 = 1.0 / (2.0 - cbrt2);
   const double w0 = -cbrt2 * w1;
-  const double inv_norm = norm_bound(ref.inertia_inv_perkgm2);
-  // The increments of the three substeps are nearly proportional to their lengths (the body
-  // turns by ~dt|w| in all of them): each one guesses the next.
-  const Vec3 h0 = ref.momentum_Nms;
-  const Vec3 h1 = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h0, w1 * dt_s, nullptr);
-  const Vec3 g1 = (w0 / w1) * (h1 - h0);
-  const Vec3 h2 = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h1, w0 * dt_s, &g1);
-  const Vec3 g2 = (w1 / w0) * (h2 - h1);
-  const Vec3 h = midpoint_step(ref.inertia_inv_perkgm2, inv_norm, h2, w1 * dt_s, &g2);
+  Vec3 h = ref.momentum_Nms;
+  h = midpoint_step(ref.inertia_inv_perkgm2, h, w1 * dt_s);
+  h = midpoint_step(ref.inertia_inv_perkgm2, h, w0 * dt_s);
+  h = midpoint_step(ref.inertia_inv_perkgm2, h, w1 * dt_s);
   if (!h.allFinite()) return false;
   ref.momentum_Nms = h;
   return true;

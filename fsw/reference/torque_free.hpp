@@ -26,8 +26,7 @@ TorqueFree make_reference(const Mat3& inertia_kgm2, const Vec3& rate_radps);
 /// outside that range or the reference is invalid.
 bool propagate(TorqueFree& ref, double dt_s);
 
-/// Reference rate w_r = I0^-1 H_r [rad/s]. (Inline: the task asks for it several times a
-/// cycle.)
+/// Reference rate w_r = I0^-1 H_r [rad/s].
 inline Vec3 rate_radps(const TorqueFree& ref) {
   return ref.inertia_inv_perkgm2 * ref.momentum_Nms;
 }

@@ -222,80 +222,10 @@ TEST(HinfRuntime, InPlaceStepEqualsSeparateNext) {
   EXPECT_EQ(o.torque_Nm, Vec3::Zero());
 }
 
-// HINF-09: the step's rows computed two at a time give bit for bit what the plain scalar
-// equations give, each sum in index order from 0.0 (3 x 3 products as (a0 + a1) + a2), on a
-// run that saturates and recovers, for the committed design and for every lower order.
-double mul3_plain(const std::array<double, 9>& m, const double* v, int i) {
-  const auto at = [&](int j) { return m[static_cast<std::size_t>(3 * i + j)]; };
-  return (at(0) * v[0] + at(1) * v[1]) + at(2) * v[2];
-}
-double row_plain(const double* row, const double* v, int n) {
-  double s = 0.0;
-  for (int j = 0; j < n; ++j) s += row[j] * v[j];
-  return s;
-}
-
-TEST(HinfRuntime, PairedRowsEqualPlainScalarSteps) {
-  for (int order = 1; order <= ref().order; ++order) {
-    Design d = ref();
-    d.order = order;
-    for (int i = 0; i < kMaxOrder; ++i) {  // a lower order: the states beyond it are padding
-      for (int j = 0; j < kMaxOrder; ++j)
-        if (i >= order || j >= order) d.obs_a[static_cast<std::size_t>(i * kMaxOrder + j)] = 0.0;
-      if (i >= order) {
-        for (int a = 0; a < 3; ++a) {
-          d.obs_b[static_cast<std::size_t>(i * 3 + a)] = d.obs_h[static_cast<std::size_t>(i * 3 + a)] = 0.0;
-          d.obs_c[static_cast<std::size_t>(a * kMaxOrder + i)] = d.fb_f[static_cast<std::size_t>(a * kMaxOrder + i)] = 0.0;
-        }
-      }
-    }
-    ASSERT_EQ(check_design(d), Status::kOk);
-    State s = reset();
-    for (int k = 0; k < 300; ++k) {
-      const Vec3 e(3e-5 * std::sin(0.05 * k), -2e-5 * std::cos(0.031 * k), 1e-5 * std::sin(0.2 * k));
-      const Vec3 limit = k % 100 < 30 ? Vec3(5.0, 0.5, 5.0) : kBig;
-      State next;
-      Output o;
-      ASSERT_EQ(step(d, s, e, limit, next, o), Status::kOk);
-      const int n = d.order;
-      const double ev[3] = {e[0], e[1], e[2]};
-      const double w1[3] = {s.w1[0], s.w1[1], s.w1[2]};
-      double r[3], us[3], tau[3], tsat[3], ach[3], usa[3];
-      for (int i = 0; i < 3; ++i)
-        r[i] = row_plain(&d.obs_c[static_cast<std::size_t>(i * kMaxOrder)], s.observer.data(), n) -
-               mul3_plain(d.w2, ev, i);
-      for (int i = 0; i < 3; ++i)
-        us[i] = row_plain(&d.fb_f[static_cast<std::size_t>(i * kMaxOrder)], s.observer.data(), n) +
-                mul3_plain(d.fb_l, r, i);
-      for (int i = 0; i < 3; ++i) {
-        tau[i] = mul3_plain(d.w1_c, w1, i) + mul3_plain(d.w1_d, us, i);
-        tsat[i] = tau[i] > limit[i] ? limit[i] : (tau[i] < -limit[i] ? -limit[i] : tau[i]);
-        ach[i] = tsat[i] - mul3_plain(d.w1_c, w1, i);
-      }
-      for (int i = 0; i < 3; ++i) usa[i] = mul3_plain(d.w1_d_inv, ach, i);
-      for (int i = 0; i < 3; ++i) {
-        ASSERT_EQ(std::memcmp(&o.unsaturated_torque_Nm[i], &tau[i], sizeof(double)), 0) << k;
-        ASSERT_EQ(std::memcmp(&o.torque_Nm[i], &tsat[i], sizeof(double)), 0) << k;
-        const double w1n = mul3_plain(d.hanus_a, w1, i) + mul3_plain(d.hanus_b, tsat, i);
-        ASSERT_EQ(std::memcmp(&next.w1[i], &w1n, sizeof(double)), 0) << k;
-      }
-      for (int i = 0; i < kMaxOrder; ++i) {
-        const double xn =
-            i < n ? (row_plain(&d.obs_a[static_cast<std::size_t>(i * kMaxOrder)], s.observer.data(), n) +
-                     row_plain(&d.obs_b[static_cast<std::size_t>(i * 3)], usa, 3)) +
-                        row_plain(&d.obs_h[static_cast<std::size_t>(i * 3)], r, 3)
-                  : 0.0;
-        ASSERT_EQ(std::memcmp(&next.observer[static_cast<std::size_t>(i)], &xn, sizeof(double)), 0)
-            << "order " << order << " step " << k << " state " << i;
-      }
-      s = next;
-    }
-  }
-}
-
-// HINF-11: the runtime's order-bounded sums against an independent evaluation of the design
-// equations in long double over the full zero-padded matrices, on a run that saturates and
-// recovers. Stated tolerance per step: 1e-14 of the torque scale, and of the magnitude of the
+// HINF-11: the runtime's step against an independent evaluation of the design equations in
+// long double (element by element, over the full zero-padded matrices), on a run that
+// saturates and recovers, for the committed design and for every lower order (the design
+// truncated, its padding zero). Stated tolerance per step: 1e-14 of the torque scale, and of the magnitude of the
 // terms summed for each observer state (what bounds the rounding of a sum). The
 // runtime's own state is carried, the reference route restarts from it each step.
 long double dot_ld(const double* row, const long double* v, const int n) {
@@ -304,11 +234,28 @@ long double dot_ld(const double* row, const long double* v, const int n) {
   return s;
 }
 
-TEST(HinfRuntime, MatchesLongDoubleDesignEquations) {
-  const Design& d = ref();
+// The committed design truncated to its first `order` states (the rest zero padding).
+Design truncated(const int order) {
+  Design d = ref();
+  d.order = order;
+  for (int i = 0; i < kMaxOrder; ++i) {
+    for (int j = 0; j < kMaxOrder; ++j)
+      if (i >= order || j >= order) d.obs_a[static_cast<std::size_t>(i * kMaxOrder + j)] = 0.0;
+    if (i < order) continue;
+    for (int a = 0; a < 3; ++a) {
+      d.obs_b[static_cast<std::size_t>(i * 3 + a)] = 0.0;
+      d.obs_h[static_cast<std::size_t>(i * 3 + a)] = 0.0;
+      d.init_obs_from_w1[static_cast<std::size_t>(i * 3 + a)] = 0.0;
+      d.obs_c[static_cast<std::size_t>(a * kMaxOrder + i)] = 0.0;
+      d.fb_f[static_cast<std::size_t>(a * kMaxOrder + i)] = 0.0;
+    }
+  }
+  return d;
+}
+
+void check_against_long_double(const Design& d, double& worst_torque, double& worst_state) {
+  ASSERT_EQ(check_design(d), Status::kOk);
   State s = reset();
-  double worst_torque = 0.0;
-  double worst_state = 0.0;
   for (int k = 0; k < 400; ++k) {
     const Vec3 e(3e-5 * std::sin(0.05 * k), 2e-5 * std::cos(0.031 * k), 1e-5 * std::sin(0.2 * k));
     const Vec3 limit = k % 100 < 30 ? Vec3(5.0, 5.0, 5.0) : kBig;  // saturates for a while
@@ -374,10 +321,30 @@ TEST(HinfRuntime, MatchesLongDoubleDesignEquations) {
     }
     s = next;
   }
-  std::printf("order-bounded step vs long-double design equations: torque %.2e, state %.2e "
-              "(relative)\n", worst_torque, worst_state);
+}
+
+TEST(HinfRuntime, MatchesLongDoubleDesignEquations) {
+  double worst_torque = 0.0;
+  double worst_state = 0.0;
+  for (int order = 1; order <= ref().order; ++order) {
+    check_against_long_double(order == ref().order ? ref() : truncated(order), worst_torque,
+                              worst_state);
+  }
+  std::printf("step vs long-double design equations, orders 1..%d: torque %.2e, state %.2e "
+              "(relative)\n", ref().order, worst_torque, worst_state);
   EXPECT_LE(worst_torque, 1e-14);
   EXPECT_LE(worst_state, 1e-14);
+}
+
+// HINF-01: check_design refuses a design whose padding beyond its order is not zero.
+TEST(HinfRuntime, RejectsNonZeroPadding) {
+  Design d = truncated(4);
+  ASSERT_EQ(check_design(d), Status::kOk);
+  d.obs_a[static_cast<std::size_t>(5 * kMaxOrder + 1)] = 1e-300;
+  EXPECT_EQ(check_design(d), Status::kBadDesign);
+  d = truncated(4);
+  d.fb_f[static_cast<std::size_t>(2 * kMaxOrder + 4)] = -1.0;
+  EXPECT_EQ(check_design(d), Status::kBadDesign);
 }
 
 }  // namespace

@@ -1,3 +1,3 @@
 spinhold_gtest(test_fsw_massprops LABELS unit
-  SOURCES test_geometry.cpp test_model.cpp test_model_bits.cpp test_profiles.cpp
+  SOURCES test_geometry.cpp test_model.cpp test_model_long_double.cpp test_profiles.cpp
   LIBS spinhold_fsw_massprops)
