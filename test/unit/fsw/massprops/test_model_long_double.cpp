@@ -313,7 +313,7 @@ double check_model(const Model& model, const std::uint64_t seed, const int draws
     }
     check(st);
   }
-  EXPECT_LE(worst.ratio, 64.0) << "worst field: " << worst.field;
+  EXPECT_LE(worst.ratio, 16.0) << "worst field: " << worst.field;
   return worst.ratio;
 }
 
@@ -329,7 +329,7 @@ Config skewed_config(const double tau_s) {
   return c;
 }
 
-// MP-41: every output field within 64 unit roundoffs of the magnitude of its terms.
+// MP-41: every output field within 16 unit roundoffs of the magnitude of its terms.
 TEST(ModelLongDouble, EveryFieldMatchesTheTranscribedEquations) {
   double worst = 0.0;
   for (const double tau : {30.0, 0.0}) {
