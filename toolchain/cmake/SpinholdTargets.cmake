@@ -6,6 +6,10 @@
 
 set(SPINHOLD_WARNINGS
     -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion -Werror)
+# clang's -Wconversion includes -Wsign-conversion, GCC's (for C++) does not: the same set on both.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  list(APPEND SPINHOLD_WARNINGS -Wno-sign-conversion)
+endif()
 
 function(spinhold_warnings target)
   target_compile_options(${target} PRIVATE ${SPINHOLD_WARNINGS})
