@@ -96,14 +96,16 @@ Status step(const Design& d, const State& state, const Vec3& rate_error_radps,
     }
   }
 
-  // docs/sdd/hinf.md, "What a step computes".
+  // docs/sdd/hinf.md, "What a step computes":
+  //   y = W2 δω;  r = C x̂ − y;  u_s = F x̂ + L r;  τ = W1c x_w + W1d u_s
   const Vec3& x_w = state.w1;
-  const Vec3 y = view<Mat33>(d.w2) * rate_error_radps;                                 // y = W2 δω
-  const Vec3 r = view<Mat3N>(d.obs_c) * xhat - y;                                      // r = C x̂ − y
-  const Vec3 u_s = view<Mat3N>(d.fb_f) * xhat + view<Mat33>(d.fb_l) * r;              // u_s = F x̂ + L r
-  const Vec3 torque = view<Mat33>(d.w1_c) * x_w + view<Mat33>(d.w1_d) * u_s;         // τ = W1c x_w + W1d u_s
+  const Vec3 y = view<Mat33>(d.w2) * rate_error_radps;
+  const Vec3 r = view<Mat3N>(d.obs_c) * xhat - y;
+  const Vec3 u_s = view<Mat3N>(d.fb_f) * xhat + view<Mat33>(d.fb_l) * r;
+  const Vec3 torque = view<Mat33>(d.w1_c) * x_w + view<Mat33>(d.w1_d) * u_s;
 
-  Vec3 torque_sat = torque;  // τ_sat = clamp(τ, ±limit) per axis
+  // τ_sat = clamp(τ, ±limit) per axis
+  Vec3 torque_sat = torque;
   std::uint8_t mask = 0;
   for (int i = 0; i < kAxes; ++i) {
     const double lim = torque_limit_Nm[i];
@@ -117,12 +119,13 @@ Status step(const Design& d, const State& state, const Vec3& rate_error_radps,
   }
 
   // Anti-windup: the observer and W1 see what was actually applied.
-  const Vec3 u_s_applied = view<Mat33>(d.w1_d_inv) * (torque_sat - view<Mat33>(d.w1_c) * x_w);  // u_s'
+  //   u_s' = W1d⁻¹ (τ_sat − W1c x_w);  x̂⁺ = A x̂ + B u_s' + H r;  x_w⁺ = Ha x_w + Hb τ_sat
+  const Vec3 u_s_applied = view<Mat33>(d.w1_d_inv) * (torque_sat - view<Mat33>(d.w1_c) * x_w);
   State s;
-  Eigen::Map<VecN>(s.observer.data()) = view<MatN>(d.obs_a) * xhat +                 // x̂⁺ = A x̂
-                                        view<MatN3>(d.obs_b) * u_s_applied +         //    + B u_s'
-                                        view<MatN3>(d.obs_h) * r;                    //    + H r
-  s.w1 = view<Mat33>(d.hanus_a) * x_w + view<Mat33>(d.hanus_b) * torque_sat;         // x_w⁺ = Ha x_w + Hb τ_sat
+  Eigen::Map<VecN>(s.observer.data()) = view<MatN>(d.obs_a) * xhat +
+                                        view<MatN3>(d.obs_b) * u_s_applied +
+                                        view<MatN3>(d.obs_h) * r;
+  s.w1 = view<Mat33>(d.hanus_a) * x_w + view<Mat33>(d.hanus_b) * torque_sat;
 
   next = s;  // after every read of `state`, which may be the same object
   out.torque_Nm = torque_sat;

@@ -210,11 +210,11 @@ struct Worst {
     }
   }
   void note(const Vec3& got, const V& want, const char* name) {
-    for (int i = 0; i < 3; ++i) note(got(i), want[static_cast<std::size_t>(i)], name);
+    for (std::size_t i = 0; i < 3; ++i) note(got(static_cast<Eigen::Index>(i)), want[i], name);
   }
   void note(const Mat3& got, const M& want, const char* name) {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) note(got(i, j), want[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)], name);
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t j = 0; j < 3; ++j) note(got(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)), want[i][j], name);
   }
 };
 
