@@ -23,7 +23,10 @@ struct R {
   long double v{0.0L};
   long double a{0.0L};
 };
-R in(const double d) { return {d, std::fabs(static_cast<long double>(d))}; }
+R in(const double d) {
+  const auto v = static_cast<long double>(d);
+  return {v, std::fabs(v)};
+}
 R operator+(const R x, const R y) { return {x.v + y.v, x.a + y.a}; }
 R operator-(const R x, const R y) { return {x.v - y.v, x.a + y.a}; }
 R operator-(const R x) { return {-x.v, x.a}; }
@@ -84,8 +87,7 @@ struct Want {  // MassProperties in long double
 Want transcribe(const Model& model, const ExtractionState& st) {
   const Config& cfg = model.config();
   const double tau = cfg.transfer.transit_time_s;
-  const long double zlow = model.core_bottom_min_z_m();
-  const R lift = in(st.core_bottom_z_m) - R{zlow, std::fabs(zlow)};
+  const R lift = in(st.core_bottom_z_m) - in(model.core_bottom_min_z_m());
   const R zeta_top = -lift;
   const int seg = st.mouth_segment >= 0 ? st.mouth_segment
                                         : model.segment_at(static_cast<double>(zeta_top.v));
