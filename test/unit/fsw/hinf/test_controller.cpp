@@ -216,7 +216,7 @@ TEST(HinfRuntime, InPlaceStepEqualsSeparateNext) {
   }
   const State before = inplace;
   Output o;
-  EXPECT_EQ(step(ref(), inplace, Vec3(NAN, 0, 0), Vec3(1, 1, 1), inplace, o),
+  EXPECT_EQ(step(ref(), inplace, Vec3(std::nan(""), 0, 0), Vec3(1, 1, 1), inplace, o),
             Status::kNonFiniteInput);
   EXPECT_EQ(std::memcmp(&before.observer, &inplace.observer, sizeof before.observer), 0);
   EXPECT_EQ(o.torque_Nm, Vec3::Zero());
@@ -228,6 +228,8 @@ TEST(HinfRuntime, InPlaceStepEqualsSeparateNext) {
 // truncated, its padding zero). Stated tolerance per step: 1e-14 of the torque scale, and of the magnitude of the
 // terms summed for each observer state (what bounds the rounding of a sum). The
 // runtime's own state is carried, the reference route restarts from it each step.
+long double ld(const double v) { return static_cast<long double>(v); }
+
 long double dot_ld(const double* row, const long double* v, const int n) {
   long double s = 0.0L;
   for (int j = 0; j < n; ++j) s += static_cast<long double>(row[j]) * v[j];
@@ -265,9 +267,9 @@ void check_against_long_double(const Design& d, double& worst_torque, double& wo
     // Reference route: all kMaxOrder states, long double.
     constexpr int N = kMaxOrder;
     long double x[N];
-    for (int j = 0; j < N; ++j) x[j] = s.observer[static_cast<std::size_t>(j)];
-    const long double ev[3] = {e[0], e[1], e[2]};
-    const long double w1[3] = {s.w1[0], s.w1[1], s.w1[2]};
+    for (int j = 0; j < N; ++j) x[j] = ld(s.observer[static_cast<std::size_t>(j)]);
+    const long double ev[3] = {ld(e[0]), ld(e[1]), ld(e[2])};
+    const long double w1[3] = {ld(s.w1[0]), ld(s.w1[1]), ld(s.w1[2])};
     long double r[3], us[3], tau[3], tsat[3], ach[3], usa[3];
     for (int i = 0; i < 3; ++i) r[i] = dot_ld(&d.obs_c[static_cast<std::size_t>(i * N)], x, N) -
                                        dot_ld(&d.w2[static_cast<std::size_t>(i * 3)], ev, 3);
@@ -276,7 +278,7 @@ void check_against_long_double(const Design& d, double& worst_torque, double& wo
     for (int i = 0; i < 3; ++i) {
       tau[i] = dot_ld(&d.w1_c[static_cast<std::size_t>(i * 3)], w1, 3) +
                dot_ld(&d.w1_d[static_cast<std::size_t>(i * 3)], us, 3);
-      const long double lim = limit[i];
+      const long double lim = ld(limit[i]);
       tsat[i] = tau[i] > lim ? lim : (tau[i] < -lim ? -lim : tau[i]);
       ach[i] = tsat[i] - dot_ld(&d.w1_c[static_cast<std::size_t>(i * 3)], w1, 3);
     }
@@ -295,8 +297,8 @@ void check_against_long_double(const Design& d, double& worst_torque, double& wo
                               dot_ld(&d.hanus_b[static_cast<std::size_t>(i * 3)], tsat, 3);
       long double w1_terms = 0.0L;
       for (int j = 0; j < 3; ++j) {
-        w1_terms += std::fabs(d.hanus_a[static_cast<std::size_t>(i * 3 + j)] * w1[j]) +
-                    std::fabs(d.hanus_b[static_cast<std::size_t>(i * 3 + j)] * tsat[j]);
+        w1_terms += std::fabs(ld(d.hanus_a[static_cast<std::size_t>(i * 3 + j)]) * w1[j]) +
+                    std::fabs(ld(d.hanus_b[static_cast<std::size_t>(i * 3 + j)]) * tsat[j]);
       }
       worst_state = std::max(worst_state, std::fabs(next.w1[i] - static_cast<double>(w1n)) /
                                               std::max(1e-300, static_cast<double>(w1_terms)));
@@ -307,10 +309,10 @@ void check_against_long_double(const Design& d, double& worst_torque, double& wo
                              dot_ld(&d.obs_h[static_cast<std::size_t>(i * 3)], r, 3);
       // Rounding of a sum is bounded by its terms' magnitudes, not by its value.
       long double terms = 0.0L;
-      for (int j = 0; j < N; ++j) terms += std::fabs(d.obs_a[static_cast<std::size_t>(i * N + j)] * x[j]);
+      for (int j = 0; j < N; ++j) terms += std::fabs(ld(d.obs_a[static_cast<std::size_t>(i * N + j)]) * x[j]);
       for (int j = 0; j < 3; ++j) {
-        terms += std::fabs(d.obs_b[static_cast<std::size_t>(i * 3 + j)] * usa[j]) +
-                 std::fabs(d.obs_h[static_cast<std::size_t>(i * 3 + j)] * r[j]);
+        terms += std::fabs(ld(d.obs_b[static_cast<std::size_t>(i * 3 + j)]) * usa[j]) +
+                 std::fabs(ld(d.obs_h[static_cast<std::size_t>(i * 3 + j)]) * r[j]);
       }
       worst_state = std::max(worst_state,
                              std::fabs(next.observer[static_cast<std::size_t>(i)] - static_cast<double>(xn)) /

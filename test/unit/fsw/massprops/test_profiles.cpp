@@ -243,7 +243,7 @@ TEST(ProfilesState, InertiasExactlySymmetricAndConsistentWithMoments) {
       using Vec3L = Eigen::Matrix<long double, 3, 1>;
       const Mat3L pl = mp.about_D.p_kgm2.cast<long double>();
       const Mat3L id = pl.trace() * Mat3L::Identity() - pl + m.lander_inertia_kgm2().cast<long double>();
-      const long double mass = mp.about_D.m_kg;
+      const auto mass = static_cast<long double>(mp.about_D.m_kg);
       const Vec3L dg = mp.about_D.s_kgm.cast<long double>() / mass;
       const Mat3L ig = id - mass * (dg.squaredNorm() * Mat3L::Identity() - dg * dg.transpose());
       const long double scale = id.cwiseAbs().maxCoeff();  // I_G = I_D - (...) cancels

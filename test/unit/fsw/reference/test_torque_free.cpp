@@ -114,7 +114,7 @@ TEST(TorqueFree, StepIsTheConvergedImplicitMidpointComposition) {
       ASSERT_TRUE(propagate(ref, dt));
       const long double c = std::cbrt(2.0L), w1 = 1.0L / (2.0L - c), wm = -c * w1;
       for (const long double w : {w1, wm, w1}) {
-        const long double step = w * dt;
+        const long double step = w * static_cast<long double>(dt);
         LVec h1 = h;
         for (int i = 0; i < 60; ++i) {
           const LVec hm = 0.5L * (h + h1);
@@ -138,13 +138,13 @@ TEST(TorqueFree, RejectsInvalidInputs) {
   Mat3 asym = triaxial_inertia();
   asym(0, 1) += 1e6;
   EXPECT_FALSE(make_reference(asym, kThesisRate).valid);
-  EXPECT_FALSE(make_reference(triaxial_inertia(), Vec3{NAN, 0.0, 0.0}).valid);
+  EXPECT_FALSE(make_reference(triaxial_inertia(), Vec3{std::nan(""), 0.0, 0.0}).valid);
   TorqueFree invalid;
   EXPECT_FALSE(propagate(invalid, 0.1));
   TorqueFree ref = make_reference(triaxial_inertia(), kThesisRate);
   const Vec3 before = ref.momentum_Nms;
   EXPECT_FALSE(propagate(ref, 1e6));   // step far too long for the rate
-  EXPECT_FALSE(propagate(ref, NAN));
+  EXPECT_FALSE(propagate(ref, std::nan("")));
   EXPECT_EQ(ref.momentum_Nms, before);
 }
 
