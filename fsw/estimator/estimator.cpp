@@ -124,13 +124,22 @@ void Estimator::measurement_update(const DrillSample& s) {
   // Scalar measurement of the zone scales k (docs/sdd/estimator.md, "Density correction"):
   // the load cells weigh y = a^T k + noise, a the prior-density zone masses that left the
   // mouth one transit time ago.
+  // Sums over the zones in use only (the rest of a, k and P is padding).
+  const int n = std::min(zones_, kBoxes);
   const ZoneVector a = extracted_prior_mass_kg(back(transit_cycles_).core_z_m);
   const double measured = s.stored_kg + s.discarded_kg;
-  const double predicted = k_.dot(a);                                  // y^ = a^T k
-  const ZoneVector pa = p_ * a;                                        // P a
+  double predicted = 0.0;  // y^ = a^T k
+  double pa[kBoxes];       // P a
+  for (int i = 0; i < n; ++i) {
+    predicted += k_(i) * a(i);
+    pa[i] = 0.0;
+    for (int j = 0; j < n; ++j) pa[i] += p_(i, j) * a(j);
+  }
+  double apa = 0.0;  // a^T P a
+  for (int i = 0; i < n; ++i) apa += a(i) * pa[i];
   const double lc = cfg_.load_cell_sigma_kg, mf = cfg_.model_sigma_fraction * predicted;
-  const double spread2 = a.dot(pa) + 2.0 * lc * lc + mf * mf;          // S = a^T P a + R
-  innovation_kg_ = measured - predicted;                               // nu = y - y^
+  const double spread2 = apa + 2.0 * lc * lc + mf * mf;  // S = a^T P a + R
+  innovation_kg_ = measured - predicted;  // nu = y - y^
   innovation_sigma_kg_ = std::sqrt(spread2);
   const double limit = cfg_.consistency_sigmas * innovation_sigma_kg_;
   const bool rejected = !(std::abs(innovation_kg_) <= limit);
@@ -140,11 +149,11 @@ void Estimator::measurement_update(const DrillSample& s) {
   // Never let an outlier, or cells that kept disagreeing, move the densities.
   if (inconsistent_) return;
   // Kalman update with the gain K = P a / S: k+ = k + K nu, and P+ = P - (P a)(P a)^T / S,
-  // the symmetric form of (1 - K a^T) P. The outer product is formed first, so that P stays
-  // exactly symmetric.
-  k_ += pa / spread2 * innovation_kg_;
-  const ZoneMatrix pa_pa = pa * pa.transpose();
-  p_ -= pa_pa / spread2;
+  // the symmetric form of (1 - K a^T) P (exactly symmetric: pa_i pa_j = pa_j pa_i).
+  for (int i = 0; i < n; ++i) {
+    k_(i) += pa[i] / spread2 * innovation_kg_;
+    for (int j = 0; j < n; ++j) p_(i, j) -= pa[i] * pa[j] / spread2;
+  }
 }
 
 void Estimator::split_update() {
