@@ -13,6 +13,12 @@ cmake --preset host-release >/dev/null
 cmake --build --preset host-release -j "$(nproc)"
 ctest --preset host-release -L 'unit|integration' -j "$(nproc)"
 
+# Flight code, board support and their tests built with clang as well (warnings are errors).
+echo "==== clang: flight code and its tests built with clang++ ===="
+cmake --preset host-clang >/dev/null
+cmake --build --preset host-clang -j "$(nproc)"
+ctest --preset host-clang -j "$(nproc)"
+
 # Cross stage (docs/flight-build.md): the flight code, board support, flight task and their
 # tests built for both lander targets and run under qemu-user.
 echo "==== cross: flight code for aarch64 and armhf, tests under qemu-user ===="
