@@ -13,7 +13,7 @@
 #include <random>
 
 #include "fsw/massprops/model.hpp"
-#include "fsw/massprops/reference_case.hpp"
+#include "sim/profiles/reference_case.hpp"
 
 namespace spinhold::massprops {
 namespace {
