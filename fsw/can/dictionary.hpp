@@ -326,7 +326,8 @@ template <Message M>
 }
 
 /// check + decode: frame == nullptr means no new frame this cycle. A frame of another
-/// identifier or length is reported (codec error) and counts as no new data. The frame is
+/// identifier or length is reported (codec error, kBadArgument) and leaves the E2E state
+/// alone, as a frame with a wrong CRC does: it is not a cycle's reception. The frame is
 /// decoded whenever its CRC is right (any status but WRONGCRC / NONEWDATA), so that
 /// out-of-range content is reported even while the counter is re-synchronising: out is then
 /// overwritten even if the data is not usable. Use it only when usable().
@@ -336,7 +337,7 @@ RxResult receive(const CanFrame* frame, E2eP01CheckState& state, M& out) {
   RxResult r;
   if (frame != nullptr && (frame->id != d.id || frame->len != d.len)) {
     r.codec.error = frame->id != d.id ? CodecError::kWrongId : CodecError::kWrongLength;
-    r.e2e = check(d, state, nullptr);
+    r.e2e = E2eStatus::kBadArgument;
     return r;
   }
   r.e2e = check(d, state, frame);

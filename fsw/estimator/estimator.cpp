@@ -72,7 +72,8 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
   quarantine_cycles_ =
       static_cast<int>(std::min(std::ceil(kQuarantineAfter_s / dt_s - 1e-9), 1.0e6));  // dt_s > 0
   revision_ = 0;
-  const Entry start{core_z_m_, 0.0, 0.0, 0.0, 0.0, -1.0};
+  const Entry start{core_z_m_, 0.0, 0.0, 0.0, 0.0, -1.0, false};
+  cycles_since_sample_ = 0;
   moments_.fill(0.0);
   history_.fill(start);
   head_ = 0;
@@ -118,6 +119,68 @@ feedforward::MassState Estimator::mass_state() const {
   m.h_Nms = p.h_rel_Nms;
   m.h_rate_Nm = p.h_rel_rate_Nm;
   return m;
+}
+
+void Estimator::push(const double z, const double rate, const bool sampled) {
+  const double out_kg = model_.core_mass_at_kg(core_z_m_) - model_.core_mass_at_kg(z);
+  head_ = (head_ + 1) % kMaxHistory;
+  count_ = std::min(count_ + 1, kMaxHistory);
+  history_[static_cast<std::size_t>(head_)] =
+      Entry{z, rate, out_kg, stored_kg_, discarded_kg_, -1.0, sampled};
+  shift_moments(out_kg);
+  core_z_m_ = z;
+  rate_mps_ = rate;
+}
+
+double Estimator::sampled_acceleration_mps2(const double rate) const {
+  // The core-bottom rate's change since the newest sample at least accel_baseline_cycles old
+  // (or the oldest one while the history is younger), over the time between the two: at a
+  // sensor rate equal to the cycle's, the baseline itself; at a slower one, the time between
+  // samples.
+  int best = 0;  // age of the chosen earlier sample, in cycles (pre-push: back(age - 1))
+  for (int age = 1; age < count_; ++age) {  // bounded by kMaxHistory
+    if (!back(age - 1).sampled) continue;
+    best = age;
+    if (age >= cfg_.accel_baseline_cycles) break;
+  }
+  return best > 0 ? (rate - back(best - 1).rate_mps) / (best * dt_s_) : 0.0;
+}
+
+void Estimator::predict_arrivals() {
+  // What left the mouth one transit time ago arrives now, split as it was then.
+  if (transit_cycles_ <= 0) return;
+  const double arrived_kg = back(transit_cycles_).out_kg;
+  const double share = split_at_age(transit_cycles_ * dt_s_);
+  Entry& e = history_[static_cast<std::size_t>(head_)];
+  stored_kg_ = e.stored_kg = back(1).stored_kg + share * arrived_kg;
+  discarded_kg_ = e.discarded_kg = back(1).discarded_kg + (1.0 - share) * arrived_kg;
+}
+
+bool Estimator::warm_start(const DrillSample& s, const double lift_threshold_m) {
+  if (!model_.initialised()) return false;
+  const double low = model_.core_bottom_min_z_m();
+  massprops::ExtractionState cs{};
+  model_.core_from_drill(s.core_bottom_z_m, s.core_bottom_rate_mps, 0.0, cs);
+  const double z_now = std::min(std::max(cs.core_bottom_z_m, low), 0.0);
+  const double rate = cs.core_bottom_rate_mps;
+  const double total_kg = s.stored_kg + s.discarded_kg;
+  const double noise_kg = 10.0 * cfg_.load_cell_sigma_kg;
+  if (!(z_now - low > lift_threshold_m) && !(total_kg > noise_kg)) return false;
+  // The arrived masses are known absolutely; their history is not: hold them (no split
+  // increments until a baseline of new readings), and take the split as their ratio.
+  stored_kg_ = s.stored_kg;
+  discarded_kg_ = s.discarded_kg;
+  if (total_kg > noise_kg) {
+    alpha_arrived_ = s.stored_kg / total_kg;
+    alpha_seen_ = 1;
+  }
+  // Core positions of the kept history, oldest first, at the sample's rate (clamped to the
+  // core's domain), through the previous cycle; update(&sample) adds this one.
+  const int ages = std::min(kMaxHistory - 2, transit_cycles_ + cfg_.split_baseline_cycles + 1);
+  core_z_m_ = std::min(std::max(z_now - rate * ages * dt_s_, low), 0.0);
+  for (int age = ages - 1; age >= 1; --age)
+    push(std::min(std::max(z_now - rate * age * dt_s_, low), 0.0), rate, true);
+  return true;
 }
 
 void Estimator::measurement_update(const DrillSample& s) {
@@ -274,25 +337,31 @@ Status Estimator::update(const DrillSample* sample) {
     rate = cs.core_bottom_rate_mps;
     stored_kg_ = sample->stored_kg;
     discarded_kg_ = sample->discarded_kg;
+    accel_mps2_ = sampled_acceleration_mps2(rate);
+    cycles_since_sample_ = 0;
   } else {
-    z = core_z_m_ + rate_mps_ * dt_s_;  // dead reckoning
+    // Dead reckoning between samples (a sensor slower than the cycle, or a lost sample):
+    // the core moves on at its rate and, for a sensor period or two, its acceleration (EST-32).
+    if (cycles_since_sample_ < kAccelHoldCycles) {
+      ++cycles_since_sample_;
+      z = core_z_m_ + (rate_mps_ + 0.5 * accel_mps2_ * dt_s_) * dt_s_;
+      rate = rate_mps_ + accel_mps2_ * dt_s_;
+    } else {
+      accel_mps2_ = 0.0;
+      z = core_z_m_ + rate_mps_ * dt_s_;
+    }
   }
   z = std::min(std::max(z, low), 0.0);
+  push(z, rate, sample != nullptr);
 
-  const double out_kg = model_.core_mass_at_kg(core_z_m_) - model_.core_mass_at_kg(z);
-  const int nb = std::min(cfg_.accel_baseline_cycles, count_ - 1);
-  accel_mps2_ = nb > 0 ? (rate - back(nb - 1).rate_mps) / (nb * dt_s_) : 0.0;
-  head_ = (head_ + 1) % kMaxHistory;
-  count_ = std::min(count_ + 1, kMaxHistory);
-  history_[static_cast<std::size_t>(head_)] = Entry{z, rate, out_kg, stored_kg_, discarded_kg_, -1.0};
-  shift_moments(out_kg);
-  core_z_m_ = z;
-  rate_mps_ = rate;
-
-  if (sample != nullptr) {
-    measurement_update(*sample);
+  if (sample != nullptr) measurement_update(*sample);
+  if (sample != nullptr && !inconsistent_) {
     split_update();
     apply_correction();
+  } else {
+    // No load-cell reading this cycle, or one the consistency test rejected (which is not
+    // data, EST-30): the arrived masses grow by what the model says arrived.
+    predict_arrivals();
   }
 
   // Material on the conveyors: entries younger than the transit time, at the path fraction

@@ -48,9 +48,20 @@ class Estimator {
   /// builds the zone tables and evaluates the initial mass properties.
   massprops::InitResult init(const massprops::Config& prior, const Config& cfg, double dt_s);
 
-  /// One cycle. sample == nullptr: no valid drill sample this cycle; the core position is
-  /// dead-reckoned from the last rate and the load cells are not used.
+  /// One cycle. sample: this cycle's new drill sample, or nullptr when there is none (a
+  /// sensor slower than the cycle, a lost or invalid sample): the core is then dead-reckoned
+  /// from its rate and acceleration, and the load cells' masses from the modelled arrivals.
+  /// The core acceleration comes from the samples' rates over the time between them.
   Status update(const DrillSample* sample);
+
+  /// Warm start of a task restarted mid-extraction (EST-31, TSK-27): if the sample shows the
+  /// extraction under way (core lift above lift_threshold_m, or load cells above their noise),
+  /// rebuilds the history up to the previous cycle from its absolute values — the core as if
+  /// it had come out at the sample's rate, the load cells at the sample's masses, the split
+  /// as their ratio — so that the next update(&sample) weighs the load cells' total against
+  /// the whole extraction in one measurement update. Returns false, changing nothing, if the
+  /// extraction has not started. Call it right after init, before the first update.
+  bool warm_start(const DrillSample& sample, double lift_threshold_m);
 
   bool initialised() const { return model_.initialised(); }
   /// The current estimate. The reference stays valid, but refers to the estimate of this
@@ -102,8 +113,13 @@ class Estimator {
     double stored_kg;    // load cells (last valid)
     double discarded_kg;
     double alpha_arrived;  // stored fraction measured from the arrivals (-1: none)
+    bool sampled;          // the entry holds a drill sample (not dead reckoning)
   };
   const Entry& back(int age) const;  // age 0: newest; clamped to the oldest kept
+  void push(double core_z_m, double rate_mps, bool sampled);  // a cycle's entry and out-flow
+  double sampled_acceleration_mps2(double rate_mps) const;
+  void predict_arrivals();  // the load cells' masses from the modelled arrivals
+  static constexpr int kAccelHoldCycles = 20;  // dead reckoning uses the acceleration this long
   void measurement_update(const DrillSample& s);
   void split_update();
   double split_at_age(double age_s) const;  // stored fraction at the mouth age_s ago
@@ -137,6 +153,7 @@ class Estimator {
   double core_z_m_{0.0};
   double rate_mps_{0.0};
   double accel_mps2_{0.0};
+  int cycles_since_sample_{0};
   double stored_kg_{0.0};
   double discarded_kg_{0.0};
   double alpha_arrived_{0.0};

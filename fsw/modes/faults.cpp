@@ -32,6 +32,8 @@ std::uint32_t update(FaultState& state, const FaultConfig& cfg, const Observatio
   if (state.overrun_run >= cfg.overrun_cycles_to_safe) bits |= kFaultOverrunPersistent;
   if (obs.command_invalid) bits |= kFaultCommandInvalid;
   if (obs.ground_e2e_error) bits |= kFaultGroundE2e;
+  if (obs.rate_sequence_error) bits |= kFaultRateSequence;
+  if (obs.drill_sequence_error) bits |= kFaultDrillSequence;
   state.active = bits;
   state.latched |= bits;
   return bits;

@@ -21,6 +21,8 @@ enum FaultBit : std::uint32_t {
   kFaultOverrunPersistent = 1u << 9,     ///< overruns in overrun_cycles_to_safe cycles in a row
   kFaultCommandInvalid = 1u << 10,       ///< the computed command was non-finite
   kFaultGroundE2e = 1u << 11,            ///< a ground command failed its E2E check (ignored)
+  kFaultRateSequence = 1u << 12,         ///< a rate frame carried an old or far-off sample number
+  kFaultDrillSequence = 1u << 13,        ///< a drill frame carried an old or far-off sample number
 };
 
 /// Faults that make the torque command untrustworthy: any of them puts the task in safe mode
@@ -31,12 +33,15 @@ inline constexpr std::uint32_t kUntrustworthyMask =
 
 /// What the task saw this cycle, before fault logic.
 struct Observations {
-  bool rate_valid{false};          ///< a fresh rate sample that passed E2E and range checks
+  bool rate_valid{false};          ///< a new rate sample (sample number advanced) that passed
+                                   ///< E2E and range checks
   bool rate_e2e_error{false};
   bool rate_range_error{false};
-  bool drill_valid{false};         ///< a fresh drill sample that passed E2E and range checks
+  bool drill_valid{false};         ///< a new drill sample that passed E2E and range checks
   bool drill_e2e_error{false};
   bool drill_range_error{false};
+  bool rate_sequence_error{false};   ///< a rate frame's sample number was out of sequence
+  bool drill_sequence_error{false};
   bool estimate_inconsistent{false};
   bool bus_off{false};
   bool overrun{false};             ///< the rate group skipped at least one cycle before this one
@@ -45,8 +50,9 @@ struct Observations {
 };
 
 struct FaultConfig {
-  int rate_stale_cycles{2};       ///< cycles without a valid rate sample before kFaultRateStale
-  int drill_stale_cycles{2};      ///< cycles without a valid drill sample before kFaultDrillStale
+  int rate_stale_cycles{2};       ///< cycles without a new rate sample before kFaultRateStale
+                                  ///< (at least the cycles between two samples of the gyro)
+  int drill_stale_cycles{2};      ///< cycles without a new drill sample before kFaultDrillStale
   int overrun_cycles_to_safe{3};  ///< consecutive overrun cycles before kFaultOverrunPersistent
 };
 

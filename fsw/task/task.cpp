@@ -8,22 +8,45 @@
 namespace spinhold::task {
 namespace {
 
+// Sensor messages carry their own sample number; the ground command does not.
 template <class M>
-void take(const can::CanFrame& f, can::E2eP01CheckState& e2e, Received<M>& r) {
+modes::Freshness freshness(const M& msg, modes::SampleTrack* track) {
+  if constexpr (requires { msg.sample; }) {
+    if (track != nullptr) return modes::classify(*track, msg.sample);
+  }
+  return modes::Freshness::kNew;
+}
+
+// One frame of a consumed identifier: E2E check, decode, freshness (TSK-12, TSK-25, TSK-26).
+template <class M>
+void take(const can::CanFrame& f, can::E2eP01CheckState& e2e, modes::SampleTrack* track,
+          Received<M>& r) {
   M msg{};
   const can::RxResult res = can::receive(&f, e2e, msg);
-  r.present = true;
+  if (res.codec.error == can::CodecError::kWrongLength) {
+    r.e2e_error = true;  // a frame that cannot be this message leaves the E2E state alone
+    return;
+  }
+  r.checked = true;
+  r.rx = res;
   if (res.e2e == can::E2eStatus::kWrongCrc || res.e2e == can::E2eStatus::kWrongSequence ||
-      res.codec.error == can::CodecError::kWrongLength ||
       res.codec.error == can::CodecError::kWrongFormat)
     r.e2e_error = true;
   if (res.codec.error == can::CodecError::kOutOfRange) r.range_error = true;
-  if (res.usable()) {
-    r.msg = msg;
-    r.rx = res;
-  } else if (!r.rx.usable()) {
-    r.rx = res;
+  if (!res.usable()) return;
+  switch (freshness(msg, track)) {
+    case modes::Freshness::kNew:
+      r.fresh = true;
+      break;
+    case modes::Freshness::kRepeat:
+      if (r.fresh) return;  // a new sample this cycle is newer than its repeat
+      break;
+    case modes::Freshness::kOutOfSequence:
+      r.sequence_error = true;
+      return;
   }
+  r.usable = true;
+  r.msg = msg;
 }
 
 template <class M>
@@ -33,7 +56,7 @@ void nothing_new(can::E2eP01CheckState& e2e, Received<M>& r) {
 }
 
 modes::Command to_command(const Received<can::GroundCommand>& g) {
-  if (!g.rx.usable()) return modes::Command::kNone;
+  if (!g.usable) return modes::Command::kNone;
   switch (g.msg.command) {
     case can::GroundCommandCode::kArm: return modes::Command::kArm;
     case can::GroundCommandCode::kDisarm: return modes::Command::kDisarm;
@@ -89,6 +112,8 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   s.faults = modes::FaultState{};
   s.mode = modes::ModeState{};
   s.command_invalid_pending = false;
+  s.drill_seen = false;
+  s.warm_started = false;
   s.cycles = 0;
   s.overruns = 0;
   s.rx = RxState{};
@@ -130,16 +155,17 @@ Inputs receive(State& s, const can::CanFrame* frames, int count, std::uint32_t c
   for (int i = 0; i < n; ++i) {
     const can::CanFrame& f = frames[i];
     switch (f.id) {
-      case can::kIdRateTelemetry: take(f, s.rx.rate, in.rate); break;
-      case can::kIdDrillTelemetry: take(f, s.rx.drill, in.drill); break;
-      case can::kIdGroundCommand: take(f, s.rx.ground, in.ground); break;
+      case can::kIdRateTelemetry: take(f, s.rx.rate, &s.rx.rate_sample, in.rate); break;
+      case can::kIdDrillTelemetry: take(f, s.rx.drill, &s.rx.drill_sample, in.drill); break;
+      case can::kIdGroundCommand: take(f, s.rx.ground, nullptr, in.ground); break;
       case can::kIdLockstepTick: break;  // consumed by the scheduler (lockstep)
       default: ++s.rx.foreign_frames; break;
     }
   }
-  if (!in.rate.present) nothing_new(s.rx.rate, in.rate);
-  if (!in.drill.present) nothing_new(s.rx.drill, in.drill);
-  if (!in.ground.present) nothing_new(s.rx.ground, in.ground);
+  // The E2E check runs once per cycle whether or not a frame arrived (CAN-09).
+  if (!in.rate.checked) nothing_new(s.rx.rate, in.rate);
+  if (!in.drill.checked) nothing_new(s.rx.drill, in.drill);
+  if (!in.ground.checked) nothing_new(s.rx.ground, in.ground);
   return in;
 }
 
@@ -151,13 +177,18 @@ Outputs step(State& s, const Inputs& in) {
   const double elapsed_s = c.sample_time_s * (1.0 + static_cast<double>(in.missed_cycles));
 
   // ---- Observations ----------------------------------------------------------------------
+  // A sample is used for control while it is the newest the sensor has sent (a slower sensor
+  // repeats it); only a new sample number counts as fresh data for the stale checks and the
+  // estimator (TSK-25). A gyro reading at its range is a saturated gyro, not a rate (TSK-24).
   modes::Observations obs;
   Vec3 rate = Vec3::Zero();
-  if (in.rate.rx.usable()) {
+  bool rate_usable = false;
+  if (in.rate.usable) {
     const can::RateTelemetry& m = in.rate.msg;
     if (m.sensor_ok && m.rate_radps.allFinite() &&
-        m.rate_radps.cwiseAbs().maxCoeff() <= c.limits.rate_max_radps) {
-      obs.rate_valid = true;
+        m.rate_radps.cwiseAbs().maxCoeff() < c.limits.rate_max_radps) {
+      rate_usable = true;
+      obs.rate_valid = in.rate.fresh;
       rate = m.rate_radps - c.estimator.gyro_bias_radps;
     } else {
       obs.rate_range_error = true;
@@ -165,12 +196,15 @@ Outputs step(State& s, const Inputs& in) {
   }
   obs.rate_e2e_error = in.rate.e2e_error;
   obs.rate_range_error = obs.rate_range_error || in.rate.range_error;
+  obs.rate_sequence_error = in.rate.sequence_error;
 
   estimator::DrillSample sample;
-  if (in.drill.rx.usable()) {
+  bool drill_usable = false;
+  if (in.drill.usable) {
     const can::DrillTelemetry& d = in.drill.msg;
     if (drill_in_range(s, d)) {
-      obs.drill_valid = true;
+      drill_usable = true;
+      obs.drill_valid = in.drill.fresh;
       sample = {d.core_bottom_pos_m, d.core_bottom_rate_mps, d.stored_mass_kg, d.discarded_mass_kg};
     } else {
       obs.drill_range_error = true;
@@ -178,7 +212,14 @@ Outputs step(State& s, const Inputs& in) {
   }
   obs.drill_e2e_error = in.drill.e2e_error;
   obs.drill_range_error = obs.drill_range_error || in.drill.range_error;
+  obs.drill_sequence_error = in.drill.sequence_error;
 
+  // Warm restart: the first new drill sample after start-up shows whether the extraction is
+  // already under way; if so the estimator rebuilds it from the sample (TSK-27).
+  if (obs.drill_valid && !s.drill_seen) {
+    s.drill_seen = true;
+    s.warm_started = s.estimator.warm_start(sample, c.limits.extraction_start_m);
+  }
   const estimator::Status est = s.estimator.update(obs.drill_valid ? &sample : nullptr);
   obs.estimate_inconsistent = est != estimator::Status::kOk || s.estimator.inconsistent();
   obs.bus_off = in.bus_off;
@@ -198,7 +239,7 @@ Outputs step(State& s, const Inputs& in) {
   const modes::Mode before = s.mode.mode;
   if (before == modes::Mode::kStandby &&
       !estimator::capture_update(s.capture, s.estimator.initial_inertia_kgm2(),
-                                 obs.rate_valid ? &rate : nullptr, c.estimator.capture_gain,
+                                 rate_usable ? &rate : nullptr, c.estimator.capture_gain,
                                  elapsed_s))
     estimator::capture_reset(s.capture);
 
@@ -206,9 +247,12 @@ Outputs step(State& s, const Inputs& in) {
   modes::ModeInputs mi;
   mi.untrustworthy = (faults & modes::kUntrustworthyMask) != 0;
   mi.extraction_started =
-      obs.drill_valid && (in.drill.msg.state == can::DrillState::kExtracting ||
+      drill_usable && (in.drill.msg.state == can::DrillState::kExtracting ||
                           s.estimator.lift_m() > c.limits.extraction_start_m);
-  mi.capture_ready = s.capture.cycles >= static_cast<std::uint32_t>(c.estimator.capture_cycles);
+  // After a warm start the body is already being drilled: waiting for a full capture would
+  // leave it uncontrolled, so the present rate starts the reference.
+  mi.capture_ready = s.capture.cycles >= static_cast<std::uint32_t>(c.estimator.capture_cycles) ||
+                     (s.warm_started && s.capture.cycles >= 1);
   mi.command = command;
   const modes::ModeEvents ev = modes::update(s.mode, c.modes, mi);
 
@@ -219,6 +263,7 @@ Outputs step(State& s, const Inputs& in) {
     s.torque_fb_Nm.setZero();
   }
   if (ev.engaged) {
+    s.warm_started = false;
     s.reference = reference::make_reference(s.estimator.initial_inertia_kgm2(),
                                             estimator::captured_rate_radps(s.capture));
     s.reference_revision = s.estimator.correction_revision();
@@ -226,6 +271,12 @@ Outputs step(State& s, const Inputs& in) {
     s.torque_fb_Nm.setZero();
   } else if (engaged(before) && engaged(s.mode.mode)) {
     if (!reference::propagate(s.reference, elapsed_s)) s.reference.valid = false;
+  }
+  // A reference lost to a stall too long to propagate over starts afresh from the body's
+  // present rate, the best knowledge of where its torque-free motion is (TSK-23).
+  if (engaged(s.mode.mode) && !s.reference.valid && rate_usable) {
+    s.reference = reference::make_reference(s.estimator.initial_inertia_kgm2(), rate);
+    s.reference_revision = s.estimator.correction_revision();
   }
   // A better density estimate gives a better initial inertia: re-base the reference on it,
   // keeping the reference rate continuous.
@@ -254,7 +305,7 @@ Outputs step(State& s, const Inputs& in) {
       // Room left for feedback so that ff + fb stays within the actuator limit.
       const Vec3 fb_limit = (limit - ff.cwiseAbs()).cwiseMax(0.0);
       const bool active = s.mode.mode == modes::Mode::kActive;
-      if (obs.rate_valid) {
+      if (rate_usable) {
         // In safe mode the controller keeps running with a zero limit: its observer and W1
         // are conditioned on the zero torque actually applied, so the return is bumpless.
         hinf::Output o;

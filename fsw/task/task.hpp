@@ -23,6 +23,7 @@
 #include "fsw/estimator/estimator.hpp"
 #include "fsw/hinf/controller.hpp"
 #include "fsw/modes/faults.hpp"
+#include "fsw/modes/freshness.hpp"
 #include "fsw/modes/modes.hpp"
 #include "fsw/reference/torque_free.hpp"
 #include "fsw/task/config.hpp"
@@ -38,10 +39,14 @@ inline constexpr int kTxFrames = 4;
 template <class M>
 struct Received {
   can::RxResult rx{};  ///< E2E status and codec result of the last frame of this identifier
-  bool present{false}; ///< at least one frame of this identifier arrived this cycle
+  bool checked{false}; ///< a frame of this identifier went through its E2E check this cycle
+  bool usable{false};  ///< msg holds a frame that passed E2E and decoding and, for a sensor,
+                       ///< whose sample number is not older than the last one used
+  bool fresh{false};   ///< ... and a sensor's sample number advanced: new data
   bool e2e_error{false};  ///< a frame failed E2E (CRC, sequence) or had a wrong length
   bool range_error{false};  ///< a frame passed E2E but carried a value beyond its range
-  M msg{};             ///< content of the last usable frame (valid if rx.usable())
+  bool sequence_error{false};  ///< a sensor frame's sample number was out of sequence
+  M msg{};             ///< content of the newest usable frame (valid if usable)
 };
 
 /// Everything a cycle consumes, already decoded.
@@ -80,6 +85,7 @@ struct Outputs {
 
 struct RxState {
   can::E2eP01CheckState rate{}, drill{}, ground{};
+  modes::SampleTrack rate_sample{}, drill_sample{};  ///< the sensors' sample numbers
   std::uint32_t dropped_frames{0};  ///< beyond kMaxRxFrames in a cycle
   std::uint32_t foreign_frames{0};  ///< identifiers the task does not consume
 };
@@ -102,6 +108,8 @@ struct State {
   modes::FaultState faults{};
   modes::ModeState mode{};
   bool command_invalid_pending{false};  ///< last cycle's command was non-finite
+  bool drill_seen{false};     ///< a new drill sample has arrived since init
+  bool warm_started{false};   ///< it showed the extraction under way: engage without a capture
   std::uint32_t cycles{0};              ///< cycles run
   std::uint32_t overruns{0};
   RxState rx{};

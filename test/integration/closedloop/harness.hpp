@@ -68,7 +68,7 @@ using Hook = std::function<void(int cycle, double t_s, CycleTamper& tamper)>;
 class ClosedLoop {
  public:
   ClosedLoop(const LoopOptions& opt, const task::FswConfig& cfg, const hinf::Design& design)
-      : opt_(opt), state_(std::make_unique<task::State>()) {
+      : opt_(opt), cfg_(cfg), design_(&design), state_(std::make_unique<task::State>()) {
     if (!model_.init(opt.truth).ok()) throw std::runtime_error("truth model");
     if (!profiles_.init(model_, massprops::reference_profile(opt.duration_s, true)).ok())
       throw std::runtime_error("truth profiles");
@@ -126,6 +126,23 @@ class ClosedLoop {
     ref_->step(dt_, Vec3::Zero());
     ++k_;
     t_ = opt_.start_s + k_ * dt_;
+  }
+
+  /// The flight software is down for `cycles` cycles (no command: zero torque), then starts
+  /// again from init, as a restarted process does; the sensors and the truth go on.
+  void restart(int cycles) {
+    for (int i = 0; i < cycles; ++i) {
+      (void)rate_frame(plant_->omega_radps());
+      (void)drill_frame();
+      applied_.setZero();
+      plant_->step(dt_, applied_);
+      ref_->step(dt_, Vec3::Zero());
+      ++k_;
+      t_ = opt_.start_s + k_ * dt_;
+    }
+    state_ = std::make_unique<task::State>();
+    if (task::init(*state_, cfg_, *design_).status != task::InitStatus::kOk)
+      throw std::runtime_error("task init");
   }
 
   void run_until(double t_end_s, const Hook& hook = nullptr) {
@@ -197,6 +214,8 @@ class ClosedLoop {
   }
 
   LoopOptions opt_;
+  task::FswConfig cfg_;
+  const hinf::Design* design_;
   massprops::Model model_;
   massprops::Profiles profiles_;
   std::unique_ptr<task::State> state_;

@@ -149,6 +149,96 @@ TEST(Estimator, ReleasedLoadCellsCorrectAgain) {
   EXPECT_NEAR(est.crossed_density_scale(), 1.0 / 1.3, 3e-3);
 }
 
+// EST-30: a 4.9 s load-cell step of +100 t is rejected while it lasts and moves nothing: the
+// split, the densities and the inertia afterwards are those of a run that never saw it.
+TEST(Estimator, RejectedSampleMovesNothing) {
+  Truth truth;
+  ASSERT_TRUE(truth.init(massprops::reference_config(), kDuration));
+  Estimator clean, hit;
+  ASSERT_TRUE(clean.init(scaled_prior(1.3, -1), Config{}, kDt).ok());
+  ASSERT_TRUE(hit.init(scaled_prior(1.3, -1), Config{}, kDt).ok());
+  for (int k = 1; k <= static_cast<int>(400.0 / kDt); ++k) {
+    const double t = k * kDt;
+    const DrillSample s = truth.sample(t);
+    DrillSample bad = s;
+    const bool step = t > 300.0 && t <= 304.95;
+    if (step) bad.stored_kg += 1.0e5;
+    ASSERT_EQ(clean.update(&s), Status::kOk);
+    ASSERT_EQ(hit.update(&bad), Status::kOk);
+    if (step) {
+      ASSERT_TRUE(hit.inconsistent()) << t;
+    }
+  }
+  EXPECT_FALSE(hit.inconsistent());
+  EXPECT_FALSE(hit.load_cells_quarantined());
+  EXPECT_NEAR(hit.stored_fraction(), clean.stored_fraction(), 1e-3);
+  EXPECT_NEAR(hit.crossed_density_scale(), clean.crossed_density_scale(), 1e-3);
+  EXPECT_LT(rel_error(hit.properties().inertia_G_kgm2, clean.properties().inertia_G_kgm2), 1e-4);
+}
+
+// EST-31: a warm start at t = 600 s from that one sample: the next update is consistent and
+// the mass and inertia estimates agree with a run that saw the whole extraction (prior
+// correct: within 1e-3; prior 30 % too dense: the densities learned in that one update).
+TEST(Estimator, WarmStartFromOneSample) {
+  for (const double factor : {1.0, 1.3}) {
+    Truth truth;
+    ASSERT_TRUE(truth.init(massprops::reference_config(), kDuration));
+    Estimator whole, warm;
+    ASSERT_TRUE(whole.init(scaled_prior(factor, -1), Config{}, kDt).ok());
+    ASSERT_TRUE(warm.init(scaled_prior(factor, -1), Config{}, kDt).ok());
+    const int restart = static_cast<int>(600.0 / kDt);
+    for (int k = 1; k <= restart + 100; ++k) {
+      const DrillSample s = truth.sample(k * kDt);
+      ASSERT_EQ(whole.update(&s), Status::kOk);
+      if (k < restart) continue;
+      if (k == restart) {
+        ASSERT_TRUE(warm.warm_start(s, 0.01));
+      }
+      ASSERT_EQ(warm.update(&s), Status::kOk);
+      EXPECT_FALSE(warm.inconsistent()) << factor << " k " << k;
+      if (k == restart) {
+        std::printf("warm start, prior x%.1f: mass %.6e (whole run %.6e), I_G error %.3e\n", factor,
+                    warm.properties().mass_kg, whole.properties().mass_kg,
+                    rel_error(warm.properties().inertia_G_kgm2, whole.properties().inertia_G_kgm2));
+      }
+    }
+    const massprops::MassProperties p = truth.props((restart + 100) * kDt);
+    EXPECT_NEAR(warm.properties().mass_kg, whole.properties().mass_kg, 1e-3 * p.mass_kg) << factor;
+    EXPECT_LT(rel_error(warm.properties().inertia_G_kgm2, p.inertia_G_kgm2), 3e-3) << factor;
+    EXPECT_LT(rel_error(whole.properties().inertia_G_kgm2, p.inertia_G_kgm2), 3e-3) << factor;
+  }
+  Estimator cold;
+  ASSERT_TRUE(cold.init(massprops::reference_config(), Config{}, kDt).ok());
+  EXPECT_FALSE(cold.warm_start(DrillSample{-22.0, 0.0, 0.0, 0.0}, 0.01));  // nothing drilled yet
+}
+
+// EST-32: a drill sensor at 1 Hz (samples every tenth cycle, none between): the core and the
+// arrived masses are dead-reckoned between samples, so the inertia estimate follows the truth
+// as closely as at 10 Hz and never steps by more than the 10 Hz estimate does in a second.
+TEST(Estimator, SlowSensorIsDeadReckoned) {
+  Truth truth;
+  ASSERT_TRUE(truth.init(massprops::reference_config(), kDuration));
+  Estimator fast, slow;
+  ASSERT_TRUE(fast.init(massprops::reference_config(), Config{}, kDt).ok());
+  ASSERT_TRUE(slow.init(massprops::reference_config(), Config{}, kDt).ok());
+  double worst_fast = 0.0, worst_slow = 0.0;
+  const int n = static_cast<int>(kDuration / kDt);
+  for (int k = 1; k <= n; ++k) {
+    const double t = k * kDt;
+    const DrillSample s = truth.sample(t);
+    ASSERT_EQ(fast.update(&s), Status::kOk);
+    ASSERT_EQ(slow.update(k % 10 == 0 ? &s : nullptr), Status::kOk) << t;
+    EXPECT_FALSE(slow.inconsistent()) << t;
+    if (t < 120.0) continue;
+    const Mat3 truth_I = truth.props(t).inertia_G_kgm2;
+    worst_fast = std::max(worst_fast, rel_error(fast.properties().inertia_G_kgm2, truth_I));
+    worst_slow = std::max(worst_slow, rel_error(slow.properties().inertia_G_kgm2, truth_I));
+  }
+  std::printf("I_G error (t >= 120 s): 10 Hz %.3e, 1 Hz %.3e\n", worst_fast, worst_slow);
+  EXPECT_LT(worst_slow, 1e-3);
+  EXPECT_LT(worst_slow, 3.0 * worst_fast + 1e-4);
+}
+
 // EST-05: the per-zone prior mass extracted matches the model's core mass bookkeeping.
 TEST(Estimator, ExtractedPriorMassMatchesModel) {
   Estimator est;

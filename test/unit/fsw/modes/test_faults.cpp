@@ -42,6 +42,8 @@ TEST(Faults, EachObservationRaisesItsBit) {
       {[](Observations& o) { o.overrun = true; }, kFaultOverrun, false},
       {[](Observations& o) { o.command_invalid = true; }, kFaultCommandInvalid, true},
       {[](Observations& o) { o.ground_e2e_error = true; }, kFaultGroundE2e, false},
+      {[](Observations& o) { o.rate_sequence_error = true; }, kFaultRateSequence, false},
+      {[](Observations& o) { o.drill_sequence_error = true; }, kFaultDrillSequence, false},
   };
   for (const Case& k : cases) {
     FaultState s;

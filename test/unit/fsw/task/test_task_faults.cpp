@@ -229,6 +229,212 @@ TEST(TaskFaults, GroundCommands) {
   EXPECT_EQ(loop.last().faults_latched, 0u);
 }
 
+// Re-encodes frame f (message M) with `edit` applied to its content, keeping its E2E
+// counter: what a faulty sensor, a replaying node or a corrupting gateway puts on the bus.
+template <class M, class Edit>
+void rewrite(can::CanFrame& f, Edit edit) {
+  M m;
+  ASSERT_TRUE(can::decode(f, m).ok());
+  edit(m);
+  can::E2eP01ProtectState tx{};
+  tx.counter = can::e2e_p01_read_counter(can::def_of<M>().e2e, f.data.data());
+  ASSERT_TRUE(can::encode_protected(m, tx, f).ok());
+}
+
+template <class M, class Edit>
+void rewrite_all(std::vector<can::CanFrame>& frames, Edit edit) {
+  for (can::CanFrame& f : frames)
+    if (f.id == can::def_of<M>().id) rewrite<M>(f, edit);
+}
+
+// Puts the content of `old` (message M) into frame f with f's E2E counter: a frozen or
+// replayed sample in an otherwise well-formed frame.
+template <class M>
+void replace_content(can::CanFrame& f, const can::CanFrame& old) {
+  M m;
+  ASSERT_TRUE(can::decode(old, m).ok());
+  can::E2eP01ProtectState tx{};
+  tx.counter = can::e2e_p01_read_counter(can::def_of<M>().e2e, f.data.data());
+  ASSERT_TRUE(can::encode_protected(m, tx, f).ok());
+}
+
+// TSK-22 (B1): a load-cell step of +100 t for 4.9 s is rejected by the consistency test while
+// it lasts (safe mode), and afterwards the estimate is where a loop that never saw it has
+// it: the stored fraction and the feed-forward, the loop active again within 10 cycles.
+TEST(TaskFaults, RejectedLoadCellsLeaveTheEstimateAlone) {
+  ClosedLoop clean = active_loop();
+  ClosedLoop loop = active_loop();
+  const Outcome r = inject(loop, 49, [](int, double, CycleTamper& t) {
+    rewrite_all<can::DrillTelemetry>(t.frames, [](can::DrillTelemetry& m) { m.stored_mass_kg += 1.0e5; });
+  });
+  EXPECT_NE(r.bits & modes::kFaultEstimateInconsistent, 0u);
+  EXPECT_EQ(r.safe_at, 1);
+  EXPECT_GE(r.recovered_after, 1);
+  EXPECT_LE(r.recovered_after, 10);
+  clean.run_until(loop.t_s());
+  const task::Telemetry& a = clean.last().telemetry;
+  const task::Telemetry& b = loop.last().telemetry;
+  EXPECT_NEAR(b.stored_fraction, a.stored_fraction, 0.01);
+  EXPECT_LT((b.torque_ff_Nm - a.torque_ff_Nm).norm(), 0.05 * a.torque_ff_Nm.norm());
+  loop.run_until(loop.t_s() + 60.0);
+  EXPECT_EQ(loop.last().mode, Mode::kActive);
+  EXPECT_LT(loop.rel_error_now(), 1e-3);
+}
+
+// TSK-23 (B3): one stall of 1145 missed releases (too long to propagate the reference over)
+// does not leave the reference invalid: the loop is active within 10 cycles and tracks.
+TEST(TaskFaults, LongStallRestartsTheReference) {
+  ClosedLoop loop = active_loop();
+  const Outcome r = inject(loop, 1, [](int, double, CycleTamper& t) { t.missed = 1145; });
+  EXPECT_NE(r.bits & modes::kFaultOverrun, 0u);
+  EXPECT_GE(r.recovered_after, 1);
+  EXPECT_LE(r.recovered_after, 10);
+  EXPECT_TRUE(loop.fsw().reference.valid);
+  loop.run_until(loop.t_s() + 60.0);
+  EXPECT_EQ(loop.last().mode, Mode::kActive);
+  EXPECT_LT(loop.rel_error_now(), 1e-3);
+}
+
+// TSK-24 (B4): a gyro pegged at its range (limits.rate_max_radps) is a saturated gyro: range
+// bit, safe within 3 cycles, recovery within 10.
+TEST(TaskFaults, GyroAtItsRangeIsInvalid) {
+  ClosedLoop loop = active_loop();
+  const double range = loop.fsw().config.limits.rate_max_radps;
+  const Outcome r = inject(loop, 10, [range](int, double, CycleTamper& t) {
+    rewrite_all<can::RateTelemetry>(t.frames, [range](can::RateTelemetry& m) { m.rate_radps.y() = range; });
+  });
+  EXPECT_NE(r.bits & modes::kFaultRateRange, 0u);
+  EXPECT_GE(r.safe_at, 1);
+  EXPECT_LE(r.safe_at, 3);
+  EXPECT_GE(r.recovered_after, 1);
+  EXPECT_LE(r.recovered_after, 10);
+}
+
+// TSK-25 (B5): freshness from the sample numbers. A gyro whose sample number stops (frozen:
+// its frames keep coming with fresh E2E counters) is stale: safe within 3 cycles, recovery
+// within 10; so is a frozen drill sensor.
+TEST(TaskFaults, FrozenSensorIsStale) {
+  for (const std::uint32_t id : {can::kIdRateTelemetry, can::kIdDrillTelemetry}) {
+    ClosedLoop loop = active_loop();
+    can::CanFrame frozen{};
+    bool have = false;
+    const Outcome r = inject(loop, 10, [&](int, double, CycleTamper& t) {
+      for (can::CanFrame& f : t.frames) {
+        if (f.id != id) continue;
+        if (!have) {
+          frozen = f;
+          have = true;
+        }
+        if (id == can::kIdRateTelemetry) {
+          replace_content<can::RateTelemetry>(f, frozen);
+        } else {
+          replace_content<can::DrillTelemetry>(f, frozen);
+        }
+      }
+    });
+    EXPECT_NE(r.bits & (id == can::kIdRateTelemetry ? modes::kFaultRateStale : modes::kFaultDrillStale), 0u) << id;
+    EXPECT_GE(r.safe_at, 1) << id;
+    EXPECT_LE(r.safe_at, 3) << id;
+    EXPECT_GE(r.recovered_after, 1) << id;
+    EXPECT_LE(r.recovered_after, 10) << id;
+  }
+}
+
+// TSK-25 (B5): a replayed old frame (content of 50 s ago, E2E counter aligned) is not used:
+// sequence bit, and the cycle's rate is not the replayed one.
+TEST(TaskFaults, ReplayedSampleIsNotUsed) {
+  ClosedLoop loop(LoopOptions{}, reference_fsw_config(), hinf::generated::kReference);
+  can::CanFrame old_rate{};
+  loop.run_until(10.0, [&](int, double, CycleTamper& t) {
+    for (const can::CanFrame& f : t.frames)
+      if (f.id == can::kIdRateTelemetry) old_rate = f;
+  });
+  loop.run_until(kFaultTime);
+  ASSERT_EQ(loop.last().mode, Mode::kActive);
+  const Outcome r = inject(loop, 1, [&](int, double, CycleTamper& t) {
+    for (can::CanFrame& f : t.frames)
+      if (f.id == can::kIdRateTelemetry) replace_content<can::RateTelemetry>(f, old_rate);
+  });
+  EXPECT_NE(r.bits & modes::kFaultRateSequence, 0u);
+  EXPECT_EQ(r.safe_at, 0);
+  EXPECT_LE(r.recovered_after, 1);
+}
+
+// TSK-26 (B6): wrong-length frames on a consumed identifier raise the E2E bit like a bad CRC
+// but leave the E2E state alone: three per cycle for 10 cycles, beside the good frames, keep
+// the loop active.
+TEST(TaskFaults, WrongLengthFramesDoNotDesynchronise) {
+  ClosedLoop loop = active_loop();
+  const Outcome r = inject(loop, 10, [](int, double, CycleTamper& t) {
+    can::CanFrame bad = t.frames.front();
+    bad.id = can::kIdRateTelemetry;
+    bad.len = 12;
+    for (int i = 0; i < 3; ++i) t.frames.push_back(bad);
+  });
+  EXPECT_NE(r.bits & modes::kFaultRateE2e, 0u);
+  EXPECT_EQ(r.safe_at, 0);
+  EXPECT_EQ(loop.last().mode, Mode::kActive);
+}
+
+// TSK-25: a drill sensor at 1 Hz (the ICD's slowest; it repeats its sample number in the
+// frames between) with drill_stale_cycles set for it: repeated samples are not new data, so
+// the command is smooth — rms cycle-to-cycle change <= 10 N m — and the loop stays active.
+TEST(TaskFaults, SlowDrillSensorRepeatsAreNotNewData) {
+  task::FswConfig cfg = reference_fsw_config();
+  cfg.faults.drill_stale_cycles = 12;
+  ClosedLoop loop(LoopOptions{}, cfg, hinf::generated::kReference);
+  can::CanFrame held{};
+  auto one_hz = [&](int k, double, CycleTamper& t) {
+    for (can::CanFrame& f : t.frames) {
+      if (f.id != can::kIdDrillTelemetry) continue;
+      if (k % 10 == 0) {
+        held = f;
+        continue;
+      }
+      replace_content<can::DrillTelemetry>(f, held);
+    }
+  };
+  loop.run_until(60.0, one_hz);
+  ASSERT_EQ(loop.last().mode, Mode::kActive);
+  double sum2 = 0.0;
+  int n = 0;
+  Vec3 prev = loop.last().torque_Nm;
+  while (loop.t_s() < 300.0) {
+    loop.cycle(one_hz);
+    ASSERT_EQ(loop.last().mode, Mode::kActive) << loop.t_s();
+    sum2 += (loop.last().torque_Nm - prev).squaredNorm();
+    prev = loop.last().torque_Nm;
+    ++n;
+  }
+  std::printf("1 Hz drill sensor: rms cycle-to-cycle command change %.3f N m\n", std::sqrt(sum2 / n));
+  EXPECT_LE(std::sqrt(sum2 / n), 10.0);
+}
+
+// TSK-27 (B2): the flight software restarted mid-extraction (down 2 s) rebuilds the
+// extraction from the drill telemetry's absolute values and is active again within 10 cycles
+// of good data, without an inconsistency; the loop then tracks.
+TEST(TaskFaults, WarmRestartKeepsTheExtraction) {
+  ClosedLoop loop = active_loop();
+  loop.run_until(600.0);
+  ASSERT_EQ(loop.last().mode, Mode::kActive);
+  const double mass_before = loop.last().telemetry.mass_kg;
+  loop.restart(20);
+  int active_after = 0;
+  std::uint32_t bits = 0;
+  for (int i = 1; i <= 30 && active_after == 0; ++i) {
+    loop.cycle();
+    bits |= loop.last().faults_active;
+    if (loop.last().mode == Mode::kActive) active_after = i;
+  }
+  EXPECT_GE(active_after, 1);
+  EXPECT_LE(active_after, 10);
+  EXPECT_EQ(bits & modes::kFaultEstimateInconsistent, 0u);
+  EXPECT_NEAR(loop.last().telemetry.mass_kg, mass_before, 1e-3 * mass_before);
+  loop.run_until(900.0);
+  EXPECT_EQ(loop.last().mode, Mode::kActive);
+  EXPECT_LT(loop.rel_error_now(), 2e-3);
+}
+
 // TSK-19: the step is deterministic: two loops fed the same inputs produce bit-identical
 // commands and telemetry for every cycle, and re-running a cycle from a copy of the state
 // reproduces it.
