@@ -34,6 +34,7 @@ std::uint32_t update(FaultState& state, const FaultConfig& cfg, const Observatio
   if (obs.ground_e2e_error) bits |= kFaultGroundE2e;
   if (obs.rate_sequence_error) bits |= kFaultRateSequence;
   if (obs.drill_sequence_error) bits |= kFaultDrillSequence;
+  if (obs.actuator_fault) bits |= kFaultActuator;
   state.active = bits;
   state.latched |= bits;
   return bits;

@@ -23,13 +23,15 @@ enum FaultBit : std::uint32_t {
   kFaultGroundE2e = 1u << 11,            ///< a ground command failed its E2E check (ignored)
   kFaultRateSequence = 1u << 12,         ///< a rate frame carried an old or far-off sample number
   kFaultDrillSequence = 1u << 13,        ///< a drill frame carried an old or far-off sample number
+  kFaultActuator = 1u << 14,             ///< an axis gave an impulse unlike the commanded one
+                                         ///< (actuator.hpp); stands until a ground reset
 };
 
 /// Faults that make the torque command untrustworthy: any of them puts the task in safe mode
 /// in the same cycle.
 inline constexpr std::uint32_t kUntrustworthyMask =
     kFaultRateStale | kFaultDrillStale | kFaultEstimateInconsistent | kFaultBusOff |
-    kFaultOverrunPersistent | kFaultCommandInvalid;
+    kFaultOverrunPersistent | kFaultCommandInvalid | kFaultActuator;
 
 /// What the task saw this cycle, before fault logic.
 struct Observations {
@@ -42,6 +44,7 @@ struct Observations {
   bool drill_range_error{false};
   bool rate_sequence_error{false};   ///< a rate frame's sample number was out of sequence
   bool drill_sequence_error{false};
+  bool actuator_fault{false};      ///< the actuator monitor found a faulty axis
   bool estimate_inconsistent{false};
   bool bus_off{false};
   bool overrun{false};             ///< the rate group skipped at least one cycle before this one

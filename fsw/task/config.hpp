@@ -5,6 +5,7 @@
 #include "fsw/common/linalg.hpp"
 #include "fsw/estimator/config.hpp"
 #include "fsw/massprops/config.hpp"
+#include "fsw/modes/actuator.hpp"
 #include "fsw/modes/faults.hpp"
 #include "fsw/modes/modes.hpp"
 
@@ -25,6 +26,7 @@ struct FswConfig {
   double sample_time_s{0.1};        ///< cycle period
   Limits limits{};
   modes::FaultConfig faults{};
+  modes::ActuatorConfig actuator{};
   modes::ModeConfig modes{};
   estimator::Config estimator{};
 };

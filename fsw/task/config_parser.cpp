@@ -145,6 +145,9 @@ void build_table(Table& t, FswConfig& c) {
   t.add("faults.drill_stale_cycles", Kind::kInt, &c.faults.drill_stale_cycles, false);
   t.add("faults.overrun_cycles_to_safe", Kind::kInt, &c.faults.overrun_cycles_to_safe, false);
   t.add("modes.recovery_cycles", Kind::kInt, &c.modes.recovery_cycles, false);
+  t.add("actuator.window_cycles", Kind::kInt, &c.actuator.window_cycles, false);
+  t.add("actuator.gain_tolerance", Kind::kReal, &c.actuator.gain_tolerance, false);
+  t.add("actuator.floor_Nms", Kind::kReal, &c.actuator.floor_Nms, false);
   estimator::Config& e = c.estimator;
   t.add("estimator.density_common_sigma", Kind::kReal, &e.density_common_sigma, false);
   t.add("estimator.density_zone_sigma", Kind::kReal, &e.density_zone_sigma, false);
@@ -233,6 +236,13 @@ bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
                      "fault cycle counts must be in [1, 1000]") &&
          check_range(err, t, "modes.recovery_cycles", modes::valid(c.modes),
                      "must be in [1, 10]") &&
+         check_range(err, t, "actuator.window_cycles",
+                     c.actuator.window_cycles >= 10 && c.actuator.window_cycles <= 10000,
+                     "must be in [10, 10000]") &&
+         check_range(err, t, "actuator.gain_tolerance",
+                     c.actuator.gain_tolerance > 0.0 && c.actuator.gain_tolerance < 1.0,
+                     "must be in (0, 1)") &&
+         check_range(err, t, "actuator.floor_Nms", c.actuator.floor_Nms > 0.0, "must be > 0") &&
          check_range(err, t, "estimator.density_common_sigma", e.density_common_sigma >= 0.0,
                      "must be >= 0") &&
          check_range(err, t, "estimator.density_zone_sigma", e.density_zone_sigma > 0.0,

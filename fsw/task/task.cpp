@@ -110,6 +110,7 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   s.controller = hinf::reset();
   s.torque_fb_Nm.setZero();
   s.faults = modes::FaultState{};
+  s.actuator = modes::ActuatorMonitor{};
   s.mode = modes::ModeState{};
   s.command_invalid_pending = false;
   s.drill_seen = false;
@@ -127,7 +128,8 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
     return r;
   }
   if (!estimator::valid(config.estimator) || !modes::valid(config.faults) ||
-      !modes::valid(config.modes) || !(config.sample_time_s > 0.0) ||
+      !modes::valid(config.modes) || !modes::valid(config.actuator) ||
+      !(config.sample_time_s > 0.0) ||
       !(config.prior.transfer.transit_time_s / config.sample_time_s <= estimator::kMaxHistory - 2)) {
     r.status = InitStatus::kBadTuning;
     return r;
@@ -226,11 +228,13 @@ Outputs step(State& s, const Inputs& in) {
   obs.overrun = in.missed_cycles > 0;
   obs.command_invalid = s.command_invalid_pending;
   obs.ground_e2e_error = in.ground.e2e_error || in.ground.range_error;
+  obs.actuator_fault = s.actuator.faulty_axes != 0;
   if (obs.overrun && s.overruns < 0xFFFFFFFFu) ++s.overruns;
 
   const modes::Command command = to_command(in.ground);
   if (command == modes::Command::kResetFaults) {
     modes::reset_latched(s.faults);
+    s.actuator = modes::ActuatorMonitor{};  // the ground has dealt with the actuators
     s.estimator.release_load_cells();  // used again from the next cycle's update
   }
   const std::uint32_t faults = modes::update(s.faults, c.faults, obs);
@@ -334,6 +338,15 @@ Outputs step(State& s, const Inputs& in) {
     invalid = true;
   }
   if (s.mode.mode != modes::Mode::kActive) torque.setZero();
+  // ---- Actuator monitor: active cycles with a rate, the command just made (MOD-30) ------
+  if (s.mode.mode == modes::Mode::kActive && rate_usable && !invalid) {
+    const massprops::MassProperties& mp = s.estimator.properties();
+    const modes::BodyState body{mp.inertia_G_kgm2, mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
+                                mp.h_rel_rate_Nm};
+    (void)modes::actuator_update(s.actuator, c.actuator, body, rate, torque, elapsed_s);
+  } else {
+    modes::actuator_reset(s.actuator);
+  }
   s.command_invalid_pending = invalid;
   if (s.cycles < 0xFFFFFFFFu) ++s.cycles;
 

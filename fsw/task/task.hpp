@@ -106,6 +106,7 @@ struct State {
   hinf::State controller{};
   Vec3 torque_fb_Nm{Vec3::Zero()};      ///< last feedback torque (held over a missing sample)
   modes::FaultState faults{};
+  modes::ActuatorMonitor actuator{};
   modes::ModeState mode{};
   bool command_invalid_pending{false};  ///< last cycle's command was non-finite
   bool drill_seen{false};     ///< a new drill sample has arrived since init

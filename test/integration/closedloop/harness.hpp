@@ -117,6 +117,7 @@ class ClosedLoop {
       if (r.codec.ok() && r.e2e != can::E2eStatus::kWrongCrc) torque = cmd.torque_Nm;
       ++commands_;
     }
+    torque = thruster_gain_.cwiseProduct(torque);  // a degraded or failed thruster axis
     applied_ = torque;
     if (t_ >= 0.0) {
       peak_rel_error_ = std::max(peak_rel_error_, (w - wr).norm() / omega0_.norm());
@@ -144,6 +145,9 @@ class ClosedLoop {
     if (task::init(*state_, cfg_, *design_).status != task::InitStatus::kOk)
       throw std::runtime_error("task init");
   }
+
+  /// From now on the thrusters give gain_i times the command on axis i.
+  void set_thruster_gain(const Vec3& gain) { thruster_gain_ = gain; }
 
   void run_until(double t_end_s, const Hook& hook = nullptr) {
     while (t_ < t_end_s - 0.5 * dt_) cycle(hook);
@@ -229,6 +233,7 @@ class ClosedLoop {
   can::E2eP01CheckState cmd_e2e_{};
   task::Outputs last_{};
   Vec3 applied_{Vec3::Zero()};
+  Vec3 thruster_gain_{Vec3::Ones()};
   double peak_rel_error_{0.0};
   double peak_torque_{0.0};
   int commands_{0};

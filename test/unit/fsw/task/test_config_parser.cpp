@@ -72,6 +72,9 @@ TEST(ConfigParser, RejectsBadInputWithLineAndKey) {
       {"torque", "limits.torque_limit_Nm = 1000 1000 1000", "limits.torque_limit_Nm = 1000 0 1000", -1,
        "limits.torque_limit_Nm", "(0, 1e4]"},
       {"period", "sample_time_s = 0.1", "sample_time_s = 0", -1, "sample_time_s", "(0, 10]"},
+      {"actuator window", "", "actuator.window_cycles = 5\n", last_line + 1, "actuator.window_cycles", "[10, 10000]"},
+      {"actuator tolerance", "", "actuator.gain_tolerance = 1.0\n", last_line + 1, "actuator.gain_tolerance", "(0, 1)"},
+      {"actuator floor", "", "actuator.floor_Nms = 0\n", last_line + 1, "actuator.floor_Nms", "> 0"},
       {"transit", "transfer.transit_time_s = 30.0", "transfer.transit_time_s = 200", -1,
        "transfer.transit_time_s", "1022"},
   };

@@ -435,6 +435,45 @@ TEST(TaskFaults, WarmRestartKeepsTheExtraction) {
   EXPECT_LT(loop.rel_error_now(), 2e-3);
 }
 
+// TSK-28: actuator faults (MOD-30). A thruster axis at 10 % of its gain, or all at 0.1 %, is
+// found by the actuator monitor within two windows and the task goes SAFE (zero torque)
+// until the ground resets the faults; the nominal extraction, start to end, never raises it.
+TEST(TaskFaults, DegradedThrusterIsDetected) {
+  {
+    ClosedLoop loop(LoopOptions{}, reference_fsw_config(), hinf::generated::kReference);
+    loop.run_until(1210.0);
+    EXPECT_EQ(loop.last().faults_latched & modes::kFaultActuator, 0u);
+    std::printf("nominal: %u actuator windows judged, none faulty\n", loop.fsw().actuator.windows);
+    EXPECT_GT(loop.fsw().actuator.windows, 20u);
+  }
+  const Vec3 one_axis_weak = [] {
+    ClosedLoop probe = active_loop();
+    int axis = 0;
+    probe.last().telemetry.torque_ff_Nm.cwiseAbs().maxCoeff(&axis);
+    Vec3 g = Vec3::Ones();
+    g(axis) = 0.1;
+    return g;
+  }();
+  for (const Vec3& gain : {one_axis_weak, Vec3(Vec3::Constant(0.001))}) {
+    ClosedLoop loop = active_loop();
+    loop.set_thruster_gain(gain);
+    const int window = loop.fsw().config.actuator.window_cycles;
+    int detected_after = 0;
+    for (int i = 1; i <= 2 * window + 1 && detected_after == 0; ++i) {
+      loop.cycle();
+      if ((loop.last().faults_active & modes::kFaultActuator) != 0u) detected_after = i;
+    }
+    std::printf("thruster gain %.3f %.3f %.3f: actuator fault after %d cycles\n", gain.x(),
+                gain.y(), gain.z(), detected_after);
+    EXPECT_GE(detected_after, 1) << gain.transpose();
+    EXPECT_LE(detected_after, 2 * window + 1);
+    EXPECT_EQ(loop.last().mode, Mode::kSafe);
+    EXPECT_EQ(loop.last().torque_Nm, Vec3::Zero());
+    loop.run_until(loop.t_s() + 5.0);
+    EXPECT_EQ(loop.last().mode, Mode::kSafe);  // stands until the ground resets
+  }
+}
+
 // TSK-19: the step is deterministic: two loops fed the same inputs produce bit-identical
 // commands and telemetry for every cycle, and re-running a cycle from a copy of the state
 // reproduces it.
