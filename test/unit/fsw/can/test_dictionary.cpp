@@ -369,9 +369,18 @@ TEST(Dictionary, ProtectedFramesPassTheReceiverCheck) {  // CAN-09
   E2eP01ProtectState tx2;
   CanFrame other;
   ASSERT_TRUE(encode_protected(DrillTelemetry{}, tx2, other).ok());
+  // A frame that cannot be this message is reported and leaves the check's state alone, as
+  // a wrong CRC does (TSK-26).
+  const E2eP01CheckState before = rx;
   const RxResult wrong = receive(&other, rx, out);
   EXPECT_EQ(wrong.codec.error, CodecError::kWrongId);
-  EXPECT_EQ(wrong.e2e, E2eStatus::kNoNewData);
+  EXPECT_EQ(wrong.e2e, E2eStatus::kBadArgument);
+  CanFrame shorter = f;
+  shorter.len = 12;
+  EXPECT_EQ(receive(&shorter, rx, out).codec.error, CodecError::kWrongLength);
+  EXPECT_EQ(rx.status, before.status);
+  EXPECT_EQ(rx.last_valid_counter, before.last_valid_counter);
+  EXPECT_EQ(rx.no_new_or_repeated_data_counter, before.no_new_or_repeated_data_counter);
 }
 
 TEST(Dictionary, E2eDataIdsAreUniqueAndEachFrameIsBoundToItsId) {  // CAN-09
