@@ -209,8 +209,11 @@ void Estimator::measurement_update(const DrillSample& s) {
   rejected_run_ = rejected ? std::min(rejected_run_ + 1, quarantine_cycles_) : 0;
   if (rejected_run_ >= quarantine_cycles_) quarantined_ = true;
   inconsistent_ = rejected || quarantined_;
-  // Never let an outlier, or cells that kept disagreeing, move the densities.
-  if (inconsistent_) return;
+  // Never let an outlier, or cells that kept disagreeing, move the densities. Nor let cells
+  // near zero do it: they cannot read below zero, so there they weigh mostly their own clipped
+  // noise, whose mean is not zero; the out-flow they see carries no density information
+  // until it stands well clear of that floor (EST-33).
+  if (inconsistent_ || !(predicted > kLearnAboveSigmas * lc)) return;
   // Kalman update with the gain K = P a / S: k+ = k + K nu, and P+ = P - (P a)(P a)^T / S,
   // the symmetric form of (1 - K a^T) P (exactly symmetric: pa_i pa_j = pa_j pa_i).
   for (int i = 0; i < n; ++i) {

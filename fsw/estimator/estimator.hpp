@@ -42,6 +42,10 @@ using ZoneMatrix = Eigen::Matrix<double, massprops::kMaxBoxes, massprops::kMaxBo
 /// quarantined (load_cells_quarantined()).
 inline constexpr double kQuarantineAfter_s = 5.0;
 
+/// The densities learn from the load cells once the predicted arrived mass exceeds this many
+/// load-cell sigmas (below, the non-negative cells mostly report their own noise).
+inline constexpr double kLearnAboveSigmas = 30.0;
+
 class Estimator {
  public:
   /// Validates the prior (massprops::Model::init) and the tuning against the period dt_s,

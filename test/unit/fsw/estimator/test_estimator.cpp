@@ -239,6 +239,41 @@ TEST(Estimator, SlowSensorIsDeadReckoned) {
   EXPECT_LT(worst_slow, 3.0 * worst_fast + 1e-4);
 }
 
+// EST-33: load cells that cannot read below zero (noise clipped at 0, as real cells report):
+// while the arrived mass is within a few tens of sigmas of zero the cells mostly weigh their
+// own noise, and the densities must not learn from it. With the correct prior the zone scales
+// stay within 10 % of 1 through the first arrivals (44 % when the cells' noise floor was
+// learned from; what is left is the first readings' own statistics); with the rock 30 %
+// lighter than the prior they still learn it by the end.
+TEST(Estimator, ClippedLoadCellsDoNotLearnNoise) {
+  for (const double factor : {1.0, 1.0 / 0.7}) {
+    Truth truth;
+    ASSERT_TRUE(truth.init(massprops::reference_config(), kDuration));
+    Estimator est;
+    ASSERT_TRUE(est.init(scaled_prior(factor, -1), Config{}, kDt).ok());
+    Noise noise;
+    double worst_early = 0.0;
+    const int n = static_cast<int>(kDuration / kDt);
+    for (int k = 1; k <= n; ++k) {
+      const double t = k * kDt;
+      DrillSample s = truth.sample(t);
+      s.stored_kg = std::max(0.0, s.stored_kg + noise.normal());
+      s.discarded_kg = std::max(0.0, s.discarded_kg + noise.normal());
+      ASSERT_EQ(est.update(&s), Status::kOk);
+      if (t <= 60.0) {
+        for (int z = 0; z < est.zone_count(); ++z)
+          worst_early = std::max(worst_early, std::abs(est.zone_scale(z) * factor - 1.0));
+      }
+    }
+    std::printf("prior x%.3f, clipped cells: worst zone-scale error t <= 60 s %.3e, crossed scale at end %.5f\n",
+                factor, worst_early, est.crossed_density_scale());
+    if (factor == 1.0) {
+      EXPECT_LT(worst_early, 0.1);
+    }
+    EXPECT_NEAR(est.crossed_density_scale() * factor, 1.0, 3e-3) << factor;
+  }
+}
+
 // EST-05: the per-zone prior mass extracted matches the model's core mass bookkeeping.
 TEST(Estimator, ExtractedPriorMassMatchesModel) {
   Estimator est;
