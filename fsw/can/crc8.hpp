@@ -8,7 +8,7 @@
 namespace spinhold::can {
 
 /// The bare CRC register after feeding data[0..len) into register value reg (no initial
-/// value, no final XOR): MSB first, one table lookup per byte.
+/// value, no final XOR): MSB first, table-driven (eight bytes per step).
 [[nodiscard]] std::uint8_t crc8_update(std::uint8_t reg, const std::uint8_t* data, std::size_t len);
 
 /// CRC-8 SAE J1850 of data[0..len). If first_call, the register starts at 0xFF and

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 
 #include "fsw/can/e2e_p01.hpp"
 #include "bsp/can_frame.hpp"
@@ -104,7 +105,7 @@ struct GroundCommand {
   std::uint32_t sequence{0};  ///< sender's command number
 };
 
-// ---- Tables -------------------------------------------------------------------------------
+// ---- Tables: docs/can/spinhold.dbc restated (test_dbc_sync, check_dbc_canmatrix.py) -------
 struct MessageDef {
   const char* name;        ///< DBC message name
   std::uint32_t id;
@@ -119,8 +120,132 @@ struct MessageDef {
 };
 
 inline constexpr std::size_t kMessageCount = 8;
+
+namespace table {
+
+inline constexpr double kU32Max = 4294967295.0;
+
+constexpr SignalDef crc(const char* name) {
+  return make_signal(name, 0, 8, false, 1.0, 0.0, 0.0, 255.0, "", SignalRole::kE2eCrc);
+}
+constexpr SignalDef counter(const char* name) {
+  return make_signal(name, 8, 4, false, 1.0, 0.0, 0.0, 14.0, "", SignalRole::kE2eCounter);
+}
+constexpr SignalDef u32(const char* name, std::uint16_t start) {
+  return make_signal(name, start, 32, false, 1.0, 0.0, 0.0, kU32Max, "", SignalRole::kData);
+}
+constexpr SignalDef data(const char* name, std::uint16_t start, std::uint8_t len, bool sgn,
+                         double factor, double min, double max, const char* unit) {
+  return make_signal(name, start, len, sgn, factor, 0.0, min, max, unit, SignalRole::kData);
+}
+
+// Receiver tolerance for periodic frames: one lost frame is OK-SOME-LOST (the tolerance
+// grows by one per cycle without data), more is WRONG-SEQUENCE followed by two SYNC frames.
+constexpr E2eP01Config p01(std::uint16_t data_id, std::uint16_t len_bytes, std::uint8_t sync_init,
+                           std::uint8_t max_no_new) {
+  E2eP01Config c{};
+  c.data_id = data_id;
+  c.data_id_mode = E2eDataIdMode::kBoth;
+  c.data_length_bits = static_cast<std::uint16_t>(len_bytes * 8);
+  c.crc_offset_bits = 0;
+  c.counter_offset_bits = 8;
+  c.data_id_nibble_offset_bits = 0;
+  c.max_delta_counter_init = 1;
+  c.max_no_new_or_repeated_data = max_no_new;
+  c.sync_counter_init = sync_init;
+  return c;
+}
+
+// Signal order: E2E fields first, then the decoded struct's fields in declaration order.
+inline constexpr SignalDef kTick[] = {
+    crc("TICK_CRC"), counter("TICK_Counter"), u32("TICK_Step", 16)};
+
+inline constexpr SignalDef kRate[] = {
+    crc("RATE_CRC"), counter("RATE_Counter"),
+    data("RATE_SensorOk", 12, 1, false, 1.0, 0.0, 1.0, ""),
+    u32("RATE_Sample", 16),
+    data("RATE_X", 48, 32, true, 1e-9, -2.0, 2.0, "rad/s"),
+    data("RATE_Y", 80, 32, true, 1e-9, -2.0, 2.0, "rad/s"),
+    data("RATE_Z", 112, 32, true, 1e-9, -2.0, 2.0, "rad/s")};
+
+inline constexpr SignalDef kDrill[] = {
+    crc("DRILL_CRC"), counter("DRILL_Counter"),
+    data("DRILL_State", 12, 4, false, 1.0, 0.0, 4.0, ""),
+    u32("DRILL_Sample", 16),
+    data("DRILL_CoreBottomPos", 48, 32, true, 1e-5, -20000.0, 20000.0, "m"),
+    data("DRILL_CoreBottomRate", 80, 32, true, 1e-8, -20.0, 20.0, "m/s"),
+    data("DRILL_StoredMass", 112, 32, false, 0.01, 0.0, 4e7, "kg"),
+    data("DRILL_DiscardedMass", 144, 32, false, 0.01, 0.0, 4e7, "kg")};
+
+inline constexpr SignalDef kTorque[] = {
+    crc("TRQ_CRC"), counter("TRQ_Counter"),
+    data("TRQ_Mode", 12, 4, false, 1.0, 0.0, 2.0, ""),
+    u32("TRQ_Cycle", 16),
+    data("TRQ_X", 48, 32, true, 1e-3, -2e6, 2e6, "N.m"),
+    data("TRQ_Y", 80, 32, true, 1e-3, -2e6, 2e6, "N.m"),
+    data("TRQ_Z", 112, 32, true, 1e-3, -2e6, 2e6, "N.m"),
+    data("TRQ_Saturated", 144, 3, false, 1.0, 0.0, 7.0, "")};
+
+inline constexpr SignalDef kStatus[] = {
+    crc("STAT_CRC"), counter("STAT_Counter"),
+    data("STAT_Mode", 12, 4, false, 1.0, 0.0, 2.0, ""),
+    u32("STAT_Cycle", 16), u32("STAT_Overruns", 48), u32("STAT_Faults", 80)};
+
+inline constexpr SignalDef kMassA[] = {
+    crc("MPA_CRC"), counter("MPA_Counter"),
+    u32("MPA_Cycle", 16),
+    data("MPA_Mass", 48, 32, false, 0.1, 0.0, 4e8, "kg"),
+    data("MPA_CgX", 80, 32, true, 1e-6, -2000.0, 2000.0, "m"),
+    data("MPA_CgY", 112, 32, true, 1e-6, -2000.0, 2000.0, "m"),
+    data("MPA_CgZ", 144, 32, true, 1e-6, -2000.0, 2000.0, "m"),
+    data("MPA_DensityScale", 176, 16, false, 1e-4, 0.0, 6.5535, "")};
+
+inline constexpr SignalDef kMassB[] = {
+    crc("MPB_CRC"), counter("MPB_Counter"),
+    u32("MPB_Cycle", 16),
+    data("MPB_Ixx", 48, 32, true, 10.0, -2e10, 2e10, "kg.m2"),
+    data("MPB_Iyy", 80, 32, true, 10.0, -2e10, 2e10, "kg.m2"),
+    data("MPB_Izz", 112, 32, true, 10.0, -2e10, 2e10, "kg.m2"),
+    data("MPB_Ixy", 144, 32, true, 10.0, -2e10, 2e10, "kg.m2"),
+    data("MPB_Ixz", 176, 32, true, 10.0, -2e10, 2e10, "kg.m2"),
+    data("MPB_Iyz", 208, 32, true, 10.0, -2e10, 2e10, "kg.m2")};
+
+inline constexpr SignalDef kGcmd[] = {
+    crc("GCMD_CRC"), counter("GCMD_Counter"),
+    data("GCMD_Command", 16, 8, false, 1.0, 0.0, 3.0, ""),
+    u32("GCMD_Sequence", 32)};
+
+template <std::size_t N>
+constexpr std::uint8_t count(const SignalDef (&)[N]) { return static_cast<std::uint8_t>(N); }
+
+// Ground command: sporadic, with a 1 Hz heartbeat, so up to 14 cycles without new data are
+// normal and no re-synchronisation phase (a command must act on its first valid frame).
+inline constexpr std::array<MessageDef, kMessageCount> kMessages = {{
+    {"LockstepTick", kIdLockstepTick, 8, true, "SIM", "FSW", 100,
+     p01(kIdLockstepTick, 8, 2, 2), kTick, count(kTick)},
+    {"RateTelemetry", kIdRateTelemetry, 20, true, "SIM", "FSW", 100,
+     p01(kIdRateTelemetry, 20, 2, 2), kRate, count(kRate)},
+    {"DrillTelemetry", kIdDrillTelemetry, 24, true, "SIM", "FSW", 100,
+     p01(kIdDrillTelemetry, 24, 2, 2), kDrill, count(kDrill)},
+    {"TorqueCommand", kIdTorqueCommand, 20, true, "FSW", "SIM,GROUND", 100,
+     p01(kIdTorqueCommand, 20, 2, 2), kTorque, count(kTorque)},
+    {"FswStatus", kIdFswStatus, 16, true, "FSW", "SIM,GROUND", 100,
+     p01(kIdFswStatus, 16, 2, 2), kStatus, count(kStatus)},
+    {"MassPropsA", kIdMassPropsA, 24, true, "FSW", "GROUND", 100,
+     p01(kIdMassPropsA, 24, 2, 2), kMassA, count(kMassA)},
+    // 32-byte FD frame; P01 protects at most 240 bits, i.e. bytes 0..29 (30, 31 are padding).
+    {"MassPropsB", kIdMassPropsB, 32, true, "FSW", "GROUND", 100,
+     p01(kIdMassPropsB, 30, 2, 2), kMassB, count(kMassB)},
+    {"GroundCommand", kIdGroundCommand, 8, true, "GROUND", "FSW", 0,
+     p01(kIdGroundCommand, 8, 0, 14), kGcmd, count(kGcmd)},
+}};
+
+}  // namespace table
+
 /// All messages, in identifier order.
-[[nodiscard]] const std::array<MessageDef, kMessageCount>& messages();
+[[nodiscard]] constexpr const std::array<MessageDef, kMessageCount>& messages() {
+  return table::kMessages;
+}
 /// The message with this identifier, or nullptr.
 [[nodiscard]] const MessageDef* find_message(std::uint32_t id);
 /// Identifiers of all messages (for receive filters).
@@ -222,7 +347,7 @@ concept Message = requires { MessageTraits<M>::index; };
 
 /// The table entry of a message type.
 template <Message M>
-[[nodiscard]] const MessageDef& def_of() { return messages()[MessageTraits<M>::index]; }
+[[nodiscard]] constexpr const MessageDef& def_of() { return table::kMessages[MessageTraits<M>::index]; }
 
 // ---- Codec over the table (no E2E): frame fields id/len/flags set, E2E bytes zero -----------
 /// Most data signals in one message.
@@ -230,13 +355,76 @@ inline constexpr std::size_t kMaxDataSignals = 8;
 /// A message's data signals as physical values, in table order (E2E signals left out).
 using SignalValues = std::array<double, kMaxDataSignals>;
 
-/// Encodes the data signals of table entry d from values. Every signal is range-checked;
-/// on error the frame content is unspecified and the result names the failing signal.
+namespace detail {
+// Where message I's data signals sit in its signal table, in table order.
+template <std::size_t I>
+constexpr auto data_signal_positions() {
+  constexpr const MessageDef& d = table::kMessages[I];
+  constexpr std::size_t n = [] {
+    std::size_t c = 0;
+    for (std::uint8_t i = 0; i < table::kMessages[I].signal_count; ++i) {
+      if (table::kMessages[I].signals[i].role == SignalRole::kData) ++c;
+    }
+    return c;
+  }();
+  std::array<std::uint8_t, n> pos{};
+  std::size_t k = 0;
+  for (std::uint8_t i = 0; i < d.signal_count; ++i) {
+    if (d.signals[i].role == SignalRole::kData) pos[k++] = i;
+  }
+  return pos;
+}
+
+constexpr CodecResult result(CodecError e, std::uint8_t signal) {
+  return e == CodecError::kNone ? CodecResult{} : CodecResult{e, static_cast<std::int8_t>(signal)};
+}
+}  // namespace detail
+
+/// Encodes the data signals of table entry I (messages()[I]) from values. Every signal is
+/// range-checked; on error the frame content is unspecified and the result names the failing
+/// signal. The loop over the table runs at compile time (one instantiation per message), so
+/// each signal's start bit, length, scale and limits are constants in the code.
+template <std::size_t I>
+[[nodiscard]] CodecResult encode_values(const SignalValues& values, CanFrame& out) {
+  constexpr const MessageDef& d = table::kMessages[I];
+  constexpr auto pos = detail::data_signal_positions<I>();
+  out = CanFrame{};
+  out.id = d.id;
+  out.len = d.len;
+  out.flags = d.fd ? std::uint8_t{kFlagFd} : std::uint8_t{0};
+  PayloadWords w{};
+  CodecResult r{};
+  // Signals in table order; the first error stops the message (&& stops the fold).
+  [&]<std::size_t... K>(std::index_sequence<K...>) {
+    static_cast<void>(((r = detail::result(encode_signal(d.signals[pos[K]], values[K], w), pos[K])).ok() && ...));
+  }(std::make_index_sequence<pos.size()>{});
+  to_bytes(w, d.len, out.data);
+  return r;
+}
+
+/// Checks identifier, length and format, then decodes every data signal of table entry I
+/// (raw value against its limits: enumerations against their defined values) into values.
+/// On error values is unspecified.
+template <std::size_t I>
+[[nodiscard]] CodecResult decode_values(const CanFrame& f, SignalValues& values) {
+  constexpr const MessageDef& d = table::kMessages[I];
+  constexpr auto pos = detail::data_signal_positions<I>();
+  if (f.id != d.id || f.is_extended()) return {CodecError::kWrongId, -1};
+  if (f.len != d.len) return {CodecError::kWrongLength, -1};
+  if (f.is_fd() != d.fd) return {CodecError::kWrongFormat, -1};
+  const PayloadWords w = to_words(f.data, d.len);
+  CodecResult r{};
+  [&]<std::size_t... K>(std::index_sequence<K...>) {
+    static_cast<void>(((r = detail::result(decode_signal(d.signals[pos[K]], w, values[K]), pos[K])).ok() && ...));
+  }(std::make_index_sequence<pos.size()>{});
+  return r;
+}
+
+/// encode_values<I> for the table entry d (an element of messages(); any other MessageDef is
+/// kWrongId), for code that walks the table at run time.
 [[nodiscard]] CodecResult encode_values(const MessageDef& d, const SignalValues& values,
                                         CanFrame& out);
-/// Checks identifier, length and format, then decodes every data signal (raw value against
-/// its limits: enumerations against their defined values) into values. On error values is
-/// unspecified.
+/// decode_values<I> for the table entry d (as encode_values).
 [[nodiscard]] CodecResult decode_values(const MessageDef& d, const CanFrame& f,
                                         SignalValues& values);
 
@@ -272,7 +460,7 @@ template <Message M>
     if (k < v.size()) v[k] = detail::to_phys(field);
     ++k;
   });
-  return encode_values(def_of<M>(), v, out);
+  return encode_values<MessageTraits<M>::index>(v, out);
 }
 
 /// A frame into m (see decode_values). m is written only when every signal is valid, so a
@@ -280,7 +468,7 @@ template <Message M>
 template <Message M>
 [[nodiscard]] CodecResult decode(const CanFrame& f, M& m) {
   SignalValues v{};
-  const CodecResult r = decode_values(def_of<M>(), f, v);
+  const CodecResult r = decode_values<MessageTraits<M>::index>(f, v);
   if (!r.ok()) return r;
   std::size_t k = 0;
   MessageTraits<M>::fields(m, [&](auto& field, auto&... mirrors) {

@@ -2,7 +2,14 @@
 // Generic DBC-style signal packing: little-endian (Intel, DBC "@1") bit fields, linear
 // scaling phys = raw * factor + offset, physical limits [min, max]. Out-of-range values are
 // reported, never clamped. Requirements: docs/sdd/can.md (CAN-xx).
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
+
+#include "bsp/can_frame.hpp"
 
 namespace spinhold::can {
 
@@ -68,26 +75,95 @@ struct CodecResult {
   [[nodiscard]] bool ok() const { return error == CodecError::kNone; }
 };
 
-/// Writes raw's low `length` bits to frame bits start_bit .. start_bit + length - 1 (no range
-/// checks beyond the field; data must hold the field). Other bits are left unchanged.
-/// Intel layout: bit k of the raw value sits at frame bit start_bit + k, frame bit b being
-/// bit (b % 8) of byte b / 8.
-void put_raw(std::uint8_t* data, std::uint16_t start_bit, std::uint8_t length, std::uint64_t raw);
+/// A frame payload as eight little-endian 64-bit words: frame bit b (bit b % 8 of byte b / 8,
+/// the Intel layout) is bit b % 64 of word b / 64. A field of up to 64 bits lies in one word
+/// or straddles two, so it is read and written with whole-word shifts and masks.
+using PayloadWords = std::array<std::uint64_t, kMaxFdLen / 8>;
+
+// Every spinhold target (x86-64, aarch64, armhf) is little-endian, so a payload word is a
+// plain copy of its eight bytes. A big-endian port would swap the bytes in the two functions
+// below.
+static_assert(std::endian::native == std::endian::little, "payload words assume little-endian");
+
+/// The first ceil(len_bytes / 8) words of bytes (the rest zero). len_bytes <= kMaxFdLen.
+[[nodiscard]] inline PayloadWords to_words(const std::array<std::uint8_t, kMaxFdLen>& bytes,
+                                           std::size_t len_bytes = kMaxFdLen) {
+  PayloadWords w{};
+  std::memcpy(w.data(), bytes.data(), 8 * ((len_bytes + 7) / 8));
+  return w;
+}
+
+/// Writes the first ceil(len_bytes / 8) words into bytes (whole words: up to 7 bytes past
+/// len_bytes). len_bytes <= kMaxFdLen.
+inline void to_bytes(const PayloadWords& w, std::size_t len_bytes,
+                     std::array<std::uint8_t, kMaxFdLen>& bytes) {
+  std::memcpy(bytes.data(), w.data(), 8 * ((len_bytes + 7) / 8));
+}
+
+[[nodiscard]] constexpr std::uint64_t field_mask(std::uint8_t length) {
+  return length >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << length) - 1u;
+}
+
+/// Writes raw's low `length` bits (1..64) to frame bits start_bit .. start_bit + length - 1,
+/// which must lie in the payload (< 512). Other bits are left unchanged. Intel layout: bit k
+/// of the raw value sits at frame bit start_bit + k.
+constexpr void put_raw(PayloadWords& w, std::uint16_t start_bit, std::uint8_t length,
+                       std::uint64_t raw) {
+  const std::size_t i = start_bit / 64u;
+  const unsigned shift = start_bit % 64u;
+  const std::uint64_t mask = field_mask(length);
+  raw &= mask;
+  w[i] = (w[i] & ~(mask << shift)) | (raw << shift);
+  if (shift + length > 64u) {  // the field's top bits start word i + 1 (shift > 0 here)
+    w[i + 1] = (w[i + 1] & ~(mask >> (64u - shift))) | (raw >> (64u - shift));
+  }
+}
 
 /// Reads the field put_raw writes (zero-extended).
-[[nodiscard]] std::uint64_t get_raw(const std::uint8_t* data, std::uint16_t start_bit,
-                                    std::uint8_t length);
+[[nodiscard]] constexpr std::uint64_t get_raw(const PayloadWords& w, std::uint16_t start_bit,
+                                              std::uint8_t length) {
+  const std::size_t i = start_bit / 64u;
+  const unsigned shift = start_bit % 64u;
+  std::uint64_t raw = w[i] >> shift;
+  if (shift + length > 64u) raw |= w[i + 1] << (64u - shift);
+  return raw & field_mask(length);
+}
 
 /// Smallest and largest raw integers allowed by the signal's physical limits.
 [[nodiscard]] constexpr std::int64_t raw_min(const SignalDef& s) { return s.raw_lo; }
 [[nodiscard]] constexpr std::int64_t raw_max(const SignalDef& s) { return s.raw_hi; }
 
-/// Physical value -> raw field in data: raw = round((phys - offset) / factor), half away from
-/// zero. Error (data untouched) if phys is not finite, or beyond a limit by half a step or more.
-[[nodiscard]] CodecError encode_signal(const SignalDef& s, double phys, std::uint8_t* data);
+/// Physical value -> raw field in w: raw = round((phys - offset) / factor), half away from
+/// zero. Error (w untouched) if phys is not finite, or beyond a limit by half a step or more.
+/// Inline so that a signal known at compile time folds to constants (dictionary.hpp).
+[[nodiscard]] inline CodecError encode_signal(const SignalDef& s, double phys, PayloadWords& w) {
+  // Division, not multiplication by 1 / factor: the decimal factors are not powers of two,
+  // so the product would round differently from the quotient near half steps.
+  const double raw_d = (phys - s.offset) / s.factor;
+  // Within half a step of a limit is rounding to the resolution, not clamping. NaN and
+  // infinities fail the comparison too; only then is the reason told apart.
+  if (!(raw_d > static_cast<double>(raw_min(s)) - 0.5) ||
+      !(raw_d < static_cast<double>(raw_max(s)) + 0.5)) {
+    return std::isfinite(phys) ? CodecError::kOutOfRange : CodecError::kNotFinite;
+  }
+  // In range, so |raw_d| < 2^63: the rounding cannot overflow.
+  put_raw(w, s.start_bit, s.length, static_cast<std::uint64_t>(round_to_int64(raw_d)));
+  return CodecError::kNone;
+}
 
-/// Raw field in data -> phys = raw * factor + offset. Error (phys untouched) if the raw value
+/// Raw field in w -> phys = raw * factor + offset. Error (phys untouched) if the raw value
 /// is beyond the signal's limits.
-[[nodiscard]] CodecError decode_signal(const SignalDef& s, const std::uint8_t* data, double& phys);
+[[nodiscard]] inline CodecError decode_signal(const SignalDef& s, const PayloadWords& w,
+                                              double& phys) {
+  const std::uint64_t u = get_raw(w, s.start_bit, s.length);
+  std::int64_t raw = static_cast<std::int64_t>(u);
+  if (s.is_signed) {  // sign-extend: the field's top bit to bit 63, then back (arithmetic)
+    const unsigned unused = 64u - s.length;
+    raw = static_cast<std::int64_t>(u << unused) >> unused;
+  }
+  if (raw < raw_min(s) || raw > raw_max(s)) return CodecError::kOutOfRange;
+  phys = static_cast<double>(raw) * s.factor + s.offset;
+  return CodecError::kNone;
+}
 
 }  // namespace spinhold::can

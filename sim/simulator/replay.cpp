@@ -24,7 +24,7 @@ std::string describe(const can::CanFrame& f) {
 
 // Physical value of a signal as the DBC defines it (raw little-endian field, sign, scaling).
 double physical(const can::SignalDef& sig, const can::CanFrame& f) {
-  const std::uint64_t raw = can::get_raw(f.data.data(), sig.start_bit, sig.length);
+  const std::uint64_t raw = can::get_raw(can::to_words(f.data), sig.start_bit, sig.length);
   std::int64_t v = static_cast<std::int64_t>(raw);
   if (sig.is_signed && sig.length < 64 && (raw >> (sig.length - 1)) != 0)
     v = static_cast<std::int64_t>(raw | (~std::uint64_t{0} << sig.length));

@@ -334,7 +334,9 @@ TEST(Dictionary, DecodeReportsFrameAndSignalErrors) {  // CAN-06
   EXPECT_EQ(e.error, CodecError::kOutOfRange);
   EXPECT_STREQ(def_of<TorqueCommand>().signals[e.signal].name, "TRQ_Mode");
   g = f;
-  put_raw(g.data.data(), 80, 32, 0x7FFFFFFFu);  // TRQ_Y raw 2^31-1 > 2e9
+  PayloadWords w = to_words(g.data);
+  put_raw(w, 80, 32, 0x7FFFFFFFu);  // TRQ_Y raw 2^31-1 > 2e9
+  to_bytes(w, g.len, g.data);
   t.cycle = 555;
   e = decode(g, t);
   EXPECT_EQ(e.error, CodecError::kOutOfRange);

@@ -18,16 +18,18 @@ using namespace spinhold::can;
 TEST(Signal, PutGetRawRoundTripAtEveryOffsetAndLength) {  // CAN-03
   for (int start = 0; start < 64; ++start) {
     for (int len = 1; len <= 64 && start + len <= 128; ++len) {
-      std::array<std::uint8_t, 16> d{};
+      std::array<std::uint8_t, kMaxFdLen> d{};
       d.fill(0xA5);
       const std::uint64_t mask = len == 64 ? ~0ull : ((1ull << len) - 1);
       const std::uint64_t v = 0x9E3779B97F4A7C15ull & mask;
       const auto before = d;
-      put_raw(d.data(), static_cast<std::uint16_t>(start), static_cast<std::uint8_t>(len), v);
-      ASSERT_EQ(get_raw(d.data(), static_cast<std::uint16_t>(start), static_cast<std::uint8_t>(len)), v)
+      PayloadWords w = to_words(d);
+      put_raw(w, static_cast<std::uint16_t>(start), static_cast<std::uint8_t>(len), v);
+      ASSERT_EQ(get_raw(w, static_cast<std::uint16_t>(start), static_cast<std::uint8_t>(len)), v)
           << start << "/" << len;
+      to_bytes(w, kMaxFdLen, d);
       // Bits outside the field are untouched.
-      for (int b = 0; b < 128; ++b) {
+      for (int b = 0; b < 8 * kMaxFdLen; ++b) {
         if (b >= start && b < start + len) continue;
         ASSERT_EQ((d[b / 8] >> (b % 8)) & 1, (before[b / 8] >> (b % 8)) & 1) << b;
       }
@@ -52,10 +54,12 @@ TEST(Signal, BitFieldsMatchBitByBitReferenceAnywhereInAnFdFrame) {  // CAN-03
       std::array<std::uint8_t, kMaxFdLen> a{}, b{};
       for (std::size_t i = 0; i < a.size(); ++i) a[i] = b[i] = static_cast<std::uint8_t>(rng());
       const std::uint64_t raw = rng() >> (64 - len);
-      put_raw(a.data(), start, len, raw);
+      PayloadWords w = to_words(a);
+      put_raw(w, start, len, raw);
+      to_bytes(w, kMaxFdLen, a);
       ref_put_raw(b.data(), start, len, raw);
       ASSERT_EQ(a, b) << start << "/" << int(len);
-      ASSERT_EQ(get_raw(a.data(), start, len), raw) << start << "/" << int(len);
+      ASSERT_EQ(get_raw(to_words(b), start, len), raw) << start << "/" << int(len);
     }
   }
 }
@@ -94,14 +98,26 @@ TEST(Signal, RoundingIsLlround) {  // CAN-04
 }
 
 TEST(Signal, IntelLayoutIsLittleEndian) {  // CAN-03
-  std::array<std::uint8_t, 8> d{};
-  put_raw(d.data(), 16, 32, 0x11223344u);
+  std::array<std::uint8_t, kMaxFdLen> d{};
+  PayloadWords w{};
+  put_raw(w, 16, 32, 0x11223344u);
+  put_raw(w, 12, 4, 0xB);
+  put_raw(w, 60, 8, 0xC3);  // straddles words 0 and 1: bytes 7 and 8
+  to_bytes(w, 16, d);
   EXPECT_EQ(d[2], 0x44);
   EXPECT_EQ(d[3], 0x33);
   EXPECT_EQ(d[4], 0x22);
   EXPECT_EQ(d[5], 0x11);
-  put_raw(d.data(), 12, 4, 0xB);
   EXPECT_EQ(d[1], 0xB0);
+  EXPECT_EQ(d[7], 0x30);
+  EXPECT_EQ(d[8], 0x0C);
+  // Whole words, and nothing past the length asked for.
+  EXPECT_EQ(w[0], 0x30001122'3344B000ull);
+  d.fill(0xEE);
+  to_bytes(w, 5, d);
+  EXPECT_EQ(d[7], 0x30);
+  EXPECT_EQ(d[8], 0xEE);
+  EXPECT_EQ(to_words(d, 5)[1], 0u);
 }
 
 // Every data signal of the dictionary at its limits, one step inside and at a mid value
@@ -114,25 +130,25 @@ TEST(Signal, EverySignalRoundTripsAtLimitsAndResolution) {  // CAN-04, CAN-05
       const double values[] = {s.min, s.max, s.min + s.factor, s.max - s.factor,
                                std::floor((s.min + s.max) / 2 / s.factor) * s.factor};
       for (double v : values) {
-        std::array<std::uint8_t, 64> d{};
-        ASSERT_EQ(encode_signal(s, v, d.data()), CodecError::kNone) << v;
+        PayloadWords d{};
+        ASSERT_EQ(encode_signal(s, v, d), CodecError::kNone) << v;
         double back = 0;
-        ASSERT_EQ(decode_signal(s, d.data(), back), CodecError::kNone) << v;
+        ASSERT_EQ(decode_signal(s, d, back), CodecError::kNone) << v;
         EXPECT_NEAR(back, v, s.factor * 1e-6) << v;
       }
-      std::array<std::uint8_t, 64> d{};
-      EXPECT_EQ(encode_signal(s, s.max + 0.4 * s.factor, d.data()), CodecError::kNone);
-      EXPECT_EQ(encode_signal(s, s.max + 0.6 * s.factor, d.data()), CodecError::kOutOfRange) << s.max;
-      EXPECT_EQ(encode_signal(s, s.min - 0.6 * s.factor, d.data()), CodecError::kOutOfRange);
-      EXPECT_EQ(encode_signal(s, std::numeric_limits<double>::quiet_NaN(), d.data()), CodecError::kNotFinite);
-      EXPECT_EQ(encode_signal(s, std::numeric_limits<double>::infinity(), d.data()), CodecError::kNotFinite);
+      PayloadWords d{};
+      EXPECT_EQ(encode_signal(s, s.max + 0.4 * s.factor, d), CodecError::kNone);
+      EXPECT_EQ(encode_signal(s, s.max + 0.6 * s.factor, d), CodecError::kOutOfRange) << s.max;
+      EXPECT_EQ(encode_signal(s, s.min - 0.6 * s.factor, d), CodecError::kOutOfRange);
+      EXPECT_EQ(encode_signal(s, std::numeric_limits<double>::quiet_NaN(), d), CodecError::kNotFinite);
+      EXPECT_EQ(encode_signal(s, std::numeric_limits<double>::infinity(), d), CodecError::kNotFinite);
       // A step of one resolution is seen: v and v + factor decode differently.
-      std::array<std::uint8_t, 64> a{}, b{};
-      ASSERT_EQ(encode_signal(s, s.min, a.data()), CodecError::kNone);
-      ASSERT_EQ(encode_signal(s, s.min + s.factor, b.data()), CodecError::kNone);
+      PayloadWords a{}, b{};
+      ASSERT_EQ(encode_signal(s, s.min, a), CodecError::kNone);
+      ASSERT_EQ(encode_signal(s, s.min + s.factor, b), CodecError::kNone);
       double va = 0, vb = 0;
-      ASSERT_EQ(decode_signal(s, a.data(), va), CodecError::kNone);
-      ASSERT_EQ(decode_signal(s, b.data(), vb), CodecError::kNone);
+      ASSERT_EQ(decode_signal(s, a, va), CodecError::kNone);
+      ASSERT_EQ(decode_signal(s, b, vb), CodecError::kNone);
       EXPECT_NEAR(vb - va, s.factor, s.factor * 1e-6);
     }
   }
@@ -146,14 +162,14 @@ TEST(Signal, RawBeyondLimitsIsReportedOnDecode) {  // CAN-06
                                                  : (std::int64_t{1} << s.length) - 1;
       if (raw_max(s) >= field_max) continue;  // the field cannot hold more than the limit
       SCOPED_TRACE(s.name);
-      std::array<std::uint8_t, 64> d{};
-      put_raw(d.data(), s.start_bit, s.length, static_cast<std::uint64_t>(raw_max(s) + 1));
+      PayloadWords d{};
+      put_raw(d, s.start_bit, s.length, static_cast<std::uint64_t>(raw_max(s) + 1));
       double v = 12345.0;
-      EXPECT_EQ(decode_signal(s, d.data(), v), CodecError::kOutOfRange);
+      EXPECT_EQ(decode_signal(s, d, v), CodecError::kOutOfRange);
       EXPECT_EQ(v, 12345.0);
       if (s.is_signed) {
-        put_raw(d.data(), s.start_bit, s.length, static_cast<std::uint64_t>(raw_min(s) - 1));
-        EXPECT_EQ(decode_signal(s, d.data(), v), CodecError::kOutOfRange);
+        put_raw(d, s.start_bit, s.length, static_cast<std::uint64_t>(raw_min(s) - 1));
+        EXPECT_EQ(decode_signal(s, d, v), CodecError::kOutOfRange);
       }
     }
   }
