@@ -1,48 +1,6 @@
 #include "fsw/can/crc8.hpp"
 
-#include <array>
-
 namespace spinhold::can {
-namespace {
-
-using Table = std::array<std::uint8_t, 256>;
-
-// kTables[0][x]: the register after shifting byte x through the polynomial division (8
-// steps), the classic CRC-8 byte table. kTables[k][x]: the register after byte x and then k
-// zero bytes (a zero byte takes register r to kTables[0][r]).
-constexpr std::array<Table, 8> make_tables() {
-  std::array<Table, 8> t{};
-  for (unsigned i = 0; i < 256; ++i) {
-    auto c = static_cast<std::uint8_t>(i);
-    for (int b = 0; b < 8; ++b) {
-      c = (c & 0x80u) != 0 ? static_cast<std::uint8_t>((c << 1) ^ 0x1Du)
-                           : static_cast<std::uint8_t>(c << 1);
-    }
-    t[0][i] = c;
-  }
-  for (std::size_t k = 1; k < t.size(); ++k) {
-    for (std::size_t i = 0; i < 256; ++i) t[k][i] = t[0][t[k - 1][i]];
-  }
-  return t;
-}
-constexpr std::array<Table, 8> kTables = make_tables();
-
-}  // namespace
-
-std::uint8_t crc8_update(std::uint8_t reg, const std::uint8_t* data, std::size_t len) {
-  // Eight bytes per step ("slicing by eight"). The CRC is linear, so the register after eight
-  // bytes is the XOR of each byte's contribution, byte j followed by 7 - j zero bytes, with
-  // the incoming register folded into byte 0. The eight lookups are independent loads, where
-  // the byte-at-a-time loop is a chain of eight dependent ones.
-  std::size_t i = 0;
-  for (; i + 8 <= len; i += 8) {
-    std::uint8_t next = kTables[7][static_cast<std::uint8_t>(reg ^ data[i])];
-    for (std::size_t j = 1; j < 8; ++j) next ^= kTables[7 - j][data[i + j]];
-    reg = next;
-  }
-  for (; i < len; ++i) reg = kTables[0][static_cast<std::uint8_t>(reg ^ data[i])];
-  return reg;
-}
 
 std::uint8_t crc8_sae_j1850(const std::uint8_t* data, std::size_t len, std::uint8_t start_value,
                             bool first_call) {

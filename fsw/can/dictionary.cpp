@@ -75,10 +75,5 @@ bool protect(E2eP01ProtectState& state, CanFrame& frame) {
   return e2e_p01_protect(d->e2e, state, frame.data.data());
 }
 
-E2eStatus check(const MessageDef& def, E2eP01CheckState& state, const CanFrame* frame) {
-  if (frame == nullptr) return e2e_p01_check(def.e2e, state, nullptr, false);
-  if (frame->len < def.e2e.data_length_bits / 8) return E2eStatus::kBadArgument;
-  return e2e_p01_check(def.e2e, state, frame->data.data(), true);
-}
 
 }  // namespace spinhold::can

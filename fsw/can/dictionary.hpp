@@ -375,8 +375,9 @@ constexpr auto data_signal_positions() {
   return pos;
 }
 
-constexpr CodecResult result(CodecError e, std::uint8_t signal) {
-  return e == CodecError::kNone ? CodecResult{} : CodecResult{e, static_cast<std::int8_t>(signal)};
+// Keeps the first error of a message's signals (in table order) in r.
+inline void keep_first(CodecResult& r, CodecError e, std::uint8_t signal) {
+  if (r.ok() && e != CodecError::kNone) r = {e, static_cast<std::int8_t>(signal)};
 }
 }  // namespace detail
 
@@ -394,9 +395,9 @@ template <std::size_t I>
   out.flags = d.fd ? std::uint8_t{kFlagFd} : std::uint8_t{0};
   PayloadWords w{};
   CodecResult r{};
-  // Signals in table order; the first error stops the message (&& stops the fold).
+  // Every signal, in table order (the first error is the one reported).
   [&]<std::size_t... K>(std::index_sequence<K...>) {
-    static_cast<void>(((r = detail::result(encode_signal(d.signals[pos[K]], values[K], w), pos[K])).ok() && ...));
+    (detail::keep_first(r, encode_signal(d.signals[pos[K]], values[K], w), pos[K]), ...);
   }(std::make_index_sequence<pos.size()>{});
   to_bytes(w, d.len, out.data);
   return r;
@@ -415,7 +416,7 @@ template <std::size_t I>
   const PayloadWords w = to_words(f.data, d.len);
   CodecResult r{};
   [&]<std::size_t... K>(std::index_sequence<K...>) {
-    static_cast<void>(((r = detail::result(decode_signal(d.signals[pos[K]], w, values[K]), pos[K])).ok() && ...));
+    (detail::keep_first(r, decode_signal(d.signals[pos[K]], w, values[K]), pos[K]), ...);
   }(std::make_index_sequence<pos.size()>{});
   return r;
 }
@@ -492,7 +493,11 @@ void split(const MassPropsEstimate& e, MassPropsA& a, MassPropsB& b);
 
 /// One receive cycle of the message's P01 check. frame == nullptr: nothing new this cycle.
 /// A frame shorter than the protected length is kBadArgument.
-E2eStatus check(const MessageDef& def, E2eP01CheckState& state, const CanFrame* frame);
+inline E2eStatus check(const MessageDef& def, E2eP01CheckState& state, const CanFrame* frame) {
+  if (frame == nullptr) return e2e_p01_check(def.e2e, state, nullptr, false);
+  if (frame->len < def.e2e.data_length_bits / 8) return E2eStatus::kBadArgument;
+  return e2e_p01_check(def.e2e, state, frame->data.data(), true);
+}
 
 /// Outcome of receiving one message in one cycle.
 struct RxResult {

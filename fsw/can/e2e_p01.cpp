@@ -1,32 +1,8 @@
 #include "fsw/can/e2e_p01.hpp"
 
-#include <cstddef>
-
-#include "fsw/can/crc8.hpp"
-
 namespace spinhold::can {
+namespace detail {
 namespace {
-
-constexpr std::uint8_t kCounterModulo = kE2eP01MaxCounter + 1;
-
-std::uint8_t read_nibble(const std::uint8_t* data, std::uint16_t offset_bits) {
-  const std::uint8_t byte = data[offset_bits / 8];
-  return (offset_bits % 8) == 0 ? static_cast<std::uint8_t>(byte & 0x0Fu)
-                                : static_cast<std::uint8_t>((byte >> 4) & 0x0Fu);
-}
-
-void write_nibble(std::uint8_t* data, std::uint16_t offset_bits, std::uint8_t value) {
-  std::uint8_t& byte = data[offset_bits / 8];
-  if ((offset_bits % 8) == 0) {
-    byte = static_cast<std::uint8_t>((byte & 0xF0u) | (value & 0x0Fu));
-  } else {
-    byte = static_cast<std::uint8_t>((byte & 0x0Fu) | ((value & 0x0Fu) << 4));
-  }
-}
-
-bool check_state_valid(const E2eP01CheckState& s) {
-  return s.last_valid_counter <= kE2eP01MaxCounter && s.max_delta_counter <= kE2eP01MaxCounter;
-}
 
 void count_no_new_or_repeated(E2eP01CheckState& s) {
   if (s.no_new_or_repeated_data_counter < kE2eP01MaxCounter) {
@@ -54,48 +30,8 @@ E2eStatus accept_in_sequence(const E2eP01Config& cfg, E2eP01CheckState& s, std::
 
 }  // namespace
 
-std::uint8_t e2e_p01_crc(const E2eP01Config& cfg, std::uint8_t counter, const std::uint8_t* data) {
-  // The CRC runs over [data ID byte(s), data without the CRC byte] from a zero register
-  // with no final XOR (Crc_CalculateCRC8 with start value 0xFF, not first call, chained).
-  std::uint8_t id[2] = {static_cast<std::uint8_t>(cfg.data_id & 0xFFu),
-                        static_cast<std::uint8_t>(cfg.data_id >> 8)};
-  std::size_t id_len = 2;
-  switch (cfg.data_id_mode) {
-    case E2eDataIdMode::kBoth: break;
-    case E2eDataIdMode::kAlt:
-      if (counter % 2 != 0) id[0] = id[1];
-      id_len = 1;
-      break;
-    case E2eDataIdMode::kLow: id_len = 1; break;
-    case E2eDataIdMode::kNibble: id[1] = 0; break;  // the high byte is sent in the data instead
-  }
-  const std::size_t crc_byte = cfg.crc_offset_bits / 8u;
-  const std::size_t len_bytes = cfg.data_length_bits / 8u;
-  std::uint8_t reg = crc8_update(0, id, id_len);
-  reg = crc8_update(reg, data, crc_byte);
-  return crc8_update(reg, data + crc_byte + 1, len_bytes - crc_byte - 1);
-}
-
-bool e2e_p01_protect(const E2eP01Config& cfg, E2eP01ProtectState& state, std::uint8_t* data) {
-  if (data == nullptr || !e2e_p01_config_valid(cfg) || state.counter > kE2eP01MaxCounter) {
-    return false;
-  }
-  write_nibble(data, cfg.counter_offset_bits, state.counter);
-  if (cfg.data_id_mode == E2eDataIdMode::kNibble) {
-    write_nibble(data, cfg.data_id_nibble_offset_bits,
-                 static_cast<std::uint8_t>((cfg.data_id >> 8) & 0x0Fu));
-  }
-  data[cfg.crc_offset_bits / 8] = e2e_p01_crc(cfg, state.counter, data);
-  state.counter = static_cast<std::uint8_t>((state.counter + 1u) % kCounterModulo);
-  return true;
-}
-
-E2eStatus e2e_p01_check(const E2eP01Config& cfg, E2eP01CheckState& state,
-                        const std::uint8_t* data, bool new_data) {
-  if (!e2e_p01_config_valid(cfg) || !check_state_valid(state) || (new_data && data == nullptr)) {
-    return E2eStatus::kBadArgument;
-  }
-  E2eP01CheckState& s = state;
+E2eStatus e2e_p01_advance(const E2eP01Config& cfg, E2eP01CheckState& s, bool new_data,
+                          bool data_ok, std::uint8_t rx_counter) {
   // The tolerance grows by one for every cycle since the last valid data.
   if (s.max_delta_counter < kE2eP01MaxCounter) {
     ++s.max_delta_counter;
@@ -105,13 +41,7 @@ E2eStatus e2e_p01_check(const E2eP01Config& cfg, E2eP01CheckState& state,
     s.status = E2eStatus::kNoNewData;
     return s.status;
   }
-  const std::uint8_t rx_counter = read_nibble(data, cfg.counter_offset_bits);
-  const bool crc_ok = data[cfg.crc_offset_bits / 8] == e2e_p01_crc(cfg, rx_counter, data);
-  const bool nibble_ok =
-      cfg.data_id_mode != E2eDataIdMode::kNibble ||
-      read_nibble(data, cfg.data_id_nibble_offset_bits) == ((cfg.data_id >> 8) & 0x0Fu);
-  // A sender never emits counter 15 (the error value): treat it like corrupted data.
-  if (!crc_ok || !nibble_ok || rx_counter > kE2eP01MaxCounter) {
+  if (!data_ok) {
     s.status = E2eStatus::kWrongCrc;
     return s.status;
   }
@@ -142,9 +72,7 @@ E2eStatus e2e_p01_check(const E2eP01Config& cfg, E2eP01CheckState& state,
   return s.status;
 }
 
-std::uint8_t e2e_p01_read_counter(const E2eP01Config& cfg, const std::uint8_t* data) {
-  return read_nibble(data, cfg.counter_offset_bits);
-}
+}  // namespace detail
 
 const char* to_string(E2eStatus s) {
   switch (s) {

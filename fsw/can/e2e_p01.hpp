@@ -3,8 +3,10 @@
 // protected bytes, a 4-bit alive counter 0..14, and the receiver's status machine with
 // MaxDeltaCounter, repetition/no-new-data counting and counter re-synchronisation.
 // Design note and requirements: docs/sdd/e2e.md (E2E-xx).
+#include <cstddef>
 #include <cstdint>
 
+#include "fsw/can/crc8.hpp"
 
 namespace spinhold::can {
 
@@ -98,5 +100,92 @@ E2eStatus e2e_p01_check(const E2eP01Config& cfg, E2eP01CheckState& state,
 
 /// Reads the alive counter nibble of a protected buffer.
 [[nodiscard]] std::uint8_t e2e_p01_read_counter(const E2eP01Config& cfg, const std::uint8_t* data);
+
+// ---- Definitions: inline, so that a configuration known at compile time (the frame
+// dictionary's) folds its checks and lengths into constants.
+namespace detail {
+inline constexpr std::uint8_t kCounterModulo = kE2eP01MaxCounter + 1;
+
+inline std::uint8_t read_nibble(const std::uint8_t* data, std::uint16_t offset_bits) {
+  const std::uint8_t byte = data[offset_bits / 8];
+  return (offset_bits % 8) == 0 ? static_cast<std::uint8_t>(byte & 0x0Fu)
+                                : static_cast<std::uint8_t>((byte >> 4) & 0x0Fu);
+}
+
+inline void write_nibble(std::uint8_t* data, std::uint16_t offset_bits, std::uint8_t value) {
+  std::uint8_t& byte = data[offset_bits / 8];
+  if ((offset_bits % 8) == 0) {
+    byte = static_cast<std::uint8_t>((byte & 0xF0u) | (value & 0x0Fu));
+  } else {
+    byte = static_cast<std::uint8_t>((byte & 0x0Fu) | ((value & 0x0Fu) << 4));
+  }
+}
+
+inline bool check_state_valid(const E2eP01CheckState& s) {
+  return s.last_valid_counter <= kE2eP01MaxCounter && s.max_delta_counter <= kE2eP01MaxCounter;
+}
+
+// The receiver's status machine after one cycle's data was examined: new_data false for
+// nothing received; data_ok false for a wrong CRC, data ID nibble or counter value.
+E2eStatus e2e_p01_advance(const E2eP01Config& cfg, E2eP01CheckState& s, bool new_data,
+                          bool data_ok, std::uint8_t rx_counter);
+}  // namespace detail
+
+inline std::uint8_t e2e_p01_crc(const E2eP01Config& cfg, std::uint8_t counter, const std::uint8_t* data) {
+  // The CRC runs over [data ID byte(s), data without the CRC byte] from a zero register
+  // with no final XOR (Crc_CalculateCRC8 with start value 0xFF, not first call, chained).
+  std::uint8_t id[2] = {static_cast<std::uint8_t>(cfg.data_id & 0xFFu),
+                        static_cast<std::uint8_t>(cfg.data_id >> 8)};
+  std::size_t id_len = 2;
+  switch (cfg.data_id_mode) {
+    case E2eDataIdMode::kBoth: break;
+    case E2eDataIdMode::kAlt:
+      if (counter % 2 != 0) id[0] = id[1];
+      id_len = 1;
+      break;
+    case E2eDataIdMode::kLow: id_len = 1; break;
+    case E2eDataIdMode::kNibble: id[1] = 0; break;  // the high byte is sent in the data instead
+  }
+  const std::size_t crc_byte = cfg.crc_offset_bits / 8u;
+  const std::size_t len_bytes = cfg.data_length_bits / 8u;
+  std::uint8_t reg = crc8_update(0, id, id_len);
+  reg = crc8_update(reg, data, crc_byte);
+  return crc8_update(reg, data + crc_byte + 1, len_bytes - crc_byte - 1);
+}
+
+inline bool e2e_p01_protect(const E2eP01Config& cfg, E2eP01ProtectState& state, std::uint8_t* data) {
+  if (data == nullptr || !e2e_p01_config_valid(cfg) || state.counter > kE2eP01MaxCounter) {
+    return false;
+  }
+  detail::write_nibble(data, cfg.counter_offset_bits, state.counter);
+  if (cfg.data_id_mode == E2eDataIdMode::kNibble) {
+    detail::write_nibble(data, cfg.data_id_nibble_offset_bits,
+                 static_cast<std::uint8_t>((cfg.data_id >> 8) & 0x0Fu));
+  }
+  data[cfg.crc_offset_bits / 8] = e2e_p01_crc(cfg, state.counter, data);
+  state.counter = static_cast<std::uint8_t>((state.counter + 1u) % detail::kCounterModulo);
+  return true;
+}
+
+inline E2eStatus e2e_p01_check(const E2eP01Config& cfg, E2eP01CheckState& state,
+                               const std::uint8_t* data, bool new_data) {
+  if (!e2e_p01_config_valid(cfg) || !detail::check_state_valid(state) ||
+      (new_data && data == nullptr)) {
+    return E2eStatus::kBadArgument;
+  }
+  if (!new_data) return detail::e2e_p01_advance(cfg, state, false, false, 0);
+  const std::uint8_t rx_counter = detail::read_nibble(data, cfg.counter_offset_bits);
+  const bool crc_ok = data[cfg.crc_offset_bits / 8] == e2e_p01_crc(cfg, rx_counter, data);
+  const bool nibble_ok =
+      cfg.data_id_mode != E2eDataIdMode::kNibble ||
+      detail::read_nibble(data, cfg.data_id_nibble_offset_bits) == ((cfg.data_id >> 8) & 0x0Fu);
+  // A sender never emits counter 15 (the error value): treat it like corrupted data.
+  const bool data_ok = crc_ok && nibble_ok && rx_counter <= kE2eP01MaxCounter;
+  return detail::e2e_p01_advance(cfg, state, true, data_ok, rx_counter);
+}
+
+inline std::uint8_t e2e_p01_read_counter(const E2eP01Config& cfg, const std::uint8_t* data) {
+  return detail::read_nibble(data, cfg.counter_offset_bits);
+}
 
 }  // namespace spinhold::can
