@@ -35,7 +35,8 @@ inline constexpr std::array<Table, 8> kTables = make_tables();
 /// The bare CRC register after feeding data[0..len) into register value reg (no initial
 /// value, no final XOR): MSB first, table-driven (eight bytes per step).
 /// Inline, so that lengths known at compile time fold.
-[[nodiscard]] inline std::uint8_t crc8_update(std::uint8_t reg, const std::uint8_t* data, std::size_t len) {
+[[nodiscard]] inline std::uint8_t crc8_update(std::uint8_t reg, const std::uint8_t* data,
+                                              std::size_t len) {
   // Eight bytes per step ("slicing by eight"). The CRC is linear, so the register after eight
   // bytes is the XOR of each byte's contribution, byte j followed by 7 - j zero bytes, with
   // the incoming register folded into byte 0. The eight lookups are independent loads, where

@@ -35,7 +35,8 @@ namespace {
 template <class F, std::size_t... I>
 CodecResult for_entry(const MessageDef& d, F&& f, std::index_sequence<I...>) {
   CodecResult r{CodecError::kWrongId, -1};
-  static_cast<void>(((&d == &table::kMessages[I] ? (r = f.template operator()<I>(), true) : false) || ...));
+  static_cast<void>(
+      ((&d == &table::kMessages[I] ? (r = f.template operator()<I>(), true) : false) || ...));
   return r;
 }
 }  // namespace

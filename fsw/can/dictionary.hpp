@@ -347,7 +347,9 @@ concept Message = requires { MessageTraits<M>::index; };
 
 /// The table entry of a message type.
 template <Message M>
-[[nodiscard]] constexpr const MessageDef& def_of() { return table::kMessages[MessageTraits<M>::index]; }
+[[nodiscard]] constexpr const MessageDef& def_of() {
+  return table::kMessages[MessageTraits<M>::index];
+}
 
 // ---- Codec over the table (no E2E): frame fields id/len/flags set, E2E bytes zero -----------
 /// Most data signals in one message.

@@ -131,7 +131,8 @@ E2eStatus e2e_p01_advance(const E2eP01Config& cfg, E2eP01CheckState& s, bool new
                           bool data_ok, std::uint8_t rx_counter);
 }  // namespace detail
 
-inline std::uint8_t e2e_p01_crc(const E2eP01Config& cfg, std::uint8_t counter, const std::uint8_t* data) {
+inline std::uint8_t e2e_p01_crc(const E2eP01Config& cfg, std::uint8_t counter,
+                                const std::uint8_t* data) {
   // The CRC runs over [data ID byte(s), data without the CRC byte] from a zero register
   // with no final XOR (Crc_CalculateCRC8 with start value 0xFF, not first call, chained).
   std::uint8_t id[2] = {static_cast<std::uint8_t>(cfg.data_id & 0xFFu),
@@ -153,14 +154,15 @@ inline std::uint8_t e2e_p01_crc(const E2eP01Config& cfg, std::uint8_t counter, c
   return crc8_update(reg, data + crc_byte + 1, len_bytes - crc_byte - 1);
 }
 
-inline bool e2e_p01_protect(const E2eP01Config& cfg, E2eP01ProtectState& state, std::uint8_t* data) {
+inline bool e2e_p01_protect(const E2eP01Config& cfg, E2eP01ProtectState& state,
+                            std::uint8_t* data) {
   if (data == nullptr || !e2e_p01_config_valid(cfg) || state.counter > kE2eP01MaxCounter) {
     return false;
   }
   detail::write_nibble(data, cfg.counter_offset_bits, state.counter);
   if (cfg.data_id_mode == E2eDataIdMode::kNibble) {
     detail::write_nibble(data, cfg.data_id_nibble_offset_bits,
-                 static_cast<std::uint8_t>((cfg.data_id >> 8) & 0x0Fu));
+                         static_cast<std::uint8_t>((cfg.data_id >> 8) & 0x0Fu));
   }
   data[cfg.crc_offset_bits / 8] = e2e_p01_crc(cfg, state.counter, data);
   state.counter = static_cast<std::uint8_t>((state.counter + 1u) % detail::kCounterModulo);
