@@ -121,8 +121,10 @@ Status step(const Design& d, const State& state, const Vec3& rate_error_radps,
   // Anti-windup: the observer and W1 see what was actually applied.
   //   u_s' = W1d⁻¹ (τ_sat − W1c x_w);  x̂⁺ = A x̂ + B u_s' + H r;  x_w⁺ = Ha x_w + Hb τ_sat
   const Vec3 u_s_applied = view<Mat33>(d.w1_d_inv) * (torque_sat - view<Mat33>(d.w1_c) * x_w);
+  // lazyProduct: the 12 x 12 product coefficient by coefficient, unrolled for the fixed size,
+  // instead of Eigen's general matrix-vector kernel (its default above the unrolling limit).
   State s;
-  Eigen::Map<VecN>(s.observer.data()) = view<MatN>(d.obs_a) * xhat +
+  Eigen::Map<VecN>(s.observer.data()) = view<MatN>(d.obs_a).lazyProduct(xhat) +
                                         view<MatN3>(d.obs_b) * u_s_applied +
                                         view<MatN3>(d.obs_h) * r;
   s.w1 = view<Mat33>(d.hanus_a) * x_w + view<Mat33>(d.hanus_b) * torque_sat;
