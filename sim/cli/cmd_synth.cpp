@@ -21,13 +21,14 @@ void register_synth(CLI::App& app) {
   sub->add_option("--out", *out, "output directory (report.json, report.md, plots, header)")
       ->required();
   sub->callback([design, out]() {
+    synth::Plotter plots = synth::start_plots();  // gnuplot starts up while the design runs
     synth::SynthResult r;
     try {
       r = synth::synthesize(synth::parse_design_file(*design));
     } catch (const synth::SynthError& e) {
       throw InputError(e.what());
     }
-    synth::write_outputs(r, *out);
+    synth::write_outputs(r, *out, plots);
     std::cout << "synth: " << r.spec.name << ": discrete gamma_min = " << r.disc.gamma_min
               << ", epsilon_max = " << r.disc.eps_max << ", ||N||inf = " << r.disc.n_norm.norm
               << "; wrote " << *out << "\n";

@@ -6,6 +6,8 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "sim/synth/slicot.hpp"
+
 namespace spinhold::synth {
 namespace {
 
@@ -27,10 +29,8 @@ NormResult bs_continuous(const StateSpace& g, double tol) {
   const Index m = g.inputs();
   const Index p = g.outputs();
   NormResult r;
-  auto sig = [&](double w) {
-    const MatrixXcd lhs = cd(0.0, w) * MatrixXcd::Identity(n, n) - g.a.cast<cd>();
-    return sigma_max_of(g.c * lhs.partialPivLu().solve(g.b.cast<cd>()) + g.d.cast<cd>());
-  };
+  FrequencyResponse response(g);
+  auto sig = [&](double w) { return sigma_max_of(response(w)); };
 
   // Initial lower bound: ω = ∞ (D), ω = 0 and the pole with the largest |Im/Re|/|λ|.
   double gl = sigma_max_of(g.d.cast<cd>());
@@ -136,6 +136,41 @@ NormResult bs_continuous(const StateSpace& g, double tol) {
 }
 
 }  // namespace
+
+FrequencyResponse::FrequencyResponse(const StateSpace& g)
+    : h_(g.a), b_(g.b), c_(g.c), d_(g.d), ts_(g.ts) {
+  if (g.order() == 0) {
+    return;
+  }
+  // Discrete: zI − A = (z − 1)I − (A − I). A sampled system's A is I + O(T); reducing A − I
+  // (exact: Sterbenz) keeps the rounding of the similarity relative to ‖A − I‖ rather than to
+  // 1, which at ωT ~ 1e-7 next to poles at z = 1 is the difference between 1e-11 and 1e-5.
+  if (discrete()) {
+    h_.diagonal().array() -= 1.0;
+  }
+  // The reduction happens on a first evaluation; |f| beyond ‖A‖₁ is no eigenvalue, so fI − A
+  // is regular there and the call cannot stop before reducing.
+  MatrixXcd unused;
+  const double f = 2.0 * (h_.cwiseAbs().colwise().sum().maxCoeff() + 1.0);
+  if (!slicot::tb05ad(false, cd(f, 0.0), h_, b_, c_, unused)) {
+    throw std::logic_error("FrequencyResponse: TB05AD found fI - A singular beyond the spectrum");
+  }
+}
+
+Eigen::MatrixXcd FrequencyResponse::operator()(double w) {
+  if (h_.rows() == 0) {
+    return d_.cast<cd>();
+  }
+  // z − 1 = e^{jωT} − 1 without cancellation: −2 sin²(ωT/2) + j sin ωT.
+  const double half = 0.5 * w * ts_;
+  const cd s = discrete() ? cd(-2.0 * std::sin(half) * std::sin(half), std::sin(w * ts_)) : cd(0.0, w);
+  MatrixXcd g;
+  if (!slicot::tb05ad(true, s, h_, b_, c_, g)) {
+    return MatrixXcd::Constant(d_.rows(), d_.cols(), cd(std::numeric_limits<double>::quiet_NaN(), 0.0));
+  }
+  g += d_.cast<cd>();
+  return g;
+}
 
 Eigen::MatrixXcd freq(const StateSpace& g, double w) {
   const Index n = g.order();

@@ -25,7 +25,28 @@ struct StateSpace {
   [[nodiscard]] bool discrete() const { return ts > 0.0; }
 };
 
-/// Frequency response at ω [rad/s]: C (sI − A)⁻¹ B + D with s = jω, or z = e^{jωT}.
+/// Frequency responses of one system at many frequencies: A is reduced once to upper
+/// Hessenberg form by an orthogonal similarity (SLICOT TB05AD), after which each response
+/// costs O(n²(m + p)) instead of an LU of sI − A. The similarity's rounding (relative to ‖A‖,
+/// discrete: to ‖A − I‖) moves a defective pole by O(√ε): next to one, as in a series
+/// connection of integrators at ω ≪ 1, use freq(), whose LU keeps A's exact zeros. At a pole
+/// (sI − A exactly singular) every entry is NaN. One object is not for concurrent use.
+class FrequencyResponse {
+ public:
+  explicit FrequencyResponse(const StateSpace& g);
+  /// C (sI − A)⁻¹ B + D with s = jω (continuous) or z = e^{jωT} (discrete), ω in rad/s.
+  Eigen::MatrixXcd operator()(double w_radps);
+  [[nodiscard]] bool discrete() const { return ts_ > 0.0; }
+  [[nodiscard]] double sample_time_s() const { return ts_; }
+
+ private:
+  Eigen::MatrixXd h_, b_, c_;  ///< Q'AQ (discrete: Q'(A − I)Q; upper Hessenberg), Q'B, CQ
+  Eigen::MatrixXd d_;
+  double ts_{0.0};
+};
+
+/// Frequency response at ω [rad/s]: C (sI − A)⁻¹ B + D with s = jω, or z = e^{jωT}, by an LU
+/// of sI − A.
 Eigen::MatrixXcd freq(const StateSpace& g, double w_radps);
 /// Largest singular value of the frequency response.
 double sigma_max(const StateSpace& g, double w_radps);

@@ -27,17 +27,30 @@ std::vector<double> grid(const SynthResult& r, bool discrete, int n) {
   return log_grid(w0, w1, n);
 }
 
-// Sensitivity at the plant input (at = input) or output, negative-feedback loop L = −KG / −GK.
-MatrixXcd sens(const StateSpace& g, const StateSpace& k, double w, bool at_input) {
-  const MatrixXcd gj = freq(g, w);
-  const MatrixXcd kj = freq(k, w);
-  const MatrixXcd l = at_input ? MatrixXcd(-kj * gj) : MatrixXcd(-gj * kj);
-  return (MatrixXcd::Identity(l.rows(), l.cols()) + l).inverse();
-}
-
-cd loop_at_a_time(const StateSpace& g, const StateSpace& k, double w, bool at_input, int i) {
-  return 1.0 / sens(g, k, w, at_input)(i, i) - 1.0;
-}
+// The physical loop of plant G and controller K (positive feedback u = K y), both 3 × 3. The
+// margins take the responses from freq() (an LU per ω): their low-frequency crossings, at
+// |L| ~ 1e6 next to the integrators, need its accuracy (see FrequencyResponse).
+struct Loop {
+  const StateSpace& plant;
+  const StateSpace& controller;
+  Loop(const StateSpace& g, const StateSpace& k) : plant(g), controller(k) {
+    if (g.inputs() != 3 || g.outputs() != 3 || k.inputs() != 3 || k.outputs() != 3) {
+      throw std::logic_error("margins: plant and controller must be 3 x 3 (three spin axes)");
+    }
+  }
+  [[nodiscard]] Eigen::Matrix3cd g(double w) const { return freq(plant, w); }
+  [[nodiscard]] Eigen::Matrix3cd k(double w) const { return freq(controller, w); }
+  // Sensitivity at the plant input (at_input) or output of the negative-feedback loop
+  // L = −KG / −GK.
+  [[nodiscard]] Eigen::Matrix3cd sens(double w, bool at_input) const {
+    const Eigen::Matrix3cd gj = g(w);
+    const Eigen::Matrix3cd kj = k(w);
+    return (Eigen::Matrix3cd::Identity() - (at_input ? Eigen::Matrix3cd(kj * gj) : Eigen::Matrix3cd(gj * kj)))
+        .inverse();
+  }
+  // Loop i alone with the other two closed: 1/S_ii − 1.
+  [[nodiscard]] cd loop_at_a_time(double w, bool at_input, int i) const { return 1.0 / sens(w, at_input)(i, i) - 1.0; }
+};
 
 double db(double x) { return 20.0 * std::log10(x); }
 
@@ -59,13 +72,13 @@ double refine(F f, double w0, double w1) {
 }
 
 // s_grid: the sensitivity on that side at each ω of ws (computed once for the three loops).
-LoopMargins scalar_margins(const StateSpace& g, const StateSpace& k, bool at_input, int i,
-                           const std::vector<double>& ws, const std::vector<MatrixXcd>& s_grid) {
+LoopMargins scalar_margins(const Loop& loop, bool at_input, int i, const std::vector<double>& ws,
+                           const std::vector<Eigen::Matrix3cd>& s_grid) {
   LoopMargins m;
   m.gain_margin_lower_db = -kInf;
   m.gain_margin_upper_db = kInf;
   m.phase_margin_deg = kInf;
-  auto l = [&](double w) { return loop_at_a_time(g, k, w, at_input, i); };
+  auto l = [&](double w) { return loop.loop_at_a_time(w, at_input, i); };
   // The loop gain k·L meets −1 where L crosses the negative real axis, at k = 1/|L|: an
   // increase (k > 1) if |L| < 1, a reduction (k < 1) if |L| > 1; the margin on each side is the
   // nearest such k. L is real at ω = 0 (and at Nyquist, discrete): crossings there count too.
@@ -81,8 +94,8 @@ LoopMargins scalar_margins(const StateSpace& g, const StateSpace& k, bool at_inp
     }
   };
   crossing(l(0.0));
-  if (g.discrete()) {
-    crossing(l(kPi / g.ts));
+  if (loop.plant.discrete()) {
+    crossing(l(kPi / loop.plant.ts));
   }
   double worst_st = 0.0;
   auto on_grid = [&](std::size_t j) { return 1.0 / s_grid[j](i, i) - 1.0; };  // = l(ws[j])
@@ -183,18 +196,9 @@ std::string fmt(double v, int prec = 7) {
   return buf;
 }
 
-// One singular-value plot: continuous (solid) and discrete (dashed) curves on their grids.
-struct SvPlot {
-  std::string stem, title;
-  std::vector<double> wc;
-  std::vector<Eigen::VectorXd> sv_c;
-  std::vector<double> wd;
-  std::vector<Eigen::VectorXd> sv_d;
-};
-
 // Gnuplot data block $<kind><index>: ω, then σ_i in dB.
 void write_block(std::ostream& f, char kind, std::size_t index, const std::vector<double>& ws,
-                 const std::vector<Eigen::VectorXd>& sv) {
+                 const std::vector<Eigen::Vector3d>& sv) {
   f << "$" << kind << index << " << EOD\n";
   char buf[32];
   for (std::size_t i = 0; i < ws.size(); ++i) {
@@ -209,79 +213,101 @@ void write_block(std::ostream& f, char kind, std::size_t index, const std::vecto
   f << "EOD\n";
 }
 
-// All plots from one gnuplot script (data inline), one gnuplot process.
-void run_gnuplot(const std::filesystem::path& dir, const std::vector<SvPlot>& plots) {
-  const std::filesystem::path gp = dir / "plots.gp";
-  {
-    std::ofstream f(gp);
-    f << "set terminal pngcairo size 900,560 noenhanced font ',10'\n"
-      << "set logscale x\nset grid\nset key outside right\n"
-      << "set xlabel 'frequency [rad/s]'\nset ylabel 'singular values [dB]'\nset format x '1e%T'\n"
-      // s1..s3 in three distinct colours; continuous wide and translucent, discrete thin and
-      // dashed (dashtype renders in pngcairo) on top, so both stay visible where they coincide.
-      << "set linetype 1 lc rgb '#0072b2'\nset linetype 2 lc rgb '#d55e00'\n"
-      << "set linetype 3 lc rgb '#009e73'\n"
-      << "set linetype 4 lc rgb '#990072b2'\nset linetype 5 lc rgb '#99d55e00'\n"
-      << "set linetype 6 lc rgb '#99009e73'\n";
-    for (std::size_t p = 0; p < plots.size(); ++p) {
-      const SvPlot& pl = plots[p];
-      write_block(f, 'c', p, pl.wc, pl.sv_c);
-      write_block(f, 'd', p, pl.wd, pl.sv_d);
-      const double w_lo = std::min(pl.wc.front(), pl.wd.front());
-      const double w_hi = std::max(pl.wc.back(), pl.wd.back());
-      f << "set output '" << (dir / (pl.stem + ".png")).string() << "'\n"
-        << "set title '" << pl.title << "'\n"
-        << "set xrange [" << w_lo << ":" << w_hi << "]\n"
-        << "plot";
-      const Index n = pl.sv_c.empty() ? 0 : pl.sv_c[0].size();
-      for (Index j = 0; j < n; ++j) {
-        f << (j == 0 ? " " : ", ") << "$c" << p << " using 1:" << j + 2 << " with lines lt " << j + 4
-          << " lw 5 title 'continuous s" << j + 1 << "'";
-      }
-      for (Index j = 0; j < n; ++j) {
-        f << ", $d" << p << " using 1:" << j + 2 << " with lines lt " << j + 1
-          << " lw 1.5 dashtype (10,5) title 'discrete s" << j + 1 << "'";
-      }
-      f << "\n";
-    }
+// The settings every plot of the run shares (sent when gnuplot starts).
+const char* const kPlotPreamble =
+    "set terminal pngcairo size 900,560 noenhanced font ',10'\n"
+    "set logscale x\nset grid\nset key outside right\n"
+    "set xlabel 'frequency [rad/s]'\nset ylabel 'singular values [dB]'\nset format x '1e%T'\n"
+    // s1..s3 in three distinct colours; continuous wide and translucent, discrete thin and
+    // dashed (dashtype renders in pngcairo) on top, so both stay visible where they coincide.
+    "set linetype 1 lc rgb '#0072b2'\nset linetype 2 lc rgb '#d55e00'\n"
+    "set linetype 3 lc rgb '#009e73'\n"
+    "set linetype 4 lc rgb '#990072b2'\nset linetype 5 lc rgb '#99d55e00'\n"
+    "set linetype 6 lc rgb '#99009e73'\n";
+
+// One singular-value plot as gnuplot commands: continuous (solid) and discrete (dashed)
+// curves on their grids, data inline.
+std::string sv_plot(const std::filesystem::path& dir, std::size_t index, const std::string& stem,
+                    const std::string& title, const std::vector<double>& wc,
+                    const std::vector<Eigen::Vector3d>& sv_c, const std::vector<double>& wd,
+                    const std::vector<Eigen::Vector3d>& sv_d) {
+  std::ostringstream f;
+  write_block(f, 'c', index, wc, sv_c);
+  write_block(f, 'd', index, wd, sv_d);
+  const double w_lo = std::min(wc.front(), wd.front());
+  const double w_hi = std::max(wc.back(), wd.back());
+  f << "set output '" << (dir / (stem + ".png")).string() << "'\n"
+    << "set title '" << title << "'\n"
+    << "set xrange [" << w_lo << ":" << w_hi << "]\n"
+    << "plot";
+  for (int j = 0; j < 3; ++j) {
+    f << (j == 0 ? " " : ", ") << "$c" << index << " using 1:" << j + 2 << " with lines lt " << j + 4
+      << " lw 5 title 'continuous s" << j + 1 << "'";
   }
-  const std::string cmd = "gnuplot '" + gp.string() + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  std::filesystem::remove(gp);
-  if (rc != 0) {
-    throw std::runtime_error("gnuplot failed on " + gp.string() + " (is gnuplot-nox installed?)");
+  for (int j = 0; j < 3; ++j) {
+    f << ", $d" << index << " using 1:" << j + 2 << " with lines lt " << j + 1
+      << " lw 1.5 dashtype (10,5) title 'discrete s" << j + 1 << "'";
   }
+  f << "\n";
+  return f.str();
+}
+
+// The five plots' singular values on one grid: G, Gs, the loop gain −GK and S, T at the
+// output. Each system's responses come from one Hessenberg reduction.
+struct PlotCurves {
+  std::vector<Eigen::Vector3d> g, gs, l, s, t;
+};
+PlotCurves plot_curves(const std::vector<double>& ws, const StateSpace& plant, const StateSpace& gs,
+                       const StateSpace& k) {
+  FrequencyResponse g_response(plant);
+  FrequencyResponse k_response(k);
+  FrequencyResponse gs_response(gs);
+  PlotCurves c;
+  auto sv = [](const Eigen::Matrix3cd& m) {
+    return Eigen::Vector3d(Eigen::JacobiSVD<Eigen::Matrix3cd>(m).singularValues());
+  };
+  for (const double w : ws) {
+    const Eigen::Matrix3cd gj = g_response(w);
+    const Eigen::Matrix3cd kj = k_response(w);
+    const Eigen::Matrix3cd lj = -gj * kj;
+    const Eigen::Matrix3cd sj = (Eigen::Matrix3cd::Identity() + lj).inverse();
+    c.g.push_back(sv(gj));
+    c.gs.push_back(sv(gs_response(w)));
+    c.l.push_back(sv(lj));
+    c.s.push_back(sv(sj));
+    c.t.push_back(sv(Eigen::Matrix3cd::Identity() - sj));
+  }
+  return c;
 }
 
 }  // namespace
 
 MarginReport margins(const StateSpace& g, const StateSpace& k) {
   MarginReport mr;
+  Loop loop(g, k);
   const double w_lo = 1e-8;
   const double w_hi = g.discrete() ? kPi / g.ts * 0.999999 : 1e3;
   const std::vector<double> ws = log_grid(w_lo, w_hi, 3000);
-  std::vector<MatrixXcd> s_in, s_out;  // sens(g, k, w, true / false) on the grid
+  std::vector<Eigen::Matrix3cd> s_in, s_out;  // loop.sens(w, true / false) on the grid
   s_in.reserve(ws.size());
   s_out.reserve(ws.size());
   for (const double w : ws) {
-    const MatrixXcd gj = freq(g, w);
-    const MatrixXcd kj = freq(k, w);
-    const MatrixXcd l_in = -kj * gj;
-    const MatrixXcd l_out = -gj * kj;
-    s_in.push_back((MatrixXcd::Identity(l_in.rows(), l_in.cols()) + l_in).inverse());
-    s_out.push_back((MatrixXcd::Identity(l_out.rows(), l_out.cols()) + l_out).inverse());
+    const Eigen::Matrix3cd gj = loop.g(w);
+    const Eigen::Matrix3cd kj = loop.k(w);
+    s_in.push_back((Eigen::Matrix3cd::Identity() - kj * gj).inverse());
+    s_out.push_back((Eigen::Matrix3cd::Identity() - gj * kj).inverse());
   }
   for (int i = 0; i < 3; ++i) {
-    mr.input[i] = scalar_margins(g, k, true, i, ws, s_in);
-    mr.output[i] = scalar_margins(g, k, false, i, ws, s_out);
+    mr.input[i] = scalar_margins(loop, true, i, ws, s_in);
+    mr.output[i] = scalar_margins(loop, false, i, ws, s_out);
   }
   double wi = 0.0;
   double wo = 0.0;
   for (std::size_t j = 0; j < ws.size(); ++j) {
     for (int side = 0; side < 2; ++side) {
-      const MatrixXcd& s = side == 0 ? s_in[j] : s_out[j];
-      const MatrixXcd smt = 2.0 * s - MatrixXcd::Identity(s.rows(), s.cols());   // S − T
-      const double v = Eigen::JacobiSVD<MatrixXcd>(smt).singularValues()(0);
+      const Eigen::Matrix3cd& s = side == 0 ? s_in[j] : s_out[j];
+      const Eigen::Matrix3cd smt = 2.0 * s - Eigen::Matrix3cd::Identity();   // S − T
+      const double v = Eigen::JacobiSVD<Eigen::Matrix3cd>(smt).singularValues()(0);
       (side == 0 ? wi : wo) = std::max(side == 0 ? wi : wo, v);
     }
   }
@@ -356,40 +382,34 @@ nlohmann::json report_json(const SynthResult& r) {
   return j;
 }
 
+Plotter start_plots() { return Plotter(kPlotPreamble); }
+
 void write_outputs(const SynthResult& r, const std::string& dir_s) {
+  Plotter plotter = start_plots();
+  write_outputs(r, dir_s, plotter);
+}
+
+void write_outputs(const SynthResult& r, const std::string& dir_s, Plotter& plotter) {
   namespace fs = std::filesystem;
   const fs::path dir(dir_s);
   fs::create_directories(dir);
-  const nlohmann::json j = report_json(r);
 
-  // Plots: G, Gs, loop gain, S and T (output side), continuous solid, discrete dashed.
+  // Plots first, so that gnuplot draws them while the report is computed: G, Gs, loop gain,
+  // S and T (output side), continuous solid, discrete dashed.
   const std::vector<double> wc = grid(r, false, 300);
   const std::vector<double> wd = grid(r, true, 300);
   const StateSpace pd = sampled_plant(r.plant, r.balance, r.spec.sample_time_s, r.spec.computation_delay);
-  auto sv = [](const std::vector<double>& ws, auto fn) {
-    std::vector<Eigen::VectorXd> out;
-    for (const double w : ws) {
-      out.push_back(Eigen::JacobiSVD<MatrixXcd>(fn(w)).singularValues());
-    }
-    return out;
-  };
-  auto g_c = [&](double w) { return freq(r.plant, w); };
-  auto g_d = [&](double w) { return freq(pd, w); };
-  auto gs_c = [&](double w) { return freq(r.cont.gs, w); };
-  auto gs_d = [&](double w) { return freq(r.disc.gs, w); };
-  auto l_c = [&](double w) { return MatrixXcd(-freq(r.plant, w) * freq(r.k_cont, w)); };
-  auto l_d = [&](double w) { return MatrixXcd(-freq(pd, w) * freq(r.k_disc, w)); };
-  auto s_c = [&](double w) { return sens(r.plant, r.k_cont, w, false); };
-  auto s_d = [&](double w) { return sens(pd, r.k_disc, w, false); };
-  auto t_c = [&](double w) { MatrixXcd s = s_c(w); return MatrixXcd(MatrixXcd::Identity(3, 3) - s); };
-  auto t_d = [&](double w) { MatrixXcd s = s_d(w); return MatrixXcd(MatrixXcd::Identity(3, 3) - s); };
-  run_gnuplot(dir, {{"sv_plant", "plant G (torque to rate error)", wc, sv(wc, g_c), wd, sv(wd, g_d)},
-                    {"sv_shaped", "shaped plant Gs = W2 G W1", wc, sv(wc, gs_c), wd, sv(wd, gs_d)},
-                    {"sv_loop", "loop gain -G K (output)", wc, sv(wc, l_c), wd, sv(wd, l_d)},
-                    {"sv_sensitivity", "output sensitivity S", wc, sv(wc, s_c), wd, sv(wd, s_d)},
-                    {"sv_complementary", "complementary sensitivity T", wc, sv(wc, t_c), wd,
-                     sv(wd, t_d)}});
+  {
+    const PlotCurves c = plot_curves(wc, r.plant, r.cont.gs, r.k_cont);
+    const PlotCurves d = plot_curves(wd, pd, r.disc.gs, r.k_disc);
+    plotter.send(sv_plot(dir, 0, "sv_plant", "plant G (torque to rate error)", wc, c.g, wd, d.g));
+    plotter.send(sv_plot(dir, 1, "sv_shaped", "shaped plant Gs = W2 G W1", wc, c.gs, wd, d.gs));
+    plotter.send(sv_plot(dir, 2, "sv_loop", "loop gain -G K (output)", wc, c.l, wd, d.l));
+    plotter.send(sv_plot(dir, 3, "sv_sensitivity", "output sensitivity S", wc, c.s, wd, d.s));
+    plotter.send(sv_plot(dir, 4, "sv_complementary", "complementary sensitivity T", wc, c.t, wd, d.t));
+  }
 
+  const nlohmann::json j = report_json(r);
   std::ofstream(dir / "report.json") << j.dump(2) << "\n";
   std::ofstream(dir / header_file_name(r)) << generate_header(r);
 
@@ -470,6 +490,7 @@ void write_outputs(const SynthResult& r, const std::string& dir_s) {
      << "![G](sv_plant.png)\n![Gs](sv_shaped.png)\n![L](sv_loop.png)\n![S](sv_sensitivity.png)\n"
      << "![T](sv_complementary.png)\n";
   std::ofstream(dir / "report.md") << md.str();
+  plotter.finish(dir.string());
 }
 
 }  // namespace spinhold::synth

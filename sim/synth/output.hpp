@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/synth/design.hpp"
+#include "sim/synth/plotter.hpp"
 
 namespace spinhold::synth {
 
@@ -36,7 +37,14 @@ MarginReport margins(const StateSpace& g, const StateSpace& k);
 
 /// JSON report (machines).
 nlohmann::json report_json(const SynthResult& r);
-/// Writes <dir>/report.json, <dir>/report.md, the PNG plots and the header. Throws on I/O error.
+/// Starts the run's gnuplot process with the settings of the synthesis plots; call it before
+/// synthesize() so that gnuplot's start-up overlaps the synthesis.
+Plotter start_plots();
+/// Writes <dir>/report.json, <dir>/report.md, the PNG plots (through `plotter`, fed first so
+/// that gnuplot draws while the report is computed) and the header; waits for gnuplot. Throws
+/// on I/O error or when gnuplot fails.
+void write_outputs(const SynthResult& r, const std::string& dir, Plotter& plotter);
+/// The same with a gnuplot process of its own.
 void write_outputs(const SynthResult& r, const std::string& dir);
 
 }  // namespace spinhold::synth

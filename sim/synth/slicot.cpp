@@ -40,6 +40,13 @@ void ab13dd_(const char* dico, const char* jobe, const char* equil, const char* 
              const double* tol, int* iwork, double* dwork, const int* ldwork,
              std::complex<double>* cwork, const int* lcwork, int* info, std::size_t,
              std::size_t, std::size_t, std::size_t);
+void tb05ad_(const char* baleig, const char* inita, const int* n, const int* m, const int* p,
+             const std::complex<double>* freq, double* a, const int* lda, double* b,
+             const int* ldb, double* c, const int* ldc, double* rcond, std::complex<double>* g,
+             const int* ldg, double* evre, double* evim, std::complex<double>* hinvb,
+             const int* ldhinv, int* iwork, double* dwork, const int* ldwork,
+             std::complex<double>* zwork, const int* lzwork, int* info, std::size_t,
+             std::size_t);
 }
 
 namespace spinhold::synth::slicot {
@@ -243,6 +250,35 @@ double ab13dd(const StateSpace& g, double tol) {
     fail("AB13DD", "L-infinity norm", info, "see SLICOT documentation");
   }
   return gpeak[1] == 0.0 ? std::numeric_limits<double>::infinity() : gpeak[0];
+}
+
+bool tb05ad(bool hessenberg, std::complex<double> f, MatrixXd& a, MatrixXd& b, MatrixXd& c,
+            Eigen::MatrixXcd& g) {
+  const int n = as_int(a.rows());
+  const int m = as_int(b.cols());
+  const int p = as_int(c.rows());
+  const int lda = ld(n);
+  const int ldc = ld(p);
+  g.resize(p, m);
+  Eigen::MatrixXcd hinvb(lda, std::max(1, m));
+  double rcond = 0.0;
+  std::vector<double> evre(static_cast<std::size_t>(std::max(1, n))), evim(evre.size());
+  std::vector<int> iwork(static_cast<std::size_t>(std::max(1, n)));
+  const int ldwork = hessenberg ? 1 : std::max(1, 4 * (n - 1 + std::max({n, m, p})));
+  std::vector<double> dwork(static_cast<std::size_t>(ldwork));
+  const int lzwork = std::max(1, n * n);
+  std::vector<std::complex<double>> zwork(static_cast<std::size_t>(lzwork));
+  int info = 0;
+  tb05ad_(hessenberg ? "N" : "B", hessenberg ? "H" : "G", &n, &m, &p, &f, a.data(), &lda, b.data(), &lda, c.data(),
+          &ldc, &rcond, g.data(), &ldc, evre.data(), evim.data(), hinvb.data(), &lda, iwork.data(),
+          dwork.data(), &ldwork, zwork.data(), &lzwork, &info, 1, 1);
+  if (info == 2) {
+    return false;
+  }
+  if (info != 0 && !(info == 1 && !hessenberg)) {
+    fail("TB05AD", "frequency response", info, "illegal argument");
+  }
+  return true;
 }
 
 }  // namespace spinhold::synth::slicot

@@ -30,6 +30,13 @@ Eigen::VectorXd balance(Eigen::MatrixXd& a, Eigen::MatrixXd& b, Eigen::MatrixXd&
 StateSpace sb10id(const StateSpace& gs, double factor);
 StateSpace sb10zd(const StateSpace& gs, double factor);
 
+/// G = C (fI − A)⁻¹ B at a complex f (TB05AD, no balancing). hessenberg = false: A is general
+/// and is reduced in place to upper Hessenberg form by an orthogonal similarity Q (A ← Q'AQ,
+/// B ← Q'B, C ← CQ; O(n³)); true: A, B, C hold such a reduction already and the evaluation
+/// costs O(n²(m + p)). Returns false, g undefined, if fI − A is exactly singular (INFO = 2).
+bool tb05ad(bool hessenberg, std::complex<double> f, Eigen::MatrixXd& a, Eigen::MatrixXd& b,
+            Eigen::MatrixXd& c, Eigen::MatrixXcd& g);
+
 /// L∞ norm of a stable system by SLICOT AB13DD (used only as an independent check).
 double ab13dd(const StateSpace& g, double tol);
 
