@@ -6,9 +6,9 @@
 namespace spinhold::synth {
 
 /// Starts gnuplot at construction, so that its start-up (libraries, fonts) overlaps the
-/// synthesis, and hands it the shared plot settings. send() queues gnuplot commands, which a
-/// thread writes into gnuplot's standard input in order while the caller goes on computing;
-/// gnuplot draws each plot as its commands arrive. finish() closes the input and waits for
+/// synthesis, and hands it the shared plot settings. send() puts gnuplot commands into a
+/// temporary file and queues its `load`, which a thread writes into gnuplot's standard input
+/// while the caller goes on computing; gnuplot draws each plot as its commands arrive. finish() closes the input and waits for
 /// gnuplot to exit. gnuplot's messages go to this process's standard output.
 class Plotter {
  public:
@@ -21,9 +21,10 @@ class Plotter {
   Plotter(const Plotter&) = delete;
   Plotter& operator=(const Plotter&) = delete;
 
-  void send(std::string commands);
-  /// Waits for gnuplot; throws std::runtime_error naming `what` (the plots' folder) if gnuplot
-  /// could not be started, its input could not be written, or it exited with an error.
+  void send(const std::string& commands);
+  /// Waits for gnuplot and removes the temporary files; throws std::runtime_error naming
+  /// `what` (the plots' folder) if gnuplot could not be started, its commands could not be
+  /// written, or it exited with an error.
   void finish(const std::string& what);
 
  private:
