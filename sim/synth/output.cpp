@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -8,6 +10,7 @@
 #include <stdexcept>
 
 #include "sim/synth/output.hpp"
+#include "sim/synth/parallel.hpp"
 #include "sim/synth/robustness.hpp"
 
 namespace spinhold::synth {
@@ -282,37 +285,42 @@ PlotCurves plot_curves(const std::vector<double>& ws, const StateSpace& plant, c
 
 }  // namespace
 
-MarginReport margins(const StateSpace& g, const StateSpace& k) {
+namespace {
+
+// σ̄(M) = √λmax(MᴴM): the largest singular value to a few ulps without the complex SVD's
+// magnitudes (std::abs of a complex is hypot, the SVD's largest cost).
+double sigma_max3(const Eigen::Matrix3cd& m) {
+  const Eigen::Matrix3cd mhm = m.adjoint() * m;
+  return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3cd>(mhm, Eigen::EigenvaluesOnly).eigenvalues()(2));
+}
+
+}  // namespace
+
+MarginReport margins(const StateSpace& g, const StateSpace& k, unsigned threads) {
   MarginReport mr;
-  Loop loop(g, k);
+  const Loop loop(g, k);
   const double w_lo = 1e-8;
   const double w_hi = g.discrete() ? kPi / g.ts * 0.999999 : 1e3;
   const std::vector<double> ws = log_grid(w_lo, w_hi, 3000);
-  std::vector<Eigen::Matrix3cd> s_in, s_out;  // loop.sens(w, true / false) on the grid
-  s_in.reserve(ws.size());
-  s_out.reserve(ws.size());
-  for (const double w : ws) {
-    const Eigen::Matrix3cd gj = loop.g(w);
-    const Eigen::Matrix3cd kj = loop.k(w);
-    s_in.push_back((Eigen::Matrix3cd::Identity() - kj * gj).inverse());
-    s_out.push_back((Eigen::Matrix3cd::Identity() - gj * kj).inverse());
-  }
-  for (int i = 0; i < 3; ++i) {
-    mr.input[i] = scalar_margins(loop, true, i, ws, s_in);
-    mr.output[i] = scalar_margins(loop, false, i, ws, s_out);
-  }
-  double wi = 0.0;
-  double wo = 0.0;
-  for (std::size_t j = 0; j < ws.size(); ++j) {
-    for (int side = 0; side < 2; ++side) {
-      const Eigen::Matrix3cd& s = side == 0 ? s_in[j] : s_out[j];
-      const Eigen::Matrix3cd smt = 2.0 * s - Eigen::Matrix3cd::Identity();   // S − T
-      const double v = Eigen::JacobiSVD<Eigen::Matrix3cd>(smt).singularValues()(0);
-      (side == 0 ? wi : wo) = std::max(side == 0 ? wi : wo, v);
-    }
-  }
-  mr.multiloop_disk_alpha_input = 2.0 / wi;
-  mr.multiloop_disk_alpha_output = 2.0 / wo;
+  // Per ω on the cores: both sensitivities and σ̄(S − T) = σ̄(2S − I) on each side.
+  std::vector<Eigen::Matrix3cd> s_in(ws.size()), s_out(ws.size());
+  std::vector<double> smt_in(ws.size()), smt_out(ws.size());
+  parallel_for(ws.size(), [&](std::size_t j) {
+    const Eigen::Matrix3cd gj = loop.g(ws[j]);
+    const Eigen::Matrix3cd kj = loop.k(ws[j]);
+    s_in[j] = (Eigen::Matrix3cd::Identity() - kj * gj).inverse();
+    s_out[j] = (Eigen::Matrix3cd::Identity() - gj * kj).inverse();
+    smt_in[j] = sigma_max3(2.0 * s_in[j] - Eigen::Matrix3cd::Identity());
+    smt_out[j] = sigma_max3(2.0 * s_out[j] - Eigen::Matrix3cd::Identity());
+  }, threads);
+  // The six loops (input x, y, z, output x, y, z), each with its own crossings.
+  parallel_for(6, [&](std::size_t l) {
+    const bool at_input = l < 3;
+    const int i = static_cast<int>(l % 3);
+    (at_input ? mr.input : mr.output)[i] = scalar_margins(loop, at_input, i, ws, at_input ? s_in : s_out);
+  }, threads);
+  mr.multiloop_disk_alpha_input = 2.0 / *std::max_element(smt_in.begin(), smt_in.end());
+  mr.multiloop_disk_alpha_output = 2.0 / *std::max_element(smt_out.begin(), smt_out.end());
   return mr;
 }
 
@@ -351,11 +359,18 @@ nlohmann::json report_json(const SynthResult& r) {
 
   const std::vector<double> wc = grid(r, false, 400);
   const std::vector<double> wd = grid(r, true, 400);
+  const std::array<std::pair<const StateSpace*, const std::vector<double>*>, 4> other = {
+      {{&r.cont.ks_closed_form, &wc}, {&r.cont.ks_slicot, &wc}, {&r.disc.ks_closed_form, &wd},
+       {&r.disc.ks_slicot, &wd}}};
+  std::array<double, 4> diff{};
+  parallel_for(diff.size(), [&](std::size_t i) {
+    diff[i] = tf_difference(i < 2 ? r.cont.ks : r.disc.ks, *other[i].first, *other[i].second);
+  });
   j["checks"] = {
-      {"continuous_observer_vs_closed_form", tf_difference(r.cont.ks, r.cont.ks_closed_form, wc)},
-      {"continuous_observer_vs_slicot_sb10id", tf_difference(r.cont.ks, r.cont.ks_slicot, wc)},
-      {"discrete_observer_vs_walker", tf_difference(r.disc.ks, r.disc.ks_closed_form, wd)},
-      {"discrete_observer_vs_slicot_sb10zd", tf_difference(r.disc.ks, r.disc.ks_slicot, wd)},
+      {"continuous_observer_vs_closed_form", diff[0]},
+      {"continuous_observer_vs_slicot_sb10id", diff[1]},
+      {"discrete_observer_vs_walker", diff[2]},
+      {"discrete_observer_vs_slicot_sb10zd", diff[3]},
       {"flight_data_loop_vs_design_loop", r.flight_loop_difference}};
 
   const StateSpace pd = sampled_plant(r.plant, r.balance, r.spec.sample_time_s, r.spec.computation_delay);
@@ -400,8 +415,12 @@ void write_outputs(const SynthResult& r, const std::string& dir_s, Plotter& plot
   const std::vector<double> wd = grid(r, true, 300);
   const StateSpace pd = sampled_plant(r.plant, r.balance, r.spec.sample_time_s, r.spec.computation_delay);
   {
-    const PlotCurves c = plot_curves(wc, r.plant, r.cont.gs, r.k_cont);
-    const PlotCurves d = plot_curves(wd, pd, r.disc.gs, r.k_disc);
+    std::array<PlotCurves, 2> cd_curves;   // continuous, discrete
+    parallel_for(2, [&](std::size_t i) {
+      cd_curves[i] = i == 0 ? plot_curves(wc, r.plant, r.cont.gs, r.k_cont) : plot_curves(wd, pd, r.disc.gs, r.k_disc);
+    });
+    const PlotCurves& c = cd_curves[0];
+    const PlotCurves& d = cd_curves[1];
     plotter.send(sv_plot(dir, 0, "sv_plant", "plant G (torque to rate error)", wc, c.g, wd, d.g));
     plotter.send(sv_plot(dir, 1, "sv_shaped", "shaped plant Gs = W2 G W1", wc, c.gs, wd, d.gs));
     plotter.send(sv_plot(dir, 2, "sv_loop", "loop gain -G K (output)", wc, c.l, wd, d.l));

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/synth/design.hpp"
+#include "sim/synth/parallel.hpp"
 #include "sim/synth/plotter.hpp"
 
 namespace spinhold::synth {
@@ -32,8 +33,9 @@ struct MarginReport {
   double multiloop_disk_alpha_input{0.0};   ///< 1/‖S − T‖∞·2, σ-based (conservative)
   double multiloop_disk_alpha_output{0.0};
 };
-/// Margins of the physical loop (plant G with controller K, positive feedback u = K y).
-MarginReport margins(const StateSpace& g, const StateSpace& k);
+/// Margins of the physical loop (plant G with controller K, positive feedback u = K y), both
+/// 3 × 3. Evaluated on `threads` threads; the result does not depend on their number.
+MarginReport margins(const StateSpace& g, const StateSpace& k, unsigned threads = default_threads());
 
 /// JSON report (machines).
 nlohmann::json report_json(const SynthResult& r);

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
+
+#include "sim/synth/parallel.hpp"
 
 namespace spinhold::synth {
 namespace {
@@ -39,15 +42,25 @@ Eigen::Matrix3d disperse(const Eigen::Matrix3d& nominal, double frac, std::uint6
   return out;
 }
 
-RobustnessResult disperse_inertia(const SynthResult& r, int samples, std::uint64_t seed, double frac) {
-  RobustnessResult res;
+RobustnessResult disperse_inertia(const SynthResult& r, int samples, std::uint64_t seed, double frac,
+                                  unsigned threads) {
+  // The inertias one after the other (one generator stream), the loops' spectral radii on the
+  // cores; the reduction (max, count) runs in sample order afterwards.
+  const auto n = static_cast<std::size_t>(std::max(samples, 0));
+  std::vector<Eigen::Matrix3d> inertia(n);
   std::uint64_t state = seed;
-  for (int k = 0; k < samples; ++k) {
-    const Eigen::Matrix3d in = disperse(r.spec.inertia_kgm2, frac, state);
-    const StateSpace g = plant_momentum_form(in, r.spec.omega0_radps);
+  for (Eigen::Matrix3d& in : inertia) {
+    in = disperse(r.spec.inertia_kgm2, frac, state);
+  }
+  std::vector<double> radius(n);
+  parallel_for(n, [&](std::size_t k) {
+    const StateSpace g = plant_momentum_form(inertia[k], r.spec.omega0_radps);
     const StateSpace pd = sampled_plant(g, r.balance, r.spec.sample_time_s, r.spec.computation_delay);
     const Eigen::VectorXcd p = Eigen::EigenSolver<Eigen::MatrixXd>(closed_loop_a(pd, r.k_disc), false).eigenvalues();
-    const double rad = p.cwiseAbs().maxCoeff();
+    radius[k] = p.cwiseAbs().maxCoeff();
+  }, threads);
+  RobustnessResult res;
+  for (const double rad : radius) {
     res.worst_spectral_radius = std::max(res.worst_spectral_radius, rad);
     res.samples++;
     if (rad < 1.0) {

@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "sim/synth/design.hpp"
+#include "sim/synth/parallel.hpp"
 
 namespace spinhold::synth {
 
@@ -19,7 +20,9 @@ struct RobustnessResult {
 Eigen::Matrix3d disperse(const Eigen::Matrix3d& nominal, double frac, std::uint64_t& state);
 
 /// Closes the loop of the sampled plant with dispersed inertia (same ω0) and the flight
-/// controller `r.k_disc`, `samples` times with a fixed seed; counts the stable loops.
-RobustnessResult disperse_inertia(const SynthResult& r, int samples, std::uint64_t seed, double frac);
+/// controller `r.k_disc`, `samples` times with a fixed seed; counts the stable loops. The
+/// loops are evaluated on `threads` threads; the result does not depend on their number.
+RobustnessResult disperse_inertia(const SynthResult& r, int samples, std::uint64_t seed, double frac,
+                                  unsigned threads = default_threads());
 
 }  // namespace spinhold::synth
