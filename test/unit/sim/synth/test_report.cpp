@@ -8,6 +8,7 @@
 
 #include "sim/synth/design.hpp"
 #include "sim/synth/output.hpp"
+#include "sim/synth/robustness.hpp"
 
 namespace spinhold::synth {
 namespace {
@@ -119,6 +120,55 @@ TEST(SynthDiscretisation, KeyIsParsedAndChecked) {
   } catch (const SynthError& e) {
     EXPECT_NE(std::string(e.what()).find("discrete.weight_discretisation"), std::string::npos) << e.what();
   }
+}
+
+// SYN-19: the Hessenberg frequency responses (TB05AD, one reduction per system) agree with an
+// LU of sI − A per frequency (freq), continuous and discrete (z − 1 near 1), and are NaN exactly
+// at a pole. Away from the poles the two agree to 3e-15; at ω = 1e-4 next to the controllers'
+// integrators the rounding is amplified to 2e-11 (measured), hence 1e-10.
+TEST(SynthFrequencyResponse, HessenbergEqualsLuAndIsNanAtAPole) {
+  const SynthResult r = synthesize(reference());
+  for (const StateSpace* g : {&r.plant, &r.k_cont, &r.k_disc, &r.cont.gs, &r.disc.gs}) {
+    FrequencyResponse h(*g);
+    const double w_hi = g->discrete() ? 0.999 * M_PI / g->ts : 10.0;
+    for (const double w : log_grid(1e-4, w_hi, 50)) {
+      const Eigen::MatrixXcd lu = freq(*g, w);
+      EXPECT_LT((h(w) - lu).norm() / lu.norm(), 1e-10) << "order " << g->order() << ", w = " << w;
+    }
+  }
+  StateSpace integrator;  // 1/s: the pole at ω = 0
+  integrator.a = MatrixXd::Zero(1, 1);
+  integrator.b = MatrixXd::Ones(1, 1);
+  integrator.c = MatrixXd::Ones(1, 1);
+  integrator.d = MatrixXd::Zero(1, 1);
+  FrequencyResponse h(integrator);
+  EXPECT_TRUE(std::isnan(h(0.0)(0, 0).real()));
+  EXPECT_NEAR(std::abs(h(2.0)(0, 0) - cd(0.0, -0.5)), 0.0, 1e-16);
+}
+
+// SYN-19: the margins and the dispersion check give the same numbers, bit for bit, on one
+// thread and on several (blocks of the grid and of the samples, reduced in index order).
+TEST(SynthParallel, ResultsDoNotDependOnTheThreadCount) {
+  const SynthResult r = synthesize(reference());
+  const StateSpace pd = sampled_plant(r.plant, r.balance, r.spec.sample_time_s, r.spec.computation_delay);
+  const MarginReport one = margins(pd, r.k_disc, 1);
+  const MarginReport many = margins(pd, r.k_disc, 5);
+  for (int i = 0; i < 3; ++i) {
+    for (const auto& [a, b] : {std::pair{one.input[i], many.input[i]}, std::pair{one.output[i], many.output[i]}}) {
+      EXPECT_EQ(a.gain_margin_lower_db, b.gain_margin_lower_db);
+      EXPECT_EQ(a.gain_margin_upper_db, b.gain_margin_upper_db);
+      EXPECT_EQ(a.phase_margin_deg, b.phase_margin_deg);
+      EXPECT_EQ(a.crossover_radps, b.crossover_radps);
+      EXPECT_EQ(a.disk_alpha, b.disk_alpha);
+    }
+  }
+  EXPECT_EQ(one.multiloop_disk_alpha_input, many.multiloop_disk_alpha_input);
+  EXPECT_EQ(one.multiloop_disk_alpha_output, many.multiloop_disk_alpha_output);
+  const RobustnessResult r1 = disperse_inertia(r, 200, 99u, 0.2, 1);
+  const RobustnessResult r3 = disperse_inertia(r, 200, 99u, 0.2, 3);
+  EXPECT_EQ(r1.samples, r3.samples);
+  EXPECT_EQ(r1.stable, r3.stable);
+  EXPECT_EQ(r1.worst_spectral_radius, r3.worst_spectral_radius);
 }
 
 }  // namespace
