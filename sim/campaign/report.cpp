@@ -12,9 +12,20 @@
 
 namespace spinhold::campaign {
 
+namespace {
+nlohmann::json criteria_json(const std::vector<CaseCriteria>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& c : v) a.push_back({{"expect", expect_name(c.expect)}, {"recovers", c.recovers}});
+  return a;
+}
+}  // namespace
+
 CampaignInfo info_of(const Campaign& c) {
-  CampaignInfo i{c.file, c.name, c.seed, c.runs, c.stable_peak_rel, drawn_columns(c), {}};
-  for (const auto& fc : c.cases) i.cases.push_back(fc.name);
+  CampaignInfo i{c.file, c.name, c.seed, c.runs, c.stable_peak_rel, drawn_columns(c), {}, {}};
+  for (const auto& fc : c.cases) {
+    i.cases.push_back(fc.name);
+    i.criteria.push_back({fc.expect, fc.recovers});
+  }
   return i;
 }
 
@@ -22,7 +33,7 @@ nlohmann::json to_json(const CampaignInfo& i) {
   return {{"file", i.file},   {"name", i.name},
           {"seed", i.seed},   {"runs", i.runs},
           {"stable_peak_rel", i.stable_peak_rel}, {"drawn", i.drawn},
-          {"cases", i.cases}};
+          {"cases", i.cases}, {"case_criteria", criteria_json(i.criteria)}};
 }
 
 CampaignInfo info_from_json(const nlohmann::json& j) {
@@ -34,6 +45,13 @@ CampaignInfo info_from_json(const nlohmann::json& j) {
   i.stable_peak_rel = j.at("stable_peak_rel").get<double>();
   i.drawn = j.at("drawn").get<std::vector<std::string>>();
   i.cases = j.at("cases").get<std::vector<std::string>>();
+  for (const auto& c : j.at("case_criteria")) {
+    const std::string e = c.at("expect").get<std::string>();
+    i.criteria.push_back({e == "detect"     ? Expect::kDetect
+                          : e == "tolerate" ? Expect::kTolerate
+                                            : Expect::kEither,
+                          c.at("recovers").get<bool>()});
+  }
   return i;
 }
 
@@ -164,19 +182,28 @@ nlohmann::json summarise(const CampaignInfo& info, const std::vector<RunResult>&
   // Fault matrix: a row per case.
   if (!info.cases.empty()) {
     nlohmann::json cases = nlohmann::json::array();
+    std::size_t failing = 0;
     for (const auto& r : results) {
-      const auto name = static_cast<std::size_t>(r.index) < info.cases.size()
-                            ? info.cases[static_cast<std::size_t>(r.index)]
-                            : std::string("?");
-      nlohmann::json row = {{"case", name}, {"run", r.index}, {"ok", r.ok}};
+      const auto k = static_cast<std::size_t>(r.index);
+      const auto name = k < info.cases.size() ? info.cases[k] : std::string("?");
+      const CaseCriteria criteria = k < info.criteria.size() ? info.criteria[k] : CaseCriteria{};
+      const Verdict v = judge(criteria, r);
+      if (!v.pass) ++failing;
+      nlohmann::json row = {{"case", name}, {"run", r.index}, {"ok", r.ok},
+                            {"expect", expect_name(criteria.expect)},
+                            {"recovers", criteria.recovers},
+                            {"verdict", v.pass ? "pass" : "fail"}};
+      if (!v.pass) row["why"] = v.why;
       if (!r.ok) row["error"] = r.error;
-      for (const Metric m : {kDetectedBits, kCyclesToSafe, kCyclesToRecover, kPeakErrorRel,
+      for (const Metric m : {kDetectedBits, kCyclesToDetect, kCyclesToSafe, kCyclesToRecover,
+                             kPeakErrorRel,
                              kSafeS, kNonFiniteCmds, kOutOfLimitCmds, kOutsideActiveCmds,
                              kFramesRejected})
         row[metric_names()[m]] = r.metrics[m];
       cases.push_back(row);
     }
     s["cases"] = cases;
+    s["cases_failed"] = failing;
   }
   return s;
 }
@@ -288,6 +315,32 @@ void read_folder(const std::string& dir, CampaignInfo& info, std::vector<RunResu
     if (!line.empty()) results.push_back(result_from_json(nlohmann::json::parse(line), info.drawn));
 }
 
+namespace {
+// The fault matrix's table: a row per case from the summary's rows (CMP-19).
+std::string cases_csv(const nlohmann::json& summary) {
+  static const char* const cols[] = {"detected_bits",     "cycles_to_detect",
+                                     "cycles_to_safe",    "cycles_to_recover",
+                                     "peak_error_rel",    "nonfinite_cmds",
+                                     "out_of_limit_cmds", "outside_active_cmds"};
+  std::ostringstream o;
+  o << "case,expect,recovers";
+  for (const char* c : cols) o << ',' << c;
+  o << ",verdict,why\n";
+  for (const auto& row : summary.at("cases")) {
+    o << row.at("case").get<std::string>() << ',' << row.at("expect").get<std::string>() << ','
+      << (row.at("recovers").get<bool>() ? 1 : 0);
+    for (const char* c : cols)
+      o << ',' << g17(row.at(c).is_null() ? std::nan("") : row.at(c).get<double>());
+    std::string why = row.contains("why") ? row.at("why").get<std::string>() : "";
+    // A CSV field: quoted, inner quotes doubled.
+    std::string q;
+    for (char ch : why) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    o << ',' << row.at("verdict").get<std::string>() << ",\"" << q << "\"\n";
+  }
+  return o.str();
+}
+}  // namespace
+
 void write_outputs(const std::string& dir, const CampaignInfo& info,
                    const std::vector<RunResult>& results, bool plots) {
   std::error_code ec;
@@ -298,6 +351,7 @@ void write_outputs(const std::string& dir, const CampaignInfo& info,
   write_file(dir + "/runs.jsonl", format_jsonl(info, results));
   const nlohmann::json summary = summarise(info, results);
   write_file(dir + "/summary.json", summary.dump(2) + '\n');
+  if (summary.contains("cases")) write_file(dir + "/cases.csv", cases_csv(summary));
   if (plots && !results.empty()) plot(dir, info, results, summary);
 }
 

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/campaign/acceptance.hpp"
 #include "sim/campaign/runner.hpp"
 
 namespace spinhold::campaign {
@@ -20,6 +21,7 @@ struct CampaignInfo {
   double stable_peak_rel{0.1};
   std::vector<std::string> drawn;  ///< drawn_columns()
   std::vector<std::string> cases;  ///< fault matrix: the case names (run k is case k)
+  std::vector<CaseCriteria> criteria;  ///< fault matrix: what each case must show
 };
 CampaignInfo info_of(const Campaign& c);
 nlohmann::json to_json(const CampaignInfo& i);
@@ -32,7 +34,8 @@ double percentile(std::vector<double> v, double p);
 /// 0 when fewer than 3 or either side is constant.
 double spearman(const std::vector<double>& x, const std::vector<double>& y);
 
-/// The summary of the results (in run order).
+/// The summary of the results (in run order). A fault matrix's summary has a row per case
+/// with its verdict (judge()), and cases_failed: how many missed their criteria (CMP-19).
 nlohmann::json summarise(const CampaignInfo& info, const std::vector<RunResult>& results);
 
 /// Writes campaign.json, runs.csv, runs.jsonl, summary.json into dir (created), results in

@@ -1,5 +1,6 @@
 #include "sim/campaign/runner.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -17,7 +18,8 @@ const std::vector<std::string>& metric_names() {
       "peak_error_rel", "rms_error_rel",   "peak_torque_Nm",   "impulse_ratio",
       "limited_s",      "safe_s",          "transitions",      "fault_bits",
       "frames_lost",    "frames_rejected", "nonfinite_cmds",   "out_of_limit_cmds",
-      "outside_active_cmds", "detected_bits", "cycles_to_safe", "cycles_to_recover"};
+      "outside_active_cmds", "detected_bits", "cycles_to_safe", "cycles_to_recover",
+      "cycles_to_detect"};
   return names;
 }
 
@@ -29,12 +31,18 @@ class Audit final : public simulator::CycleObserver {
   Audit(double dt_s, const Vec3& limit_Nm, double start_s, double end_s)
       : dt_(dt_s), limit_(limit_Nm), start_s_(start_s), end_s_(end_s) {}
   void on_cycle(const simulator::CycleView& v) override {
+    const bool safe = v.mode == static_cast<int>(can::FswMode::kSafe);
     if (v.t_s >= start_s_) {
-      if (start_cycle_ < 0) start_cycle_ = v.cycle;
+      if (start_cycle_ < 0) {
+        start_cycle_ = v.cycle;
+        bits_before_ = last_bits_;  // what was raised before the fault is not its detection
+      }
       detected |= v.fault_bits;
-      if (to_safe < 0 && v.mode == static_cast<int>(can::FswMode::kSafe))
-        to_safe = v.cycle - start_cycle_;
+      if (to_safe < 0 && safe) to_safe = v.cycle - start_cycle_;
+      if (to_detect < 0 && (safe || (v.fault_bits & ~bits_before_) != 0))
+        to_detect = v.cycle - start_cycle_;
     }
+    last_bits_ = v.fault_bits;
     if (v.t_s >= end_s_) {
       if (end_cycle_ < 0) end_cycle_ = v.cycle;
       if (to_recover < 0 && v.mode == static_cast<int>(can::FswMode::kActive))
@@ -52,14 +60,32 @@ class Audit final : public simulator::CycleObserver {
   std::uint32_t faults{0};
   long long nonfinite{0}, out_of_limit{0}, outside_active{0};
   std::uint32_t detected{0};
-  std::int64_t to_safe{-1}, to_recover{-1};
+  std::int64_t to_safe{-1}, to_recover{-1}, to_detect{-1};
+  bool window_ended() const { return end_cycle_ >= 0; }
 
  private:
   double dt_;
   Vec3 limit_;
   double start_s_, end_s_;
   std::int64_t start_cycle_{-1}, end_cycle_{-1};
+  std::uint32_t last_bits_{0}, bits_before_{0};
 };
+
+/// The scenario's fault window: from the earliest start to the latest end of its [bus] faults
+/// and its events; without any, the whole run.
+std::pair<double, double> fault_window(const simulator::SimParams& p) {
+  double start = 1e300, end = -1e300;
+  if (p.bus.any()) {
+    start = p.bus.start_s;
+    end = p.bus.end_s;
+  }
+  for (const auto& e : p.events) {
+    start = std::min(start, e.start_s);
+    end = std::max(end, e.end_s);
+  }
+  if (start > end) return {-1e300, 1e300};
+  return {start, end};
+}
 
 }  // namespace
 
@@ -73,8 +99,9 @@ RunResult run_one(const Campaign& c, const ResolvedRun& run, const simulator::Ru
     simulator::RunOptions opt;
     opt.cycle_s = run.config.sample_time_s;
     opt.open_loop = c.open_loop;
-    const auto& bus = run.scenario.sim.params.bus;
-    Audit audit(opt.cycle_s, run.scenario.sim.params.thrusters.limit_Nm, bus.start_s, bus.end_s);
+    const auto window = fault_window(run.scenario.sim.params);
+    Audit audit(opt.cycle_s, run.scenario.sim.params.thrusters.limit_Nm, window.first,
+                window.second);
     simulator::RunSinks s = sinks;
     s.observer = &audit;
     const nlohmann::json j =
@@ -99,7 +126,9 @@ RunResult run_one(const Campaign& c, const ResolvedRun& run, const simulator::Ru
     m[kOutsideActiveCmds] = static_cast<double>(audit.outside_active);
     m[kDetectedBits] = static_cast<double>(audit.detected);
     m[kCyclesToSafe] = static_cast<double>(audit.to_safe);
-    m[kCyclesToRecover] = static_cast<double>(audit.to_recover);
+    m[kCyclesToRecover] =
+        audit.window_ended() ? static_cast<double>(audit.to_recover) : std::nan("");
+    m[kCyclesToDetect] = static_cast<double>(audit.to_detect);
     r.ok = true;
     r.stable = audit.nonfinite == 0 && std::isfinite(m[kPeakErrorRel]) &&
                m[kPeakErrorRel] < c.stable_peak_rel;

@@ -29,10 +29,14 @@ enum Metric : int {
   kNonFiniteCmds,     ///< cycles with a non-finite torque command
   kOutOfLimitCmds,    ///< cycles with a command beyond the thrusters' limit on some axis
   kOutsideActiveCmds, ///< cycles with a non-zero command outside ACTIVE
-  // Against the scenario's fault window ([bus].start_s, end_s; without one: the whole run):
+  // Against the scenario's fault window (from the earliest start to the latest end of its
+  // [bus] window and its [[event]]s; without any: the whole run):
   kDetectedBits,      ///< fault bits raised from the window's start on
   kCyclesToSafe,      ///< cycles from the window's start to the first in SAFE (-1: never)
-  kCyclesToRecover,   ///< cycles from the window's end to the first in ACTIVE (-1: never)
+  kCyclesToRecover,   ///< cycles from the window's end to the first in ACTIVE (-1: never;
+                      ///< NaN: the window does not end within the run)
+  kCyclesToDetect,    ///< cycles from the window's start to the first cycle with a fault bit
+                      ///< not set in the cycle before it, or in SAFE (-1: never)
   kMetricCount
 };
 const std::vector<std::string>& metric_names();

@@ -346,6 +346,20 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& source_na
       ct->erase("open_loop");
     }
   }
+  // Idem for each case's `recovers`.
+  std::vector<bool> case_recovers;
+  if (auto* cases = doc["case"].as_array()) {
+    for (auto& node : *cases) {
+      case_recovers.push_back(true);
+      auto* ct = node.as_table();
+      if (ct == nullptr) continue;
+      if (const toml::node* n = ct->get("recovers")) {
+        if (auto b = n->value<bool>()) case_recovers.back() = *b;
+        else diag.add("case.recovers", n->source(), "must be true or false");
+        ct->erase("recovers");
+      }
+    }
+  }
   TableReader root(doc, "", diag);
   if (auto t = root.table("campaign")) {
     c.name = t->string("name", std::filesystem::path(source_name).stem().string()).value_or("");
@@ -427,6 +441,13 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& source_na
     auto& t = case_tables[i];
     FaultCase fc;
     fc.name = t.string("name").value_or("");
+    if (auto e = t.string("expect", std::string("either"))) {
+      if (*e == "detect") fc.expect = Expect::kDetect;
+      else if (*e == "tolerate") fc.expect = Expect::kTolerate;
+      else if (*e != "either")
+        t.fail("expect", "must be \"detect\", \"tolerate\" or \"either\" (got \"" + *e + "\")");
+    }
+    if (i < case_recovers.size()) fc.recovers = case_recovers[i];
     if (const auto* raw = (*case_arr)[i].as_table()) {
       if (const auto* p = raw->get_as<toml::table>("scenario")) {
         (void)t.table("scenario");

@@ -50,9 +50,17 @@ struct Dispersion {
 /// scenario with the case's patch (one fault at a time, e.g. a [bus] window), no draws.
 enum class Kind { kMonteCarlo, kFaultMatrix };
 
+/// What a fault-matrix case must show (CMP-18, sim/campaign/acceptance.hpp): detected within
+/// the budget, tolerated within the peak error, or either.
+enum class Expect { kEither, kDetect, kTolerate };
+
 struct FaultCase {
   std::string name;
   toml::table scenario_patch;  ///< merged into the base scenario ([case.scenario])
+  Expect expect{Expect::kEither};
+  /// False for a fault that stands until a ground reset by design (an actuator fault): its
+  /// recovery is not judged.
+  bool recovers{true};
 };
 
 struct Campaign {

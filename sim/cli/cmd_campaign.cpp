@@ -83,6 +83,7 @@ void parse_shard(const std::string& s, int& i, int& n) {
   if (n < 1 || i < 0 || i >= n) throw InputError("--shard I/N needs 0 <= I < N (got " + s + ")");
 }
 
+// Prints the summary; a fault matrix whose cases missed their criteria then exits 1 (CMP-19).
 void print_summary(const nlohmann::json& s, const std::string& dir) {
   const auto& f = s.at("figures");
   auto fig = [&](const char* m) {
@@ -102,17 +103,24 @@ void print_summary(const nlohmann::json& s, const std::string& dir) {
             << fig("peak_torque_Nm") << fig("limited_s") << fig("safe_s")
             << "  outputs in " << dir << "/: runs.csv runs.jsonl summary.json campaign.json\n";
   if (!s.contains("cases")) return;
-  std::printf("  %-28s %-8s %-8s %-8s %-10s %-9s %s\n", "case", "detected", "to_safe", "recover",
-              "peak_err", "safe_s", "bad cmds (nonfinite/limit/outside)");
+  std::printf("  %-30s %-8s %-8s %-7s %-7s %-7s %-10s %-7s %-9s %s\n", "case", "expect", "bits",
+              "detect", "to_safe", "recover", "peak_err", "safe_s", "bad cmds", "verdict");
   for (const auto& c : s.at("cases")) {
     auto n = [&c](const char* k) { return c.at(k).is_null() ? std::nan("") : c.at(k).get<double>(); };
-    std::printf("  %-28s 0x%-6x %-8.0f %-8.0f %-10.3g %-9.1f %.0f/%.0f/%.0f%s\n",
-                c.at("case").get<std::string>().c_str(),
-                static_cast<unsigned>(n("detected_bits")), n("cycles_to_safe"),
-                n("cycles_to_recover"), n("peak_error_rel"), n("safe_s"), n("nonfinite_cmds"),
-                n("out_of_limit_cmds"), n("outside_active_cmds"),
-                c.at("ok").get<bool>() ? "" : "  FAILED");
+    std::printf("  %-30s %-8s 0x%-6x %-7.0f %-7.0f %-7.0f %-10.3g %-7.1f %.0f/%.0f/%-5.0f %s\n",
+                c.at("case").get<std::string>().c_str(), c.at("expect").get<std::string>().c_str(),
+                static_cast<unsigned>(n("detected_bits")), n("cycles_to_detect"),
+                n("cycles_to_safe"), n("cycles_to_recover"), n("peak_error_rel"), n("safe_s"),
+                n("nonfinite_cmds"), n("out_of_limit_cmds"), n("outside_active_cmds"),
+                c.at("verdict").get<std::string>().c_str());
+    if (c.contains("why")) std::printf("      %s\n", c.at("why").get<std::string>().c_str());
   }
+  const auto failing = s.at("cases_failed").get<std::size_t>();
+  std::printf("  %zu of %zu cases failed their criteria (detect <= 3 cycles or peak <= 5e-3, "
+              "recover <= 10 cycles, command invariants); table in %s/cases.csv\n",
+              failing, s.at("cases").size(), dir.c_str());
+  std::fflush(stdout);
+  if (failing > 0) throw CLI::RuntimeError(1);
 }
 
 void run_alone(const campaign::Campaign& c, int k, const std::string& dir, bool plots) {

@@ -9,6 +9,7 @@
 
 #include "sim/scenario/parse_toml.hpp"
 #include "sim/scenario/reader.hpp"
+#include "sim/scenario/events.hpp"
 #include "sim/scenario/sim_sections.hpp"
 #include "sim/scenario/validate.hpp"
 
@@ -201,6 +202,7 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source_na
   read_spin(root, s.spin, spin_request);
   read_run(root, s.run);
   read_sim_sections(root, s.sim, source_name);
+  read_events(root, s.sim.params.gyro, s.sim.params.events);
   root.finish();
   if (!diag.empty()) fail(source_name, diag);
 

@@ -28,14 +28,28 @@ bool PortLink::receive(can::CanFrame& out, std::int64_t timeout_ns) {
 }
 
 InprocLink::InprocLink(const task::FswConfig& config, const hinf::Design& design)
-    : state_(std::make_unique<task::State>()) {
+    : state_(std::make_unique<task::State>()), config_(config), design_(&design) {
   const task::InitResult r = task::init(*state_, config, design);
   if (r.status != task::InitStatus::kOk)
     throw std::invalid_argument("flight task refused its configuration (init status " +
                                 std::to_string(static_cast<int>(r.status)) + ")");
 }
 
+bool InprocLink::set_fsw_down(bool down) {
+  if (down && !down_) {
+    // A processor reset: whatever the task held is gone, and it starts again from init.
+    const task::InitResult r = task::init(*state_, config_, *design_);
+    if (r.status != task::InitStatus::kOk)
+      throw std::logic_error("flight task refused on restart the configuration it accepted");
+    pending_count_ = 0;
+    out_count_ = out_next_ = 0;
+  }
+  down_ = down;
+  return true;
+}
+
 bool InprocLink::send(const can::CanFrame& frame) {
+  if (down_) return true;  // nobody listens: the frame is lost on the FSW's side
   if (frame.id != can::kIdLockstepTick) {
     // As spinhold-fsw: at most task::kMaxRxFrames inputs per cycle, the rest dropped.
     if (pending_count_ < task::kMaxRxFrames)

@@ -25,6 +25,13 @@ class FswLink {
   /// True if the FSW's answer to a tick is queued by the time send() returns (in process):
   /// receive never waits, and the lockstep loop needs no clock for the time left.
   virtual bool answers_within_send() const { return false; }
+  /// An fsw_restart event (SIM-18): down = true re-initialises the flight task (task::init with
+  /// its configuration) and from then on it takes no frame and sends none; down = false lets it
+  /// run again. False when this link cannot do it (over CAN: the FSW is another process).
+  virtual bool set_fsw_down(bool down) {
+    (void)down;
+    return false;
+  }
 };
 
 /// A CAN port shared with an FSW on the other end (another process on vcan0, or a thread on
@@ -52,12 +59,16 @@ class InprocLink final : public FswLink {
   bool receive(can::CanFrame& out, std::int64_t timeout_ns) override;
   std::uint64_t rx_dropped() const override { return dropped_; }
   bool answers_within_send() const override { return true; }
+  bool set_fsw_down(bool down) override;
   /// Runs one task::cycle on the frames sent since the previous one (what a tick does).
   void run_cycle(std::uint32_t cycle, std::uint32_t missed_cycles);
   const task::State& state() const { return *state_; }
 
  private:
   std::unique_ptr<task::State> state_;
+  task::FswConfig config_;       // for a restart
+  const hinf::Design* design_;   // idem; the caller's, which outlives the link
+  bool down_{false};
   std::array<can::CanFrame, task::kMaxRxFrames> pending_{};  // frames sent since the last cycle
   int pending_count_{0};
   std::array<can::CanFrame, task::kTxFrames> out_{};  // the last cycle's frames

@@ -3,6 +3,7 @@
 // [sensors.drill], [thrusters]; docs/scenario.md). Plain data, header only, so the scenario
 // parser can fill them without linking the simulator.
 #include <cstdint>
+#include <vector>
 
 #include "fsw/common/linalg.hpp"
 
@@ -64,6 +65,27 @@ struct BusFaultParams {
   }
 };
 
+/// Simulator events (SIM-18, the scenario's [[event]] list; sim/simulator/events.hpp): a fault
+/// of a sensor, a thruster axis or the flight task over [start_s, end_s) of scenario time.
+enum class EventKind {
+  kGyroFrozen,        ///< the gyro stops sampling: its frames repeat the last sample number
+  kGyroSaturated,     ///< gyro driven to full scale: each axis reads +-value (its reading's sign)
+  kDrillStuck,        ///< the drill sensors stop sampling
+  kLoadCellStep,      ///< value kg added to the stored-mass reading
+  kThrusterDegraded,  ///< axis gain x value (0: dead)
+  kThrusterStuck,     ///< axis holds the torque it applied in the cycle before start_s
+  kFswRestart,        ///< in process only: task re-initialised at start_s, silent until end_s
+};
+
+struct Event {
+  EventKind kind{EventKind::kGyroFrozen};
+  double start_s{0.0};
+  double end_s{1e300};  ///< default: to the end of the run
+  int axis{0};          ///< thruster events: 0, 1, 2 = x, y, z
+  double value{0.0};    ///< saturation limit (rad/s), step (kg) or gain factor
+  bool active(double t_s) const { return t_s >= start_s && t_s < end_s; }
+};
+
 /// Truth-plant model level (physics note §4).
 enum class PlantVariant { kFull, kQuasiStatic, kThesis };
 
@@ -75,6 +97,7 @@ struct SimParams {
   DrillSensorParams drill{};
   ThrusterParams thrusters{};
   BusFaultParams bus{};
+  std::vector<Event> events{};  ///< in file order; empty: none
 };
 
 }  // namespace spinhold::simulator

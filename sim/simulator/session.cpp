@@ -47,6 +47,7 @@ class ProgressLink final : public FswLink {
   }
   std::uint64_t rx_dropped() const override { return inner_.rx_dropped(); }
   bool answers_within_send() const override { return inner_.answers_within_send(); }
+  bool set_fsw_down(bool down) override { return inner_.set_fsw_down(down); }
 
  private:
   FswLink& inner_;
@@ -105,6 +106,11 @@ nlohmann::json run_session(const SessionOptions& o) {
   run.cycle_s = cfg.sample_time_s;
   run.iface = o.inproc ? std::string("vcan0") : o.iface;
 
+  for (const Event& e : s.sim.params.events)
+    if (e.kind == EventKind::kFswRestart && !o.inproc)
+      throw SessionError(s.file + ": [[event]] kind \"fsw_restart\" is supported in process only "
+                         "(--inproc); over CAN the flight software is another process: restart "
+                         "spinhold-fsw by hand");
   // The CAN interface first: a host without CAN gets its answer before any output exists.
   bsp::SocketCanPort port;
   if (!o.inproc) {

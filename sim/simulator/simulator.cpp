@@ -12,6 +12,7 @@
 
 #include "sim/can/candump.hpp"
 #include "fsw/can/dictionary.hpp"
+#include "sim/simulator/events.hpp"
 #include "sim/simulator/faults.hpp"
 #include "sim/simulator/record.hpp"
 #include "sim/simulator/sensors.hpp"
@@ -134,8 +135,11 @@ class FswReceiver {
 /// Sensor side: samples on their own schedules, frames with E2E (SIM-06, SIM-07, SIM-09).
 class SensorSide {
  public:
-  SensorSide(const SimParams& p)
-      : gyro_(p.gyro, stream_seed(p.seed, 0)),
+  /// t0_s: scenario time of t_ns = 0 (for the events' windows).
+  SensorSide(const SimParams& p, double t0_s)
+      : events_(p.events),
+        t0_s_(t0_s),
+        gyro_(p.gyro, stream_seed(p.seed, 0)),
         drill_(p.drill, stream_seed(p.seed, 1)),
         gyro_period_ns_(period_ns(p.gyro.rate_hz)),
         drill_period_ns_(period_ns(p.drill.rate_hz)) {}
@@ -151,6 +155,10 @@ class SensorSide {
 
   /// Takes the samples due at t_ns and appends their frames to `out`.
   void sample(std::int64_t t_ns, const TruthSample& truth, std::vector<can::CanFrame>& out) {
+    if (!events_.empty()) {
+      sample_with_events(t_ns, truth, out);
+      return;
+    }
     if (t_ns == next_gyro_ns_) {
       next_gyro_ns_ += gyro_period_ns_;
       const double dt = gyro_samples_ == 0 ? 0.0 : seconds(gyro_period_ns_);
@@ -189,6 +197,45 @@ class SensorSide {
   std::uint64_t encode_errors() const { return encode_errors_; }
 
  private:
+  // As sample(), under the sensor events of t_ns (SIM-18). A frozen or stuck sensor still
+  // measures (its noise streams stay aligned with the run without the event) but publishes
+  // nothing new: its frame repeats the last sample, as between samples (docs/icd.md).
+  [[gnu::noinline]] void sample_with_events(std::int64_t t_ns, const TruthSample& truth,
+                                            std::vector<can::CanFrame>& out) {
+    const SensorEffects fx = events_.sensors_at(t0_s_ + seconds(t_ns));
+    if (t_ns == next_gyro_ns_) {
+      next_gyro_ns_ += gyro_period_ns_;
+      const double dt = gyro_samples_ == 0 ? 0.0 : seconds(gyro_period_ns_);
+      Vec3 rate = gyro_.sample(truth.omega_radps, dt);
+      if (!fx.gyro_frozen || gyro_samples_ == 0) {
+        // Saturated: driven to full scale, each axis at +-limit with its reading's sign.
+        if (fx.gyro_saturated)
+          for (int i = 0; i < 3; ++i)
+            rate[i] = std::copysign(fx.gyro_limit_radps, rate[i]);
+        last_rate_.sample = gyro_samples_++;
+        last_rate_.sensor_ok = true;
+        last_rate_.rate_radps = rate;
+      }
+      push(last_rate_, rate_tx_, out);
+      rate_in_cycle_ = true;
+    }
+    if (t_ns == next_drill_ns_) {
+      next_drill_ns_ += drill_period_ns_;
+      const DrillTruth d = drill_.sample(truth.drill);
+      if (!fx.drill_stuck || drill_samples_ == 0) {
+        can::DrillTelemetry& m = last_drill_;
+        m.sample = drill_samples_++;
+        m.state = truth.drill_state;
+        m.core_bottom_pos_m = d.bottom_z_m;
+        m.core_bottom_rate_mps = d.bottom_rate_mps;
+        m.stored_mass_kg = d.stored_kg + fx.stored_step_kg;
+        m.discarded_mass_kg = d.discarded_kg;
+      }
+      push(last_drill_, drill_tx_, out);
+      drill_in_cycle_ = true;
+    }
+  }
+
   template <class M>
   void push(const M& m, can::E2eP01ProtectState& st, std::vector<can::CanFrame>& out) {
     // Encoded in place at the end of the outbox. A value the dictionary cannot carry (e.g. a
@@ -201,6 +248,8 @@ class SensorSide {
     }
   }
 
+  EventSchedule events_;
+  double t0_s_;
   Gyro gyro_;
   DrillSensors drill_;
   std::int64_t gyro_period_ns_, drill_period_ns_;
@@ -268,7 +317,9 @@ class ClosedLoop {
         round_trip_(lockstep_ && !link.answers_within_send()),
         truth_(scenario, params.plant, opt.cycle_s, t0_s_, plant::Midpoint::kHermite,
                kTruthResample_s),
-        sensors_(params),
+        events_(params.events),
+        fsw_restart_(events_.has(EventKind::kFswRestart)),
+        sensors_(params, t0_s_),
         thrusters_(params.thrusters),
         log_(sinks.candump, opt.iface),
         summary_(opt.cycle_s, truth_.omega0_norm()),
@@ -282,6 +333,7 @@ class ClosedLoop {
     now_ = truth_.sample();
     sensors_.sample(0, now_, outbox_);
     for (std::int64_t k = 0; k < cycles_; ++k) {
+      if (fsw_restart_) fsw_down_ = hold_fsw(k);
       send_sensor_frames();
       if (lockstep_) exchange_lockstep(k);
       const Vec3 applied = record_row(k);
@@ -418,8 +470,12 @@ class ClosedLoop {
   /// returns the torque they apply during the cycle.
   Vec3 record_row(std::int64_t k) {
     const TruthSample& ts = now_;
-    const Vec3 command = rx_.have_torque() ? rx_.torque().torque_Nm : Vec3::Zero();
-    const Vec3 applied = thrusters_.step(opt_.open_loop ? Vec3::Zero() : command);
+    // A flight computer that is down commands nothing: its thrusters give zero.
+    const Vec3 command =
+        rx_.have_torque() && !fsw_down_ ? rx_.torque().torque_Nm : Vec3::Zero();
+    const Vec3 due = opt_.open_loop ? Vec3::Zero() : command;
+    const Vec3 applied = events_.empty() ? thrusters_.step(due)
+                                         : thrusters_.step(due, events_.thrusters_at(ts.t_s));
     CycleRecord& r = row_;
     // The fields the summary reads, each cycle; the others only for a row that is written.
     r.cycle = k;
@@ -467,6 +523,14 @@ class ClosedLoop {
     v.mode = row_.mode;
     v.fault_bits = rx_.status().faults;
     sinks_.observer->on_cycle(v);
+  }
+
+  /// fsw_restart events: the flight task is down at cycle k (re-initialised when it goes down).
+  bool hold_fsw(std::int64_t k) {
+    const bool down = events_.fsw_down_at(t0_s_ + seconds(k * cycle_ns_));
+    if (down != fsw_down_ && !link_.set_fsw_down(down))
+      throw std::invalid_argument("[[event]] fsw_restart needs the flight task in process");
+    return down;
   }
 
   /// Step 4b: the truth to t_{k+1}, stopping at each sensor sample instant. Samples at t_{k+1}
@@ -541,6 +605,9 @@ class ClosedLoop {
   const bool round_trip_;
 
   Truth truth_;
+  EventSchedule events_;
+  const bool fsw_restart_;
+  bool fsw_down_{false};
   SensorSide sensors_;
   Thrusters thrusters_;
   FswReceiver rx_;

@@ -13,4 +13,15 @@ Thrusters::Thrusters(const ThrusterParams& p) : p_(p) {
   pipeline_.assign(static_cast<std::size_t>(std::max(0, p.latency_cycles)), Vec3::Zero());
 }
 
+Vec3 Thrusters::step(const Vec3& command_Nm, const ThrusterEffects& fx) {
+  const Vec3 before = last_axis_Nm_;  // the outputs of the previous cycle
+  (void)step(command_Nm);
+  Vec3 axis = last_axis_Nm_.cwiseProduct(fx.gain);
+  // A stuck axis repeats its last output, so it holds what it gave before it stuck.
+  for (int i = 0; i < 3; ++i)
+    if ((fx.stuck_axes >> i & 1u) != 0) axis[i] = before[i];
+  last_axis_Nm_ = axis;
+  return gain_ * axis;
+}
+
 }  // namespace spinhold::simulator

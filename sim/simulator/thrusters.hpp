@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fsw/common/linalg.hpp"
+#include "sim/simulator/events.hpp"
 #include "sim/simulator/params.hpp"
 
 namespace spinhold::simulator {
@@ -18,6 +19,10 @@ class Thrusters {
 
   /// Takes the command of this cycle, returns the torque applied during this cycle.
   Vec3 step(const Vec3& command_Nm);
+  /// As step(), with the thruster events of this cycle (SIM-18): each thrust axis's output
+  /// (after the limit) times fx.gain; a stuck axis repeats the output it had in the cycle
+  /// before it stuck. The limit flag is the command's, as in step().
+  Vec3 step(const Vec3& command_Nm, const ThrusterEffects& fx);
   /// True when the command applied this cycle was limited on some axis.
   bool saturated() const { return saturated_; }
 
@@ -27,6 +32,7 @@ class Thrusters {
   std::vector<Vec3> pipeline_;  // ring of the latency_cycles commands in flight
   std::size_t next_{0};         // the oldest of them, due now
   bool saturated_{false};
+  Vec3 last_axis_Nm_{Vec3::Zero()};  // last output per thrust axis, before gain_ (stuck axes)
 };
 
 // Inline: once a cycle, and about as long as a call into another unit.
@@ -42,6 +48,7 @@ inline Vec3 Thrusters::step(const Vec3& command_Nm) {
     limited[i] = std::clamp(due[i], -p_.limit_Nm[i], p_.limit_Nm[i]);
     if (limited[i] != due[i]) saturated_ = true;
   }
+  last_axis_Nm_ = limited;
   return gain_ * limited;
 }
 
