@@ -354,8 +354,10 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& source_na
       auto* ct = node.as_table();
       if (ct == nullptr) continue;
       if (const toml::node* n = ct->get("recovers")) {
-        if (auto b = n->value<bool>()) case_recovers.back() = *b;
-        else diag.add("case.recovers", n->source(), "must be true or false");
+        if (const auto* b = n->as_boolean()) case_recovers.back() = b->get();
+        else
+          diag.add("case[" + std::to_string(case_recovers.size() - 1) + "].recovers", n->source(),
+                   "must be true or false");
         ct->erase("recovers");
       }
     }
