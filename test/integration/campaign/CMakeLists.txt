@@ -13,3 +13,13 @@ add_test(NAME campaign_slurm_array
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm)
 set_tests_properties(campaign_slurm_array PROPERTIES LABELS "integration;campaign" TIMEOUT 180
   SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# The fault matrix as acceptance (CMP-18..CMP-20): every case of sim/campaigns/faults.toml meets
+# its criteria (exit 0); and the verdicts and exit codes on a small matrix.
+add_test(NAME campaign_fault_matrix
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_matrix.sh $<TARGET_FILE:spinhold>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fault-matrix)
+set_tests_properties(campaign_fault_matrix PROPERTIES LABELS "integration;campaign" TIMEOUT 120)
+add_test(NAME campaign_fault_verdicts
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_matrix.sh $<TARGET_FILE:spinhold>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fault-verdicts verdicts)
+set_tests_properties(campaign_fault_verdicts PROPERTIES LABELS "integration;campaign" TIMEOUT 120)
