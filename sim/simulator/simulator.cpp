@@ -153,35 +153,46 @@ class SensorSide {
   /// The first sample instant not yet taken (after the last sample() call's t_ns).
   std::int64_t next_sample_ns() const { return std::min(next_gyro_ns_, next_drill_ns_); }
 
-  /// Takes the samples due at t_ns and appends their frames to `out`.
+  /// Takes the samples due at t_ns and appends their frames to `out`, under the sensor events
+  /// of t_ns (SIM-18). A frozen or stuck sensor still measures (its noise streams stay aligned
+  /// with the run without the event) but publishes nothing new: its frame repeats the last
+  /// sample, as between samples (docs/icd.md).
   void sample(std::int64_t t_ns, const TruthSample& truth, std::vector<can::CanFrame>& out) {
-    if (!events_.empty()) {
-      sample_with_events(t_ns, truth, out);
-      return;
-    }
+    const SensorEffects fx =
+        events_.empty() ? SensorEffects{} : events_.sensors_at(t0_s_ + seconds(t_ns));
     if (t_ns == next_gyro_ns_) {
       next_gyro_ns_ += gyro_period_ns_;
       const double dt = gyro_samples_ == 0 ? 0.0 : seconds(gyro_period_ns_);
-      // Built where it is kept (copying a just-written message reads it back before its
-      // stores have landed, a store-forwarding stall).
-      can::RateTelemetry& m = last_rate_;
-      m.sample = gyro_samples_++;
-      m.sensor_ok = true;
-      m.rate_radps = gyro_.sample(truth.omega_radps, dt);
-      push(m, rate_tx_, out);
+      const Vec3 rate = gyro_.sample(truth.omega_radps, dt);
+      if (!fx.gyro_frozen || gyro_samples_ == 0) {
+        // Built where it is kept (copying a just-written message reads it back before its
+        // stores have landed, a store-forwarding stall).
+        can::RateTelemetry& m = last_rate_;
+        m.sample = gyro_samples_++;
+        m.sensor_ok = true;
+        m.rate_radps = rate;
+        // Saturated: driven to full scale, each axis at +-limit with its reading's sign.
+        if (fx.gyro_saturated)
+          for (int i = 0; i < 3; ++i)
+            m.rate_radps[i] = std::copysign(fx.gyro_limit_radps, rate[i]);
+      }
+      push(last_rate_, rate_tx_, out);
       rate_in_cycle_ = true;
     }
     if (t_ns == next_drill_ns_) {
       next_drill_ns_ += drill_period_ns_;
       const DrillTruth d = drill_.sample(truth.drill);
-      can::DrillTelemetry& m = last_drill_;
-      m.sample = drill_samples_++;
-      m.state = truth.drill_state;
-      m.core_bottom_pos_m = d.bottom_z_m;
-      m.core_bottom_rate_mps = d.bottom_rate_mps;
-      m.stored_mass_kg = d.stored_kg;
-      m.discarded_mass_kg = d.discarded_kg;
-      push(m, drill_tx_, out);
+      if (!fx.drill_stuck || drill_samples_ == 0) {
+        can::DrillTelemetry& m = last_drill_;
+        m.sample = drill_samples_++;
+        m.state = truth.drill_state;
+        m.core_bottom_pos_m = d.bottom_z_m;
+        m.core_bottom_rate_mps = d.bottom_rate_mps;
+        m.stored_mass_kg = d.stored_kg;
+        if (fx.stored_step_kg != 0.0) m.stored_mass_kg += fx.stored_step_kg;
+        m.discarded_mass_kg = d.discarded_kg;
+      }
+      push(last_drill_, drill_tx_, out);
       drill_in_cycle_ = true;
     }
   }
@@ -197,45 +208,6 @@ class SensorSide {
   std::uint64_t encode_errors() const { return encode_errors_; }
 
  private:
-  // As sample(), under the sensor events of t_ns (SIM-18). A frozen or stuck sensor still
-  // measures (its noise streams stay aligned with the run without the event) but publishes
-  // nothing new: its frame repeats the last sample, as between samples (docs/icd.md).
-  [[gnu::noinline]] void sample_with_events(std::int64_t t_ns, const TruthSample& truth,
-                                            std::vector<can::CanFrame>& out) {
-    const SensorEffects fx = events_.sensors_at(t0_s_ + seconds(t_ns));
-    if (t_ns == next_gyro_ns_) {
-      next_gyro_ns_ += gyro_period_ns_;
-      const double dt = gyro_samples_ == 0 ? 0.0 : seconds(gyro_period_ns_);
-      Vec3 rate = gyro_.sample(truth.omega_radps, dt);
-      if (!fx.gyro_frozen || gyro_samples_ == 0) {
-        // Saturated: driven to full scale, each axis at +-limit with its reading's sign.
-        if (fx.gyro_saturated)
-          for (int i = 0; i < 3; ++i)
-            rate[i] = std::copysign(fx.gyro_limit_radps, rate[i]);
-        last_rate_.sample = gyro_samples_++;
-        last_rate_.sensor_ok = true;
-        last_rate_.rate_radps = rate;
-      }
-      push(last_rate_, rate_tx_, out);
-      rate_in_cycle_ = true;
-    }
-    if (t_ns == next_drill_ns_) {
-      next_drill_ns_ += drill_period_ns_;
-      const DrillTruth d = drill_.sample(truth.drill);
-      if (!fx.drill_stuck || drill_samples_ == 0) {
-        can::DrillTelemetry& m = last_drill_;
-        m.sample = drill_samples_++;
-        m.state = truth.drill_state;
-        m.core_bottom_pos_m = d.bottom_z_m;
-        m.core_bottom_rate_mps = d.bottom_rate_mps;
-        m.stored_mass_kg = d.stored_kg + fx.stored_step_kg;
-        m.discarded_mass_kg = d.discarded_kg;
-      }
-      push(last_drill_, drill_tx_, out);
-      drill_in_cycle_ = true;
-    }
-  }
-
   template <class M>
   void push(const M& m, can::E2eP01ProtectState& st, std::vector<can::CanFrame>& out) {
     // Encoded in place at the end of the outbox. A value the dictionary cannot carry (e.g. a
