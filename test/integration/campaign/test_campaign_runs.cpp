@@ -59,7 +59,11 @@ TEST(CampaignRuns, ResultsAreIdenticalForAnyJobCountAndSubset) {
   for (const auto& r : one) {
     const auto back = cp::result_from_json(cp::to_json(r, info.drawn), info.drawn);
     EXPECT_EQ(cp::to_json(back, info.drawn).dump(), cp::to_json(r, info.drawn).dump());
-    for (std::size_t i = 0; i < r.metrics.size(); ++i) EXPECT_EQ(back.metrics[i], r.metrics[i]);
+    // NaN (a figure without a value, e.g. cycles_to_recover without a fault window) stays NaN.
+    for (std::size_t i = 0; i < r.metrics.size(); ++i) {
+      if (std::isnan(back.metrics[i]) && std::isnan(r.metrics[i])) continue;
+      EXPECT_EQ(back.metrics[i], r.metrics[i]) << cp::metric_names()[i];
+    }
   }
 }
 
