@@ -3,7 +3,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 
-# Scenario files and the `spinhold` command line (sim/cli/CMakeLists.txt builds the binary).
+# toml++ with the project's hooks (sim/toml/toml.hpp); scenario files and the `spinhold`
+# command line (sim/cli/CMakeLists.txt builds the binary).
+add_subdirectory(toml)
 add_subdirectory(scenario)
 add_subdirectory(cli)
 

@@ -19,6 +19,21 @@ cmake --preset host-clang >/dev/null
 cmake --build --preset host-clang -j "$(nproc)"
 ctest --preset host-clang -j "$(nproc)"
 
+# Fuzzing and sanitizers (docs/reliability.md): every libFuzzer harness for 30 s plus its
+# corpus (clang, ASan + UBSan), then the unit and integration tests built with ASan + UBSan.
+echo "==== fuzz: libFuzzer harnesses, 30 s each, and their corpora (ctest --preset fuzz) ===="
+stage_start=$SECONDS
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j "$(nproc)"
+ctest --preset fuzz -j "$(nproc)"
+echo "test.sh: fuzz built and run in $((SECONDS - stage_start)) s" >&2
+echo "==== asan: unit and integration tests under ASan + UBSan (ctest --preset host-asan) ===="
+stage_start=$SECONDS
+cmake --preset host-asan >/dev/null
+cmake --build --preset host-asan -j "$(nproc)"
+ctest --preset host-asan -L 'unit|integration' -j "$(nproc)"
+echo "test.sh: host-asan built and tested in $((SECONDS - stage_start)) s" >&2
+
 # Cross stage (docs/flight-build.md): the flight code, board support, flight task and their
 # tests built for both lander targets and run under qemu-user.
 echo "==== cross: flight code for aarch64 and armhf, tests under qemu-user ===="

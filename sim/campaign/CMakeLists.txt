@@ -4,7 +4,7 @@ find_package(Threads REQUIRED)
 add_library(spinhold_campaign STATIC spec.cpp resolve.cpp runner.cpp report.cpp world.cpp)
 target_include_directories(spinhold_campaign PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spinhold_campaign PUBLIC spinhold_simulator spinhold_scenario
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+  spinhold_toml nlohmann_json::nlohmann_json Threads::Threads)
 spinhold_warnings(spinhold_campaign)
 # MPI (Debian's OpenMPI) is optional: found, `mpirun -n R spinhold campaign` splits the runs
 # over ranks (CMP-16); not found, the campaign runs as one process. CI builds it.

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
+#include "sim/toml/toml.hpp"
 
 namespace spinhold::campaign {
 

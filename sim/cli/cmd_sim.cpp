@@ -26,6 +26,7 @@ struct SimCliOptions {
   bool realtime{false};
   double speed{1.0};
   double duration_s{0.0};
+  const CLI::Option* duration_option{nullptr};  ///< to tell a given --duration from the default
   int timeout_ms{2000};
   bool no_plots{false};
   bool progress{false};
@@ -51,8 +52,9 @@ std::int64_t parse_log_epoch_ns(const std::string& v) {
 void run_sim(SimCliOptions& o) {
   if (!(o.speed > 0.0) || !std::isfinite(o.speed))
     throw InputError("--speed must be a positive number (got " + std::to_string(o.speed) + ")");
-  if (o.duration_s < 0.0 || !std::isfinite(o.duration_s))
-    throw InputError("--duration must be positive seconds");
+  if (o.duration_option->count() > 0 && !(o.duration_s > 0.0 && std::isfinite(o.duration_s)))
+    throw InputError("--duration must be a finite number of seconds > 0 (got " +
+                     std::to_string(o.duration_s) + ")");
   if (o.timeout_ms <= 0) throw InputError("--timeout-ms must be positive");
   o.session.run.log_epoch_ns = parse_log_epoch_ns(o.log_epoch);
   if (o.rt_priority < 0 || o.rt_priority > 99)
@@ -115,7 +117,8 @@ void register_sim(CLI::App& app) {
   sub->add_option("--out", o->session.out_dir, "output folder (default out/<scenario name>)");
   sub->add_option("--fsw-config", o->session.fsw_config_file,
                   "FSW configuration (default: the scenario's [sim].fsw_config)");
-  sub->add_option("--duration", o->duration_s, "simulated seconds (default: the scenario's run)");
+  o->duration_option =
+      sub->add_option("--duration", o->duration_s, "simulated seconds (default: the scenario's run)");
   sub->add_option("--timeout-ms", o->timeout_ms,
                   "lockstep: longest wait for the FSW's answer to a tick (default 2000)");
   sub->add_flag("--no-plots", o->no_plots, "skip the PNG plots");

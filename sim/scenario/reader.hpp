@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
+#include "sim/toml/toml.hpp"
 
 #include "fsw/common/linalg.hpp"
 #include "sim/scenario/error.hpp"

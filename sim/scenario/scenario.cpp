@@ -200,7 +200,7 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source_na
   read_profiles(root, s.profile, s.profile_start_s);
   read_spin(root, s.spin, spin_request);
   read_run(root, s.run);
-  read_sim_sections(root, s.sim, source_name);
+  read_sim_sections(root, s.sim, source_name, s.run.duration_s);
   root.finish();
   if (!diag.empty()) fail(source_name, diag);
 

@@ -17,9 +17,15 @@ void non_negative(TableReader& t, std::string_view key, double& field) {
   }
 }
 
-void positive(TableReader& t, std::string_view key, double& field) {
-  if (auto v = t.number_or(key, field)) {
-    if (t.check(*v > 0.0, key, "must be positive (got " + format_number(*v) + ")")) field = *v;
+// A sensor's own sample rate: the ICD carries 1 to 20 Hz (a frame every 100 ms cycle, two at
+// 20 Hz; docs/icd.md). Outside it the sample instants leave the simulator's time grid
+// (1e10 Hz) or the run (1e-300 Hz).
+void sensor_rate(TableReader& t, double& field) {
+  if (auto v = t.number_or("rate_hz", field)) {
+    if (t.check(*v >= kMinSensorRate_Hz && *v <= kMaxSensorRate_Hz, "rate_hz",
+                "must be in [1, 20] Hz, the sensor rates the ICD carries (got " +
+                    format_number(*v) + ")"))
+      field = *v;
   }
 }
 
@@ -30,7 +36,8 @@ void optional_vec3(TableReader& t, std::string_view key, Vec3& field) {
 
 }  // namespace
 
-void read_sim_sections(TableReader& root, SimSection& sim, const std::string& scenario_file) {
+void read_sim_sections(TableReader& root, SimSection& sim, const std::string& scenario_file,
+                       double run_duration_s) {
   auto& p = sim.params;
   if (auto t = root.table("sim", false)) {
     if (auto v = t->string("plant", std::string("full"))) {
@@ -44,7 +51,16 @@ void read_sim_sections(TableReader& root, SimSection& sim, const std::string& sc
                    "must be a whole number in [0, 2^53] (got " + format_number(*v) + ")"))
         p.seed = static_cast<std::uint64_t>(*v);
     }
-    non_negative(*t, "standby_s", p.standby_s);
+    if (auto v = t->number_or("standby_s", p.standby_s)) {
+      // Bounded by the run it precedes: a standby of 1e300 s would never reach t = 0.
+      const bool bounded = !(run_duration_s > 0.0) || *v <= run_duration_s;
+      if (t->check(*v >= 0.0 && std::isfinite(*v), "standby_s",
+                   "must be a finite number of seconds >= 0 (got " + format_number(*v) + ")") &&
+          t->check(bounded, "standby_s",
+                   "must not exceed the run it precedes, [run].duration_s = " +
+                       format_number(run_duration_s) + " s (got " + format_number(*v) + ")"))
+        p.standby_s = *v;
+    }
     if (auto v = t->string("fsw_config", std::string())) {
       // Relative to the scenario file's folder, so a scenario names its FSW configuration
       // wherever it is run from.
@@ -61,7 +77,7 @@ void read_sim_sections(TableReader& root, SimSection& sim, const std::string& sc
   }
   if (auto sensors = root.table("sensors", false)) {
     if (auto g = sensors->table("gyro", false)) {
-      positive(*g, "rate_hz", p.gyro.rate_hz);
+      sensor_rate(*g, p.gyro.rate_hz);
       non_negative(*g, "noise_sigma_radps", p.gyro.noise_sigma_radps);
       optional_vec3(*g, "bias_radps", p.gyro.bias_radps);
       non_negative(*g, "bias_walk_radps_per_sqrts", p.gyro.bias_walk_radps_per_sqrts);
@@ -70,7 +86,7 @@ void read_sim_sections(TableReader& root, SimSection& sim, const std::string& sc
       g->finish();
     }
     if (auto d = sensors->table("drill", false)) {
-      positive(*d, "rate_hz", p.drill.rate_hz);
+      sensor_rate(*d, p.drill.rate_hz);
       non_negative(*d, "position_sigma_m", p.drill.position_sigma_m);
       non_negative(*d, "position_quantum_m", p.drill.position_quantum_m);
       non_negative(*d, "velocity_sigma_mps", p.drill.velocity_sigma_mps);

@@ -4,7 +4,7 @@
 // the resolution of a principal-axis spin into an angular velocity.
 #include <optional>
 
-#include <toml++/toml.h>
+#include "sim/toml/toml.hpp"
 
 #include "sim/scenario/reader.hpp"
 #include "sim/scenario/scenario.hpp"

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include <unistd.h>
@@ -11,7 +12,9 @@
 #include "bsp/socketcan.hpp"
 #include "fsw/can/dictionary.hpp"
 #include "fsw/hinf/generated/reference_controller.hpp"
+#include "fsw/massprops/status.hpp"
 #include "fsw/task/config_parser.hpp"
+#include "fsw/task/task.hpp"
 #include "sim/simulator/record.hpp"
 
 namespace spinhold::simulator {
@@ -62,10 +65,30 @@ nlohmann::json run_loop(const scenario::Scenario& s, FswLink& link, const RunOpt
                         const RunSinks& sinks, bool progress) {
   if (!progress) return run_closed_loop(s, s.sim.params, link, run, sinks);
   const double duration = run.duration_s > 0.0 ? run.duration_s : s.run.duration_s;
-  const auto cycles = static_cast<std::int64_t>(
-      std::ceil((duration + s.sim.params.standby_s) / run.cycle_s - 1e-9));
-  ProgressLink shown(link, cycles, run.cycle_s);
+  ProgressLink shown(link, run_cycles(duration, s.sim.params.standby_s, run.cycle_s), run.cycle_s);
   return run_closed_loop(s, s.sim.params, shown, run, sinks);
+}
+
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+// The 1-based line of the first `key = value` entry whose key is `key`, or begins with it when
+// it ends with '.' (a section such as "estimator."); 0 when the file does not set it.
+int line_of_key(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const auto b = line.find_first_not_of(" \t");
+    const auto eq = line.find('=');
+    if (b == std::string::npos || eq == std::string::npos || eq < b || line[b] == '#') continue;
+    const auto e = line.find_last_not_of(" \t", eq - 1);
+    const std::string k = line.substr(b, e == std::string::npos || e < b ? 0 : e - b + 1);
+    if (key.back() == '.' ? k.rfind(key, 0) == 0 : k == key) return n;
+  }
+  return 0;
 }
 
 std::string absolute(const std::string& path) {
@@ -74,9 +97,44 @@ std::string absolute(const std::string& path) {
   return ec ? path : p.lexically_normal().string();
 }
 
+// "file:line: key: why" for a configuration task::init refused (`text`: the file's contents).
+std::string init_refusal(const task::InitResult& r, const task::FswConfig& c,
+                         const hinf::Design& design, const std::string& path,
+                         const std::string& text) {
+  std::string key, why;
+  switch (r.status) {
+    case task::InitStatus::kPeriodMismatch:
+      key = "sample_time_s";
+      why = "must equal the controller design's sample time, " + number(design.sample_time_s) +
+            " s (got " + number(c.sample_time_s) + ")";
+      break;
+    case task::InitStatus::kBadPrior:
+      key = r.prior.box >= 0 ? "body.box." + std::to_string(r.prior.box) + "." : std::string();
+      why = std::string("the flight task rejects the on-board prior: ") +
+            massprops::status_text(r.prior.status);
+      if (r.prior.other_box >= 0) why += " (with body.box." + std::to_string(r.prior.other_box) + ")";
+      break;
+    case task::InitStatus::kBadTuning:  // parse_config checks these ranges first
+      why = "the flight task finds the estimator, fault or mode tuning out of range";
+      break;
+    case task::InitStatus::kBadDesign:
+      why = "the flight task rejects the controller design it is built with (hinf::check_design)";
+      break;
+    default:
+      why = "the flight task refuses the configuration (init status " +
+            std::to_string(static_cast<int>(r.status)) + ")";
+      break;
+  }
+  const int line = key.empty() ? 0 : line_of_key(text, key);
+  std::string out = path;
+  if (line > 0) out += ":" + std::to_string(line);
+  if (!key.empty()) out += ": " + (key.back() == '.' ? key + "*" : key);
+  return out + ": " + why;
+}
+
 }  // namespace
 
-task::FswConfig load_fsw_config(const std::string& path) {
+task::FswConfig load_fsw_config(const std::string& path, const hinf::Design& design) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SessionError("cannot read FSW configuration '" + path + "'");
   std::ostringstream text;
@@ -89,6 +147,10 @@ task::FswConfig load_fsw_config(const std::string& path) {
                        (err.key[0] != '\0' ? std::string(err.key) + ": " : std::string()) +
                        err.reason);
   }
+  // What the task's init would refuse is bad input too, reported as a parse error is.
+  const auto trial = std::make_unique<task::State>();
+  const task::InitResult r = task::init(*trial, cfg, design);
+  if (r.status != task::InitStatus::kOk) throw SessionError(init_refusal(r, cfg, design, path, s));
   return cfg;
 }
 
@@ -104,6 +166,13 @@ nlohmann::json run_session(const SessionOptions& o) {
   RunOptions run = o.run;
   run.cycle_s = cfg.sample_time_s;
   run.iface = o.inproc ? std::string("vcan0") : o.iface;
+  try {
+    (void)run_cycles(run.duration_s > 0.0 ? run.duration_s : s.run.duration_s,
+                     s.sim.params.standby_s, run.cycle_s);
+  } catch (const std::invalid_argument& e) {
+    throw SessionError((run.duration_s > 0.0 ? "--duration: " : s.file + ": [run].duration_s: ") +
+                       e.what());
+  }
 
   // The CAN interface first: a host without CAN gets its answer before any output exists.
   bsp::SocketCanPort port;

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fsw/hinf/generated/reference_controller.hpp"
 #include "fsw/task/config.hpp"
 #include "sim/scenario/scenario.hpp"
 #include "sim/simulator/simulator.hpp"
@@ -18,8 +19,12 @@ class SessionError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Reads and checks an FSW configuration file (fsw/task/config_parser.hpp).
-task::FswConfig load_fsw_config(const std::string& path);
+/// Reads and checks an FSW configuration file (fsw/task/config_parser.hpp), then checks it as
+/// the flight task's init does with `design`. Throws SessionError "file:line: key: why" for
+/// either (a refusal names the key it maps to, sample_time_s or body.box.N.*, and the line
+/// where the file sets it).
+task::FswConfig load_fsw_config(const std::string& path,
+                                const hinf::Design& design = hinf::generated::kReference);
 
 struct SessionOptions {
   std::string scenario_file;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <ostream>
 #include <stdexcept>
@@ -234,6 +235,27 @@ class BusLog {
   std::string iface_;
 };
 
+}  // namespace
+
+std::int64_t run_cycles(double duration_s, double standby_s, double cycle_s) {
+  if (!(duration_s > 0.0 && std::isfinite(duration_s)))
+    throw std::invalid_argument("the run's duration must be a finite number of seconds > 0 (got " +
+                                std::to_string(duration_s) + ")");
+  // In double first: the count may not fit any integer.
+  const double n = std::ceil((duration_s + standby_s) / cycle_s - 1e-9);
+  if (!(n <= static_cast<double>(kMaxRunCycles))) {
+    char why[256];
+    std::snprintf(why, sizeof why,
+                  "%.6g s of run after %.6g s of standby is %.6g cycles of %.6g s: a run has at "
+                  "most %lld cycles (32-bit tick and cycle numbers, docs/icd.md)",
+                  duration_s, standby_s, n, cycle_s, static_cast<long long>(kMaxRunCycles));
+    throw std::invalid_argument(why);
+  }
+  return static_cast<std::int64_t>(n);
+}
+
+namespace {
+
 void validate(const SimParams& p, const RunOptions& o) {
   auto need = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument(what);
@@ -261,7 +283,7 @@ class ClosedLoop {
         // Simulated time runs from -standby_s (the FSW captures the spin) to the run's end;
         // event times below are counted from the start, truth times are scenario times.
         t0_s_(-params.standby_s),
-        cycles_(static_cast<std::int64_t>(std::ceil((duration_s_ - t0_s_) / opt.cycle_s - 1e-9))),
+        cycles_(run_cycles(duration_s_, params.standby_s, opt.cycle_s)),
         lockstep_(opt.time == TimeMode::kLockstep),
         // In process the answer is there when send() returns: no waiting, so no clock for the
         // time left, and no round trip to report (it would be the flight cycle's CPU time).

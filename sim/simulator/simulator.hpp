@@ -74,6 +74,15 @@ struct RunSinks {
   CycleObserver* observer{nullptr};  ///< told every cycle's row, or none
 };
 
+/// Most cycles one run can have: the lockstep tick's step and the command's cycle number are
+/// 32-bit counters (docs/icd.md), so a longer run would repeat them.
+inline constexpr std::int64_t kMaxRunCycles = 4294967295;
+
+/// Cycles of a run that lasts duration_s after standby_s of standby, at cycle_s a cycle.
+/// Throws std::invalid_argument when duration_s is not a finite number > 0 or the count
+/// exceeds kMaxRunCycles (the message gives the count and the limit).
+std::int64_t run_cycles(double duration_s, double standby_s, double cycle_s);
+
 /// Runs the closed loop and returns the JSON summary (SIM-11). Throws std::runtime_error
 /// when the FSW stops answering in lockstep (which cycle, how long it waited).
 nlohmann::json run_closed_loop(const scenario::Scenario& scenario, const SimParams& params,

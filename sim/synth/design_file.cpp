@@ -5,7 +5,7 @@
 #include <set>
 #include <sstream>
 
-#include <toml++/toml.h>
+#include "sim/toml/toml.hpp"
 
 #include "fsw/massprops/model.hpp"
 #include "sim/scenario/scenario.hpp"
@@ -120,8 +120,9 @@ DesignSpec parse_design_text(const std::string& text, const std::string& source)
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
-    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column
-       << ": TOML syntax error: " << e.description();
+    os << source;
+    if (e.source().begin.line > 0) os << ":" << e.source().begin.line << ":" << e.source().begin.column;
+    os << ": TOML syntax error: " << e.description();
     throw SynthError(os.str());
   }
   DesignSpec s;

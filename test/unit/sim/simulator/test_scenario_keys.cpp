@@ -85,7 +85,7 @@ TEST(SimScenarioKeys, BadValuesNameKeyAndReason) {
   EXPECT_NE(error_of(with_sim_sections("[sim]\nseed = 1.5\n")).find("sim.seed"),
             std::string::npos);
   EXPECT_NE(error_of(with_sim_sections("[sensors.gyro]\nrate_hz = 0\n"))
-                .find("sensors.gyro.rate_hz: must be positive"),
+                .find("sensors.gyro.rate_hz: must be in [1, 20] Hz"),
             std::string::npos);
   EXPECT_NE(error_of(with_sim_sections("[sensors.drill]\nmass_sigma_kg = -1\n"))
                 .find("sensors.drill.mass_sigma_kg"),
@@ -101,4 +101,36 @@ TEST(SimScenarioKeys, BadValuesNameKeyAndReason) {
             std::string::npos);
   EXPECT_NE(error_of(with_sim_sections("[sensors.gyro]\nnoise = 1\n")).find("sensors.gyro.noise"),
             std::string::npos);  // unknown key
+}
+
+// B9 (issue 16): sensor rates outside the ICD's 1-20 Hz and a standby without bound were
+// accepted; 1e10 and 1e-300 Hz then failed as "time must increase" (exit 1), 2e9 Hz never ended,
+// standby_s = 1e300 looped for ever. Each is a file:line: key: reason error now (exit 2).
+TEST(SimScenarioKeys, SensorRatesOutsideTheIcdRangeAreRejected) {
+  for (const char* sensor : {"gyro", "drill"}) {
+    for (const char* rate : {"1e10", "1e-300", "2e9", "0.5", "20.5", "nan", "inf"}) {
+      const std::string e = error_of(with_sim_sections(std::string("[sensors.") + sensor +
+                                                       "]\nrate_hz = " + rate + "\n"));
+      const std::string key = std::string("sensors.") + sensor + ".rate_hz: must be in [1, 20] Hz";
+      EXPECT_NE(e.find("dir/x.toml:"), std::string::npos) << e;
+      EXPECT_NE(e.find(key), std::string::npos) << sensor << " " << rate << ": " << e;
+    }
+    for (const char* rate : {"1.0", "20.0", "13"})
+      EXPECT_EQ(error_of(with_sim_sections(std::string("[sensors.") + sensor + "]\nrate_hz = " +
+                                           rate + "\n")),
+                "")
+          << sensor << " " << rate;
+  }
+}
+
+TEST(SimScenarioKeys, StandbyIsBoundedByTheRun) {
+  // The reference run lasts 1200 s.
+  for (const char* standby : {"1e300", "1200.5", "inf", "nan", "-1"}) {
+    const std::string e = error_of(with_sim_sections(std::string("[sim]\nstandby_s = ") + standby + "\n"));
+    EXPECT_NE(e.find("sim.standby_s: "), std::string::npos) << standby << ": " << e;
+    EXPECT_NE(e.find("dir/x.toml:"), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of(with_sim_sections("[sim]\nstandby_s = 1e300\n")).find("[run].duration_s"),
+            std::string::npos);
+  EXPECT_EQ(error_of(with_sim_sections("[sim]\nstandby_s = 1200\n")), "");
 }
