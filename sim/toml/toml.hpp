@@ -23,7 +23,6 @@
 #endif
 #undef TOML_HEADER_ONLY
 #define TOML_HEADER_ONLY 0
-#define TOML_ENABLE_FORMATTERS 0  // ground code only reads TOML
 
 namespace spinhold::toml_support {
 /// Throws toml::parse_error saying which toml++ check failed. For the macros below only.

@@ -82,10 +82,10 @@ TEST(CliHardening, SensorRateAndStandbyOutOfRangeNameTheKey) {
 // T1: every TOML reader, on the inputs that trip toml++ 3.3.0's checks.
 TEST(CliHardening, TomlParserTripsAreBadInputInEveryReader) {
   int k = 0;
-  for (const std::string text : {"[.", "\xd0\x9d"}) {
+  for (const char* text : {"[.", "\xd0\x9d"}) {
     const std::string f = temp_file("t1_" + std::to_string(k++) + ".toml", text);
     const std::string out = " --out " + ::testing::TempDir() + "/hardening_t1";
-    for (const std::string cmd : {"massprops " + f, "sim " + f + " --inproc" + out,
+    for (const std::string& cmd : {"massprops " + f, "sim " + f + " --inproc" + out,
                                   "synth " + f + out, "campaign " + f + out})
       expect_exit2(run_spinhold(cmd), {f});
   }

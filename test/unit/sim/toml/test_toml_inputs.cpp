@@ -20,7 +20,7 @@
 
 namespace {
 
-const std::vector<std::string> kTrippingInputs = {"[.", "\xd0\x9d", "a = 1\n[.", "x = \"\"\"\\\n\xd0\x9d\"\"\""};
+const std::vector<std::string> kTrippingInputs = {"[.", "\xd0\x9d", "a = 1\n[.", "a = 1 \xd0\x9d"};
 
 TEST(TomlHooks, ScenarioReaderReportsFileAndReason) {
   for (const std::string& text : kTrippingInputs) {
