@@ -24,8 +24,8 @@ void receive_as(const can::CanFrame& f, can::E2eP01CheckState& state) {
   can::SignalValues v{}, again{};
   const can::MessageDef& def = can::def_of<M>();
   if (r.codec.ok() && f.id == def.id && can::decode_values(def, f, v).ok()) {
-    for (std::size_t i = 0; i < def.signal_count; ++i)
-      if (!std::isfinite(v[i])) std::abort();
+    for (const double x : v)  // the data signals; unused entries stay 0
+      if (!std::isfinite(x)) std::abort();
     can::CanFrame g;
     if (!can::encode_values(def, v, g).ok()) std::abort();
     if (!can::decode_values(def, g, again).ok() || again != v) std::abort();
