@@ -74,8 +74,8 @@ std::optional<Shape> shape_of(const toml::node& n) {
 // One [[dispersion]] table.
 class DispersionReader {
  public:
-  DispersionReader(TableReader& t, const toml::table& raw, Campaign& c, Diagnostics& diag)
-      : t_(t), raw_(raw), c_(c), diag_(diag) {}
+  DispersionReader(TableReader& t, const toml::table& raw, Campaign& c)
+      : t_(t), raw_(raw), c_(c) {}
 
   std::optional<Dispersion> read() {
     Dispersion d;
@@ -287,7 +287,6 @@ class DispersionReader {
   TableReader& t_;
   const toml::table& raw_;
   Campaign& c_;
-  Diagnostics& diag_;
 };
 
 }  // namespace
@@ -418,7 +417,7 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& source_na
   for (std::size_t i = 0; i < tables.size() && arr != nullptr; ++i) {
     const auto* raw = (*arr)[i].as_table();
     if (raw == nullptr) continue;
-    DispersionReader r(tables[i], *raw, c, diag);
+    DispersionReader r(tables[i], *raw, c);
     if (auto d = r.read()) c.dispersions.push_back(std::move(*d));
   }
   const toml::array* case_arr = doc["case"].as_array();
