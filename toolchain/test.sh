@@ -31,7 +31,9 @@ echo "==== asan: unit and integration tests under ASan + UBSan (ctest --preset h
 stage_start=$SECONDS
 cmake --preset host-asan >/dev/null
 cmake --build --preset host-asan -j "$(nproc)"
-ctest --preset host-asan -L 'unit|integration' -j "$(nproc)"
+# The campaign-labelled tests (134 s of the release suite's 176 s) run the simulator that the
+# sim integration tests already cover; under the sanitizers they would take most of the stage.
+ctest --preset host-asan -L 'unit|integration' -LE campaign -j "$(nproc)"
 echo "test.sh: host-asan built and tested in $((SECONDS - stage_start)) s" >&2
 
 # Cross stage (docs/flight-build.md): the flight code, board support, flight task and their
