@@ -19,6 +19,15 @@ cmake --preset host-clang >/dev/null
 cmake --build --preset host-clang -j "$(nproc)"
 ctest --preset host-clang -j "$(nproc)"
 
+# Fuzzing (docs/reliability.md): every libFuzzer harness (clang, ASan + UBSan) for 30 s plus
+# its corpus.
+echo "==== fuzz: libFuzzer harnesses, 30 s each, and their corpora (ctest --preset fuzz) ===="
+stage_start=$SECONDS
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j "$(nproc)"
+ctest --preset fuzz -j "$(nproc)"
+echo "test.sh: fuzz built and run in $((SECONDS - stage_start)) s" >&2
+
 # Cross stage (docs/flight-build.md): the flight code, board support, flight task and their
 # tests built for both lander targets and run under qemu-user.
 echo "==== cross: flight code for aarch64 and armhf, tests under qemu-user ===="
