@@ -24,14 +24,16 @@ enum FaultBit : std::uint32_t {
   kFaultRateSequence = 1u << 12,         ///< a rate frame carried an old or far-off sample number
   kFaultDrillSequence = 1u << 13,        ///< a drill frame carried an old or far-off sample number
   kFaultActuator = 1u << 14,             ///< an axis gave an impulse unlike the commanded one
-                                         ///< (actuator.hpp); stands until a ground reset
+                                         ///< (actuator.hpp); stands until a ground reset.
+                                         ///< Reported, not acted on: its false-alarm rate over
+                                         ///< the robust campaign is not yet zero
 };
 
 /// Faults that make the torque command untrustworthy: any of them puts the task in safe mode
 /// in the same cycle.
 inline constexpr std::uint32_t kUntrustworthyMask =
     kFaultRateStale | kFaultDrillStale | kFaultEstimateInconsistent | kFaultBusOff |
-    kFaultOverrunPersistent | kFaultCommandInvalid | kFaultActuator;
+    kFaultOverrunPersistent | kFaultCommandInvalid;
 
 /// What the task saw this cycle, before fault logic.
 struct Observations {

@@ -228,7 +228,6 @@ Outputs step(State& s, const Inputs& in) {
   obs.overrun = in.missed_cycles > 0;
   obs.command_invalid = s.command_invalid_pending;
   obs.ground_e2e_error = in.ground.e2e_error || in.ground.range_error;
-  obs.actuator_fault = s.actuator.faulty_axes != 0;
   if (obs.overrun && s.overruns < 0xFFFFFFFFu) ++s.overruns;
 
   const modes::Command command = to_command(in.ground);
@@ -237,6 +236,7 @@ Outputs step(State& s, const Inputs& in) {
     s.actuator = modes::ActuatorMonitor{};  // the ground has dealt with the actuators
     s.estimator.release_load_cells();  // used again from the next cycle's update
   }
+  obs.actuator_fault = s.actuator.faulty_axes != 0;
   const std::uint32_t faults = modes::update(s.faults, c.faults, obs);
 
   // ---- Spin capture (standby only: no torque acts) ---------------------------------------

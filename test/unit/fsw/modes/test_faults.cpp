@@ -44,7 +44,7 @@ TEST(Faults, EachObservationRaisesItsBit) {
       {[](Observations& o) { o.ground_e2e_error = true; }, kFaultGroundE2e, false},
       {[](Observations& o) { o.rate_sequence_error = true; }, kFaultRateSequence, false},
       {[](Observations& o) { o.drill_sequence_error = true; }, kFaultDrillSequence, false},
-      {[](Observations& o) { o.actuator_fault = true; }, kFaultActuator, true},
+      {[](Observations& o) { o.actuator_fault = true; }, kFaultActuator, false},
   };
   for (const Case& k : cases) {
     FaultState s;

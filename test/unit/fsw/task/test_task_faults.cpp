@@ -436,8 +436,8 @@ TEST(TaskFaults, WarmRestartKeepsTheExtraction) {
 }
 
 // TSK-28: actuator faults (MOD-30). A thruster axis at 10 % of its gain, or all at 0.1 %, is
-// found by the actuator monitor within two windows and the task goes SAFE (zero torque)
-// until the ground resets the faults; the nominal extraction, start to end, never raises it.
+// found by the actuator monitor within two windows and reported (kFaultActuator, latched and
+// standing until the ground resets the faults); the nominal extraction never raises it.
 TEST(TaskFaults, DegradedThrusterIsDetected) {
   {
     ClosedLoop loop(LoopOptions{}, reference_fsw_config(), hinf::generated::kReference);
@@ -467,10 +467,12 @@ TEST(TaskFaults, DegradedThrusterIsDetected) {
                 gain.y(), gain.z(), detected_after);
     EXPECT_GE(detected_after, 1) << gain.transpose();
     EXPECT_LE(detected_after, 2 * window + 1);
-    EXPECT_EQ(loop.last().mode, Mode::kSafe);
-    EXPECT_EQ(loop.last().torque_Nm, Vec3::Zero());
     loop.run_until(loop.t_s() + 5.0);
-    EXPECT_EQ(loop.last().mode, Mode::kSafe);  // stands until the ground resets
+    EXPECT_NE(loop.last().faults_active & modes::kFaultActuator, 0u);  // stands until reset
+    GroundSender send;
+    loop.cycle(send(can::GroundCommandCode::kNone));
+    loop.cycle(send(can::GroundCommandCode::kResetFaults));
+    EXPECT_EQ(loop.last().faults_latched & modes::kFaultActuator, 0u);
   }
 }
 
