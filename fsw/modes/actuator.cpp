@@ -17,14 +17,14 @@ void actuator_reset(ActuatorMonitor& m) {
   m.windows = windows;
 }
 
-std::uint8_t actuator_update(ActuatorMonitor& m, const ActuatorConfig& cfg, const BodyState& b,
+void actuator_update(ActuatorMonitor& m, const ActuatorConfig& cfg, const BodyState& b,
                              const Vec3& rate_radps, const Vec3& command_Nm, const double dt_s) {
   const Vec3& w = rate_radps;
   const Vec3 terms_Nm =
       b.inertia_rate_kgm2ps * w + b.h_rate_Nm + w.cross(b.inertia_kgm2 * w + b.h_Nms);
   if (!terms_Nm.allFinite() || !b.inertia_kgm2.allFinite() || !command_Nm.allFinite()) {
     actuator_reset(m);
-    return m.faulty_axes;
+    return;
   }
   if (m.have_previous) {
     const Mat3 inertia_mid = 0.5 * (b.inertia_kgm2 + m.previous_inertia_kgm2);
@@ -38,7 +38,7 @@ std::uint8_t actuator_update(ActuatorMonitor& m, const ActuatorConfig& cfg, cons
   m.previous_rate_radps = w;
   m.previous_terms_Nm = terms_Nm;
   m.previous_command_Nm = command_Nm;
-  if (m.cycles < cfg.window_cycles) return m.faulty_axes;
+  if (m.cycles < cfg.window_cycles) return;
 
   std::uint8_t faulty = 0;
   for (int i = 0; i < 3; ++i) {
@@ -51,7 +51,6 @@ std::uint8_t actuator_update(ActuatorMonitor& m, const ActuatorConfig& cfg, cons
   m.cycles = 0;
   m.observed_Nms.setZero();
   m.commanded_Nms.setZero();
-  return faulty;
 }
 
 }  // namespace spinhold::modes

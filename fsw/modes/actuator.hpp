@@ -51,9 +51,9 @@ struct ActuatorMonitor {
 void actuator_reset(ActuatorMonitor& m);
 
 /// One monitored cycle: the body as estimated, the measured rate, and the command sent this
-/// cycle (which acts until the next). At the end of each window the axes are judged; returns
-/// the faulty-axis bits of the last complete window.
-std::uint8_t actuator_update(ActuatorMonitor& m, const ActuatorConfig& cfg, const BodyState& body,
+/// cycle (which acts until the next). At the end of each window the axes are judged into
+/// m.faulty_axes.
+void actuator_update(ActuatorMonitor& m, const ActuatorConfig& cfg, const BodyState& body,
                              const Vec3& rate_radps, const Vec3& command_Nm, double dt_s);
 
 }  // namespace spinhold::modes

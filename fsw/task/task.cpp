@@ -343,7 +343,7 @@ Outputs step(State& s, const Inputs& in) {
     const massprops::MassProperties& mp = s.estimator.properties();
     const modes::BodyState body{mp.inertia_G_kgm2, mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
                                 mp.h_rel_rate_Nm};
-    (void)modes::actuator_update(s.actuator, c.actuator, body, rate, torque, elapsed_s);
+    modes::actuator_update(s.actuator, c.actuator, body, rate, torque, elapsed_s);
   } else {
     modes::actuator_reset(s.actuator);
   }

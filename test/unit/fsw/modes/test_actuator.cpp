@@ -33,7 +33,8 @@ std::uint8_t run(const Vec3& gain, int cycles, ActuatorMonitor& m) {
   for (int k = 0; k < cycles; ++k) {
     const double t = 0.1 * k;
     const Vec3 command(60.0 * std::sin(0.01 * t), -200.0, 40.0 + 10.0 * std::cos(0.02 * t));
-    faulty = actuator_update(m, cfg, BodyState{b.inertia, Mat3::Zero(), Vec3::Zero(), Vec3::Zero()}, b.omega, command, 0.1);
+    actuator_update(m, cfg, BodyState{b.inertia, Mat3::Zero(), Vec3::Zero(), Vec3::Zero()}, b.omega, command, 0.1);
+    faulty = m.faulty_axes;
     b.step(gain.cwiseProduct(command), 0.1);
   }
   return faulty;
@@ -53,7 +54,7 @@ TEST(Actuator, HealthyThrustersPass) {
   Body b;
   const Vec3 command(50.0, -30.0, 20.0);
   for (int k = 0; k <= 100; ++k) {
-    (void)actuator_update(m, cfg, BodyState{b.inertia, Mat3::Zero(), Vec3::Zero(), Vec3::Zero()}, b.omega, command, 0.1);
+    actuator_update(m, cfg, BodyState{b.inertia, Mat3::Zero(), Vec3::Zero(), Vec3::Zero()}, b.omega, command, 0.1);
     b.step(command, 0.1);
   }
   EXPECT_LT((m.observed_Nms - m.commanded_Nms).norm(), 1e-6 * m.commanded_Nms.norm());
@@ -77,7 +78,7 @@ TEST(Actuator, ResetAndValidation) {
   EXPECT_EQ(m.faulty_axes, 0b010u);
   EXPECT_EQ(m.cycles, 0);
   const Vec3 nan(std::nan(""), 0.0, 0.0);
-  (void)actuator_update(m, ActuatorConfig{}, BodyState{}, nan, Vec3::Zero(), 0.1);
+  actuator_update(m, ActuatorConfig{}, BodyState{}, nan, Vec3::Zero(), 0.1);
   EXPECT_FALSE(m.have_previous);
   ActuatorConfig c;
   EXPECT_TRUE(valid(c));
