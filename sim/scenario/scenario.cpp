@@ -144,6 +144,13 @@ void read_spin(TableReader& root, Spin& spin, SpinRequest& request) {
       t->check(*w > 0.0, "rate_radps", positive_reason(*w));
       request.rate_radps = *w;
     }
+    if (auto v = t->number_or("nutation_rad", 0.0)) {
+      if (t->check(*v >= 0.0 && *v <= 1.5, "nutation_rad",
+                   "the tilt off the principal axis must be in [0, 1.5] rad (got " +
+                       format_number(*v) + ")"))
+        request.nutation_rad = *v;
+    }
+    if (auto v = t->number_or("nutation_phase_rad", 0.0)) request.nutation_phase_rad = *v;
     if (t->has("toward")) {
       if (auto d = t->vec3("toward", kLength)) {
         if (t->check(d->norm() > 0.0, "toward", "must not be the zero vector")) {

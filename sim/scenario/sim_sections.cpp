@@ -83,10 +83,27 @@ void read_sim_sections(TableReader& root, SimSection& sim, const std::string& sc
       non_negative(*g, "bias_walk_radps_per_sqrts", p.gyro.bias_walk_radps_per_sqrts);
       non_negative(*g, "quantum_radps", p.gyro.quantum_radps);
       non_negative(*g, "range_radps", p.gyro.range_radps);
+      optional_vec3(*g, "scale_error", p.gyro.scale_error);
+      g->check((p.gyro.scale_error.array() > -1.0).all(), "scale_error",
+               "each axis must keep a positive scale factor (scale error > -1)");
+      optional_vec3(*g, "misalignment_rad", p.gyro.misalignment_rad);
+      g->check(p.gyro.misalignment_rad.norm() <= 0.1, "misalignment_rad",
+               "a misalignment is a small rotation: at most 0.1 rad");
       g->finish();
     }
     if (auto d = sensors->table("drill", false)) {
       sensor_rate(*d, p.drill.rate_hz);
+      if (auto v = d->number_or("load_cell_rate_hz", p.drill.load_cell_rate_hz)) {
+        if (d->check(*v == 0.0 || (*v >= kMinSensorRate_Hz && *v <= kMaxSensorRate_Hz),
+                     "load_cell_rate_hz",
+                     "must be 0 (with the encoder) or in [1, 20] Hz (got " + format_number(*v) +
+                         ")"))
+          p.drill.load_cell_rate_hz = *v;
+      }
+      // Biases of either sign (the reader takes only finite numbers).
+      if (auto v = d->number_or("position_bias_m", 0.0)) p.drill.position_bias_m = *v;
+      if (auto v = d->number_or("velocity_bias_mps", 0.0)) p.drill.velocity_bias_mps = *v;
+      if (auto v = d->number_or("mass_bias_kg", 0.0)) p.drill.mass_bias_kg = *v;
       non_negative(*d, "position_sigma_m", p.drill.position_sigma_m);
       non_negative(*d, "position_quantum_m", p.drill.position_quantum_m);
       non_negative(*d, "velocity_sigma_mps", p.drill.velocity_sigma_mps);

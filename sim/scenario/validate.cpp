@@ -143,7 +143,24 @@ void resolve_spin(Scenario& s, const SpinRequest& request, const Mat3& inertia_G
     axis.cwiseAbs().maxCoeff(&big);
     if (axis(big) < 0.0) axis = -axis;
   }
-  s.spin.omega0_radps = request.rate_radps * axis;
+  // A nutating spin: omega0 tilted by nutation_rad off the axis toward
+  // cos(phase) e_a + sin(phase) e_b, e_a and e_b the other principal axes in ascending order
+  // of their moments, each signed so that its largest-magnitude component is positive.
+  Vec3 others[2];
+  for (int i = 0, n = 0; i < 3; ++i) {
+    if (i == k) continue;
+    Vec3 e = eig.eigenvectors().col(i).normalized();
+    Eigen::Index big = 0;
+    e.cwiseAbs().maxCoeff(&big);
+    others[n++] = e(big) < 0.0 ? Vec3(-e) : e;
+  }
+  const Vec3 tilt = std::cos(request.nutation_phase_rad) * others[0] +
+                    std::sin(request.nutation_phase_rad) * others[1];
+  const Vec3 direction = request.nutation_rad == 0.0
+                             ? axis
+                             : Vec3(std::cos(request.nutation_rad) * axis +
+                                    std::sin(request.nutation_rad) * tilt);
+  s.spin.omega0_radps = request.rate_radps * direction;
 }
 
 }  // namespace

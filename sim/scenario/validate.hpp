@@ -15,6 +15,8 @@ namespace spinhold::scenario {
 struct SpinRequest {
   double rate_radps{0.0};      ///< > 0 when the principal-axis form was given
   std::optional<Vec3> toward;  ///< sign hint: omega0 . toward > 0
+  double nutation_rad{0.0};    ///< tilt of omega0 off the axis (a nutating spin), [0, 1.5]
+  double nutation_phase_rad{0.0};  ///< direction of the tilt about the axis (see resolve_spin)
 };
 
 /// Runs massprops::Model::init and massprops::Profiles::init on the scenario and reports

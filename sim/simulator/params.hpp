@@ -9,26 +9,35 @@
 
 namespace spinhold::simulator {
 
-/// Rate gyro (SIM-06): measured = quantise(omega + bias + white noise). The bias is constant
-/// plus an optional random walk; noise is independent per sample and per axis.
+/// Rate gyro (SIM-06): measured = quantise(diag(1 + scale_error) R(misalignment) omega + bias +
+/// white noise). The bias is constant plus an optional random walk; noise is independent per
+/// sample and per axis.
 struct GyroParams {
   double rate_hz{10.0};                    ///< sample rate, its own (not the FSW's)
   double noise_sigma_radps{0.0};           ///< white noise, standard deviation per sample
   Vec3 bias_radps{Vec3::Zero()};           ///< initial bias
+  Vec3 scale_error{Vec3::Zero()};          ///< fractional scale-factor error per sensor axis
+  Vec3 misalignment_rad{Vec3::Zero()};     ///< rotation vector from body to sensor axes
   double bias_walk_radps_per_sqrts{0.0};   ///< bias random walk density
   double quantum_radps{0.0};               ///< output resolution (0: none)
   double range_radps{0.0};                 ///< |output| limit per axis, saturating (0: none)
 };
 
 /// Drill sensors (SIM-07): encoder on the core-bottom position and its rate, and the load
-/// cells under the store and the discard bin. White noise and quantisation on each.
+/// cells under the store and the discard bin. A constant bias, white noise and quantisation on
+/// each; a load cell never reads below empty. The frame's sample number counts encoder samples;
+/// load cells with their own rate put their newest reading into the next frame (SIM-19).
 struct DrillSensorParams {
-  double rate_hz{10.0};
+  double rate_hz{10.0};             ///< encoder sample rate (and the load cells' by default)
+  double load_cell_rate_hz{0.0};    ///< the load cells' own sample rate (0: with the encoder)
   double position_sigma_m{0.0};
+  double position_bias_m{0.0};
   double position_quantum_m{0.0};
   double velocity_sigma_mps{0.0};
+  double velocity_bias_mps{0.0};
   double velocity_quantum_mps{0.0};
   double mass_sigma_kg{0.0};
+  double mass_bias_kg{0.0};         ///< added to both load cells' readings (any sign)
   double mass_quantum_kg{0.0};
 };
 

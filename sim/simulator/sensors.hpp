@@ -21,7 +21,7 @@ double round_half_even(double y);
 
 class Gyro {
  public:
-  Gyro(const GyroParams& p, std::uint64_t seed) : p_(p), bias_(p.bias_radps), rng_(seed) {}
+  Gyro(const GyroParams& p, std::uint64_t seed);
   /// One sample of the true body rate; dt_s is the time since the previous sample (bias walk).
   Vec3 sample(const Vec3& omega_true_radps, double dt_s);
   const Vec3& bias() const { return bias_; }
@@ -29,6 +29,8 @@ class Gyro {
 
  private:
   GyroParams p_;
+  Mat3 axes_;  // diag(1 + scale_error) R(misalignment): body rate to the sensor's axes
+  bool ideal_axes_;
   Vec3 bias_;
   Rng rng_;
 };
@@ -43,10 +45,20 @@ struct DrillTruth {
 class DrillSensors {
  public:
   DrillSensors(const DrillSensorParams& p, std::uint64_t seed) : p_(p), rng_(seed) {}
+  /// Encoder and load cells sampled at one instant (load_cell_rate_hz == 0).
   DrillTruth sample(const DrillTruth& truth);
+  /// The encoder alone (position and rate of `truth`; the masses are left at zero).
+  DrillTruth sample_encoder(const DrillTruth& truth);
+  /// The load cells alone, on their own stream: stored_kg and discarded_kg of the result.
+  DrillTruth sample_load_cells(const DrillTruth& truth, Rng& cells_rng) const;
   const DrillSensorParams& params() const { return p_; }
 
  private:
+  double noisy(double v, double sigma, double bias, double quantum, Rng& rng) const {
+    v += bias;
+    if (sigma > 0.0) v += sigma * rng.normal();
+    return quantise(v, quantum);
+  }
   DrillSensorParams p_;
   Rng rng_;
 };
@@ -68,6 +80,18 @@ inline double quantise(double x, double quantum) {
   return quantum * round_half_even(x / quantum);
 }
 
+inline Gyro::Gyro(const GyroParams& p, std::uint64_t seed)
+    : p_(p),
+      axes_(Mat3::Identity()),
+      ideal_axes_(p.scale_error.isZero(0.0) && p.misalignment_rad.isZero(0.0)),
+      bias_(p.bias_radps),
+      rng_(seed) {
+  const double angle = p.misalignment_rad.norm();
+  if (angle > 0.0)
+    axes_ = Eigen::AngleAxisd(angle, p.misalignment_rad / angle).toRotationMatrix();
+  axes_ = (Vec3::Ones() + p.scale_error).asDiagonal() * axes_;
+}
+
 inline Vec3 Gyro::sample(const Vec3& omega_true_radps, double dt_s) {
   if (p_.bias_walk_radps_per_sqrts > 0.0 && dt_s > 0.0) {
     const double step = p_.bias_walk_radps_per_sqrts * std::sqrt(dt_s);
@@ -76,9 +100,12 @@ inline Vec3 Gyro::sample(const Vec3& omega_true_radps, double dt_s) {
   // The parameters in locals: the stores of the loop might alias them, so the compiler would
   // load and test them again on every axis.
   const double sigma = p_.noise_sigma_radps, quantum = p_.quantum_radps, range = p_.range_radps;
+  // An ideal sensor frame skips the product, so that its samples stay bit for bit those of a
+  // gyro without axis errors.
+  const Vec3 sensed = ideal_axes_ ? omega_true_radps : Vec3(axes_ * omega_true_radps);
   Vec3 out;
   for (int i = 0; i < 3; ++i) {
-    double v = omega_true_radps[i] + bias_[i];
+    double v = sensed[i] + bias_[i];
     if (sigma > 0.0) v += sigma * rng_.normal();
     v = quantise(v, quantum);
     if (range > 0.0) v = std::clamp(v, -range, range);
@@ -87,17 +114,31 @@ inline Vec3 Gyro::sample(const Vec3& omega_true_radps, double dt_s) {
   return out;
 }
 
-inline DrillTruth DrillSensors::sample(const DrillTruth& t) {
-  auto noisy = [this](double v, double sigma, double quantum) {
-    if (sigma > 0.0) v += sigma * rng_.normal();
-    return quantise(v, quantum);
-  };
+inline DrillTruth DrillSensors::sample_encoder(const DrillTruth& t) {
   DrillTruth m;
-  m.bottom_z_m = noisy(t.bottom_z_m, p_.position_sigma_m, p_.position_quantum_m);
-  m.bottom_rate_mps = noisy(t.bottom_rate_mps, p_.velocity_sigma_mps, p_.velocity_quantum_mps);
+  m.bottom_z_m = noisy(t.bottom_z_m, p_.position_sigma_m, p_.position_bias_m,
+                       p_.position_quantum_m, rng_);
+  m.bottom_rate_mps = noisy(t.bottom_rate_mps, p_.velocity_sigma_mps, p_.velocity_bias_mps,
+                            p_.velocity_quantum_mps, rng_);
+  return m;
+}
+
+inline DrillTruth DrillSensors::sample_load_cells(const DrillTruth& t, Rng& rng) const {
   // A load cell under a bin reads its net weight: never below empty.
-  m.stored_kg = std::max(0.0, noisy(t.stored_kg, p_.mass_sigma_kg, p_.mass_quantum_kg));
-  m.discarded_kg = std::max(0.0, noisy(t.discarded_kg, p_.mass_sigma_kg, p_.mass_quantum_kg));
+  DrillTruth m;
+  m.stored_kg =
+      std::max(0.0, noisy(t.stored_kg, p_.mass_sigma_kg, p_.mass_bias_kg, p_.mass_quantum_kg, rng));
+  m.discarded_kg = std::max(
+      0.0, noisy(t.discarded_kg, p_.mass_sigma_kg, p_.mass_bias_kg, p_.mass_quantum_kg, rng));
+  return m;
+}
+
+inline DrillTruth DrillSensors::sample(const DrillTruth& t) {
+  // One stream in the order position, rate, stored, discarded.
+  DrillTruth m = sample_encoder(t);
+  const DrillTruth cells = sample_load_cells(t, rng_);
+  m.stored_kg = cells.stored_kg;
+  m.discarded_kg = cells.discarded_kg;
   return m;
 }
 

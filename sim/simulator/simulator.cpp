@@ -1,5 +1,6 @@
 #include "sim/simulator/simulator.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,6 +37,9 @@ std::int64_t period_ns(double rate_hz) {
 }
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+
+// A sample instant that never comes (a schedule not in use).
+constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 
 /// The simulator's receiving end of the FSW's frames: E2E check, decode, and the latest
 /// content of each message (SIM-09).
@@ -142,17 +146,23 @@ class SensorSide {
         t0_s_(t0_s),
         gyro_(p.gyro, stream_seed(p.seed, 0)),
         drill_(p.drill, stream_seed(p.seed, 1)),
+        cells_rng_(stream_seed(p.seed, 3)),
         gyro_period_ns_(period_ns(p.gyro.rate_hz)),
-        drill_period_ns_(period_ns(p.drill.rate_hz)) {}
+        drill_period_ns_(period_ns(p.drill.rate_hz)),
+        own_cells_(p.drill.load_cell_rate_hz > 0.0),
+        cells_period_ns_(own_cells_ ? period_ns(p.drill.load_cell_rate_hz) : drill_period_ns_),
+        next_cells_ns_(own_cells_ ? 0 : kNever) {}
 
   // The caller visits every sample instant in increasing order (it stops at
   // next_sample_ns()), so the instants due are kept as the next multiple of each period, by
   // exact integer addition: no division per event.
   bool is_sample_time(std::int64_t t_ns) const {
-    return t_ns == next_gyro_ns_ || t_ns == next_drill_ns_;
+    return t_ns == next_gyro_ns_ || t_ns == next_drill_ns_ || t_ns == next_cells_ns_;
   }
   /// The first sample instant not yet taken (after the last sample() call's t_ns).
-  std::int64_t next_sample_ns() const { return std::min(next_gyro_ns_, next_drill_ns_); }
+  std::int64_t next_sample_ns() const {
+    return std::min({next_gyro_ns_, next_drill_ns_, next_cells_ns_});
+  }
 
   /// Takes the samples due at t_ns and appends their frames to `out`, under the sensor events
   /// of t_ns (SIM-18). A frozen or stuck sensor still measures (its noise streams stay aligned
@@ -180,9 +190,22 @@ class SensorSide {
       push(last_rate_, rate_tx_, out);
       rate_in_cycle_ = true;
     }
+    // Load cells with their own rate: their newest reading waits for the next encoder sample
+    // (the frame's sample number counts encoder samples), taken before it at a shared instant.
+    if (t_ns == next_cells_ns_) {
+      next_cells_ns_ += cells_period_ns_;
+      cells_ = drill_.sample_load_cells(truth.drill, cells_rng_);
+    }
     if (t_ns == next_drill_ns_) {
       next_drill_ns_ += drill_period_ns_;
-      const DrillTruth d = drill_.sample(truth.drill);
+      DrillTruth d;
+      if (own_cells_) {
+        d = drill_.sample_encoder(truth.drill);
+        d.stored_kg = cells_.stored_kg;
+        d.discarded_kg = cells_.discarded_kg;
+      } else {
+        d = drill_.sample(truth.drill);
+      }
       if (!fx.drill_stuck || drill_samples_ == 0) {
         can::DrillTelemetry& m = last_drill_;
         m.sample = drill_samples_++;
@@ -225,8 +248,13 @@ class SensorSide {
   double t0_s_;
   Gyro gyro_;
   DrillSensors drill_;
+  Rng cells_rng_;  // the load cells' own stream, used only when they have their own rate
   std::int64_t gyro_period_ns_, drill_period_ns_;
+  bool own_cells_;
+  std::int64_t cells_period_ns_;
   std::int64_t next_gyro_ns_{0}, next_drill_ns_{0};  // multiples of the periods, from 0
+  std::int64_t next_cells_ns_;                       // kNever when the cells share the encoder's
+  DrillTruth cells_{};                               // the load cells' newest reading
   std::uint32_t gyro_samples_{0}, drill_samples_{0};
   can::RateTelemetry last_rate_{};
   can::DrillTelemetry last_drill_{};

@@ -285,3 +285,36 @@ TEST(Acceptance, CasesStateExpectAndRecovers) {  // CMP-18
 }
 
 }  // namespace
+
+// SIM-19: load cells with their own rate (2 Hz beside a 10 Hz encoder): every frame carries a
+// new encoder sample, the masses change only at the load cells' instants (t = 0, 0.5, ... s of
+// the run's clock, every fifth frame), and the gyro's stream is untouched by the split.
+TEST(SensorRates, LoadCellsOwnRateHoldTheirReadingBetweenSamples) {
+  std::string text = reference_text();
+  const std::string section = "[sensors.drill]\n";
+  const auto at = text.find(section);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + section.size(), "load_cell_rate_hz = 2.0\n");
+  const auto s = scenario::parse_scenario(text, kReference);
+  ASSERT_EQ(s.sim.params.drill.load_cell_rate_hz, 2.0);
+  Recorder rec;
+  sim::RunOptions opt;
+  opt.duration_s = 5.0;
+  (void)sim::run_closed_loop(s, s.sim.params, rec, opt, {});
+  const Recorder base = record("");
+  ASSERT_EQ(rec.drills.size(), base.drills.size());
+  int changes = 0;
+  for (std::size_t j = 1; j < rec.drills.size(); ++j) {
+    EXPECT_EQ(rec.drills[j].sample, rec.drills[j - 1].sample + 1) << j;
+    const bool cells_sampled = j % 5 == 0;
+    const bool changed = rec.drills[j].stored_mass_kg != rec.drills[j - 1].stored_mass_kg ||
+                         rec.drills[j].discarded_mass_kg != rec.drills[j - 1].discarded_mass_kg;
+    if (!cells_sampled) {
+      EXPECT_FALSE(changed) << j;
+    }
+    changes += changed ? 1 : 0;
+  }
+  EXPECT_GE(changes, 20);  // ~40 cell samples; an empty bin's clipped noise repeats 0 at times
+  ASSERT_EQ(rec.rates.size(), base.rates.size());
+  for (std::size_t j = 0; j < 100; ++j) EXPECT_EQ(rec.rates[j].rate_radps, base.rates[j].rate_radps);
+}

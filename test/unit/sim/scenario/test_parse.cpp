@@ -132,6 +132,33 @@ TEST(ScenarioParse, PrincipalAxisSpin) {
   EXPECT_LT((flipped.spin.omega0_radps + w[2]).norm(), 1e-18);
 }
 
+// SC-02: a nutating spin: omega0 keeps the rate and leaves the principal axis by
+// nutation_rad, toward cos(phase) e_a + sin(phase) e_b (the other two principal axes in
+// ascending order of moment); out of [0, 1.5] rad it is refused at its key.
+TEST(ScenarioParse, NutatingSpinTiltsOffThePrincipalAxis) {
+  const double rate = 8.726289532212416e-4;
+  const Scenario steady = parse_scenario(reference_text(), "r.toml");
+  const Mat3 I = inertia_G0(steady.config);
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
+  const Vec3 axis = steady.spin.omega0_radps.normalized();
+  for (const double phase : {0.0, 1.5707963267948966}) {
+    const Scenario s = parse_scenario(
+        edited("rate_radps", "nutation_rad = 0.05\nnutation_phase_rad = " +
+                                 std::to_string(phase) + "\nrate_radps"),
+        "n.toml");
+    const Vec3 w = s.spin.omega0_radps;
+    EXPECT_NEAR(w.norm(), rate, 1e-18);
+    EXPECT_NEAR(std::acos(w.normalized().dot(axis)), 0.05, 1e-12);
+    // The tilt lies along e_a (phase 0) or e_b (phase pi/2): nothing along the other one.
+    const Vec3 other = eig.eigenvectors().col(phase == 0.0 ? 1 : 0);
+    EXPECT_LT(std::abs(w.normalized().dot(other)), 1e-6) << phase;
+    // Not principal: I w is not parallel to w.
+    EXPECT_GT((I * w).cross(w).norm(), 1e-3 * (I * w).norm() * w.norm());
+  }
+  expect_error(edited("rate_radps", "nutation_rad = 2.0\nrate_radps"),
+               {"spin.nutation_rad: the tilt off the principal axis must be in [0, 1.5] rad"});
+}
+
 // SC-02: a repeated principal moment makes the axis ambiguous: reported, not guessed.
 TEST(ScenarioErrors, AmbiguousPrincipalAxis) {
   // One cube of uniform density centred under the mouth, no lander: I_G = k 1.

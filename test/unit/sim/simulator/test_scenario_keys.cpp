@@ -134,3 +134,34 @@ TEST(SimScenarioKeys, StandbyIsBoundedByTheRun) {
             std::string::npos);
   EXPECT_EQ(error_of(with_sim_sections("[sim]\nstandby_s = 1200\n")), "");
 }
+
+// SIM-06, SIM-07, SIM-19: the gyro's axis errors, the drill sensors' biases and the load
+// cells' own rate reach the parameters; out-of-range values are refused at their key.
+TEST(SimScenarioKeys, SensorAxisErrorsBiasesAndLoadCellRate) {
+  const auto s = parse_scenario(
+      with_sim_sections("[sensors.gyro]\nscale_error = [0.01, 0.0, -0.01]\n"
+                        "misalignment_rad = [0.0, 0.002, 0.0]\n"
+                        "[sensors.drill]\nrate_hz = 10.0\nload_cell_rate_hz = 2.0\n"
+                        "position_bias_m = -1e-3\nvelocity_bias_mps = 2e-6\n"
+                        "mass_bias_kg = 0.5\n"),
+      "x.toml");
+  const auto& p = s.sim.params;
+  EXPECT_EQ(p.gyro.scale_error, Vec3(0.01, 0.0, -0.01));
+  EXPECT_EQ(p.gyro.misalignment_rad, Vec3(0.0, 0.002, 0.0));
+  EXPECT_EQ(p.drill.load_cell_rate_hz, 2.0);
+  EXPECT_EQ(p.drill.position_bias_m, -1e-3);
+  EXPECT_EQ(p.drill.velocity_bias_mps, 2e-6);
+  EXPECT_EQ(p.drill.mass_bias_kg, 0.5);
+  EXPECT_EQ(parse_scenario(with_sim_sections(""), "x.toml").sim.params.drill.load_cell_rate_hz,
+            0.0);  // default: with the encoder
+  EXPECT_NE(error_of(with_sim_sections("[sensors.gyro]\nscale_error = [-1.0, 0.0, 0.0]\n"))
+                .find("sensors.gyro.scale_error: each axis must keep a positive scale factor"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_sim_sections("[sensors.gyro]\nmisalignment_rad = [0.2, 0.0, 0.0]\n"))
+                .find("sensors.gyro.misalignment_rad: a misalignment is a small rotation"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_sim_sections("[sensors.drill]\nload_cell_rate_hz = 0.5\n"))
+                .find("sensors.drill.load_cell_rate_hz: must be 0 (with the encoder) or in "
+                      "[1, 20] Hz (got 0.5)"),
+            std::string::npos);
+}

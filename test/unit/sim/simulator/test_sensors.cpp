@@ -122,3 +122,40 @@ TEST(DrillSensors, NoiseAndQuantisationPerChannel) {
   EXPECT_NEAR(s_store / n, 0.0, 5 * 0.5 / std::sqrt(n));
   EXPECT_NEAR(std::sqrt(s2_store / n), 0.5, 0.5 * 5 * std::sqrt(0.5 / n));
 }
+
+// SIM-06: scale factor and misalignment, against Rodrigues' formula written out (an
+// independent route to the rotation): m = diag(1 + s) (cos a I + sin a [k]x + (1 - cos a) k k^T) w.
+TEST(Gyro, ScaleFactorAndMisalignmentMapTheBodyRateToTheSensorAxes) {
+  sim::GyroParams p;
+  p.scale_error = Vec3(0.01, -0.02, 0.005);
+  p.misalignment_rad = Vec3(0.003, -0.004, 0.012);
+  sim::Gyro g(p, 1);
+  const Vec3 w(6.114e-4, 4.442e-4, 4.363e-4);
+  const double a = p.misalignment_rad.norm();
+  const Vec3 k = p.misalignment_rad / a;
+  const spinhold::Mat3 R = std::cos(a) * spinhold::Mat3::Identity() +
+                           std::sin(a) * spinhold::skew(k) + (1.0 - std::cos(a)) * k * k.transpose();
+  const Vec3 want = (Vec3::Ones() + p.scale_error).asDiagonal() * (R * w);
+  const Vec3 got = g.sample(w, 0.1);
+  EXPECT_LT((got - want).norm(), 1e-18);
+  // The misalignment turns the rate (a rotation keeps its length); the scale stretches each axis.
+  sim::GyroParams turn_only;
+  turn_only.misalignment_rad = p.misalignment_rad;
+  sim::Gyro t(turn_only, 1);
+  EXPECT_NEAR(t.sample(w, 0.1).norm(), w.norm(), 1e-18);
+  EXPECT_NEAR(std::acos(t.sample(w, 0.1).normalized().dot(w.normalized())), 0.0, a);
+}
+
+// SIM-07: biases add to each channel; a load cell still never reads below empty.
+TEST(DrillSensors, BiasesAddAndLoadCellsStayNonNegative) {
+  sim::DrillSensorParams p;
+  p.position_bias_m = 2e-3;
+  p.velocity_bias_mps = -1e-5;
+  p.mass_bias_kg = -3.0;
+  sim::DrillSensors d(p, 3);
+  const auto m = d.sample(sim::DrillTruth{-12.0, 0.01, 1000.0, 2.0});
+  EXPECT_EQ(m.bottom_z_m, -12.0 + 2e-3);
+  EXPECT_EQ(m.bottom_rate_mps, 0.01 - 1e-5);
+  EXPECT_EQ(m.stored_kg, 997.0);
+  EXPECT_EQ(m.discarded_kg, 0.0);  // 2 kg - 3 kg: an empty bin reads zero, not -1 kg
+}
