@@ -115,7 +115,8 @@ class DispersionReader {
   // The scenario's optional vector keys (docs/scenario.md): a dispersion may set one the base
   // scenario leaves at its default.
   static bool optional_vector(const Dispersion& d) {
-    static const char* const kKeys[] = {"sensors.gyro.bias_radps", "thrusters.limit_Nm",
+    static const char* const kKeys[] = {"sensors.gyro.bias_radps", "sensors.gyro.scale_error",
+                                        "sensors.gyro.misalignment_rad", "thrusters.limit_Nm",
                                         "thrusters.misalignment_rad", "thrusters.scale_error",
                                         "spin.omega0_radps"};
     if (d.target != Target::kScenario) return false;
@@ -336,7 +337,7 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& source_na
   toml::table doc = scenario::parse_toml(toml_text, source_name);
   Campaign c;
   c.file = source_name;
-  Diagnostics diag;
+  Diagnostics diag("docs/campaign.md");
   // The one boolean: read here and taken out (TableReader reads numbers and strings).
   if (auto* ct = doc["campaign"].as_table()) {
     if (const toml::node* n = ct->get("open_loop")) {

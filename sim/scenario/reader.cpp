@@ -317,7 +317,7 @@ void TableReader::finish() {
       }
     }
     if (!best.empty()) reason += " (did you mean '" + best + "'?)";
-    reason += "; docs/scenario.md lists the keys";
+    reason += "; " + diagnostics_->keys_doc() + " lists the keys";
     diagnostics_->add(key_path(k.str()), k.source(), reason);
   }
 }

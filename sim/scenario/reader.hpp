@@ -13,6 +13,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "sim/toml/toml.hpp"
@@ -25,6 +26,9 @@ namespace spinhold::scenario {
 /// The problems found so far in one file.
 class Diagnostics {
  public:
+  /// keys_doc: the document an unknown key's message points to.
+  explicit Diagnostics(std::string keys_doc = "docs/scenario.md") : keys_doc_(std::move(keys_doc)) {}
+  const std::string& keys_doc() const { return keys_doc_; }
   void add(std::string key, const toml::source_region& where, std::string reason);
   void add(std::string key, std::string reason);  // position unknown
   /// Reports a problem at the position where `key` was read, or else where its nearest
@@ -36,6 +40,7 @@ class Diagnostics {
   const std::vector<Diagnostic>& list() const { return list_; }
 
  private:
+  std::string keys_doc_;
   std::vector<Diagnostic> list_;
   std::map<std::string, toml::source_region, std::less<>> seen_;
 };

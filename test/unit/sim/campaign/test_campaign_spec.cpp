@@ -117,6 +117,8 @@ TEST(CampaignFile, UnknownKeyInvertedRangeNegativeSigmaAreReported) {
       "maxi = 3\n");
   EXPECT_NE(unknown.find("test.toml:"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("dispersion[0].maxi"), std::string::npos) << unknown;
+  // The campaign's own keys are listed in its own document, not the scenario's.
+  EXPECT_NE(unknown.find("docs/campaign.md lists the keys"), std::string::npos) << unknown;
   const std::string inverted = error_of(
       "[[dispersion]]\nscenario = \"spin.rate_radps\"\ndist = \"uniform\"\nmin = 2\nmax = 1\n");
   EXPECT_NE(inverted.find("test.toml:10:"), std::string::npos) << inverted;
