@@ -76,7 +76,7 @@ TEST(HinfRuntime, SaturatesPerAxis) {
 // HINF-05: anti-windup. Closed loop on the rate plant I ω' = τ with a large initial error and
 // a tight torque limit: the runtime (saturated torque fed back) recovers with little overshoot,
 // while the same controller fed its own unsaturated request (saturation done outside, the
-// classic windup) overshoots many times more.
+// classic windup) overshoots by most of the initial error.
 double overshoot(bool anti_windup) {
   const Vec3 inertia(5.52e8, 5.754e8, 1.496e8);   // close to the reference principal moments
   const Vec3 limit(50.0, 50.0, 50.0);
@@ -93,7 +93,11 @@ double overshoot(bool anti_windup) {
     s = next;
     worst = std::max(worst, -dw.x());
   }
-  EXPECT_LT(std::abs(h.x() / inertia.x()), 1e-8);   // it does converge in both cases
+  // With the saturated torque fed back it converges; wound up, it may still be swinging
+  // between the limits after 8000 s (a limit cycle at the reference design's crossover).
+  if (anti_windup) {
+    EXPECT_LT(std::abs(h.x() / inertia.x()), 1e-8);
+  }
   return worst / 1e-4;
 }
 
@@ -102,6 +106,7 @@ TEST(HinfRuntime, NoWindupUnderSaturation) {
   const double without = overshoot(false);
   std::printf("overshoot: anti-windup %g, windup %g\n", with_aw, without);
   EXPECT_LT(with_aw, 0.05);
+  EXPECT_GT(without, 0.5);  // the wound-up loop swings through to half the error the other way
   EXPECT_GT(without, 5.0 * with_aw);
 }
 
