@@ -25,3 +25,7 @@ if(CMAKE_CROSSCOMPILING AND TARGET spinhold-fsw)
     SKIP_REGULAR_EXPRESSION "no such interface on CAN interface|Address family not supported"
     PASS_REGULAR_EXPRESSION "setsockopt\\(CAN_RAW_FD_FRAMES\\) on CAN interface 'vcan0': Protocol not available")
 endif()
+# HIL-13: the CAN <-> byte-stream link that joins the simulator's VM and a target's VM.
+add_executable(spinhold_can_link can_link.cpp)
+target_link_libraries(spinhold_can_link PRIVATE spinhold_bsp spinhold_fsw_can)
+spinhold_warnings(spinhold_can_link)

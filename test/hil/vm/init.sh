@@ -2,7 +2,9 @@
 # /init of the spinhold HIL VM (PID 1 in the initramfs; see docs/hil.md and run-in-vm.sh).
 # Loads CAN and 9p support, creates vcan0, mounts the host root read-only under a tmpfs
 # overlay plus the read-write shares, chroots, runs the job and reports its exit status on the
-# second serial port (ttyS1) as "spinhold-exit=N". Then powers off.
+# virtio-serial port spinhold.result, or else the second serial port (ttyS1), as
+# "spinhold-exit=N". Then powers off. With spinhold.foreign=1 (a guest whose architecture is not
+# the host root's: --arch aarch64) the job runs under this busybox, installed in /.spinhold/bin.
 /bin/busybox mkdir -p /bin /dev /proc /sys /lower /upper /newroot
 /bin/busybox --install -s /bin
 mount -t devtmpfs dev /dev
@@ -11,8 +13,9 @@ mount -t proc proc /proc
 mount -t sysfs sys /sys
 
 # 125: the VM itself failed (as env(1) and friends use it), not the command.
+result=/dev/ttyS1
 finish() {
-  echo "spinhold-exit=$1" >/dev/ttyS1
+  echo "spinhold-exit=$1" >"$result"
   sync
   poweroff -f
 }
@@ -25,13 +28,21 @@ for m in $(cat /modules.list); do
   insmod "/lib/modules/$m.ko" || fail "insmod $m"
 done
 
+for p in /sys/class/virtio-ports/*; do
+  [ "$(cat "$p/name" 2>/dev/null)" = spinhold.result ] && result="/dev/${p##*/}"
+done
+
 ip link add dev vcan0 type vcan || fail "cannot create vcan0"
 ip link set dev vcan0 mtu 72 || fail "cannot set vcan0 MTU 72 (CAN FD)"
 ip link set dev vcan0 up || fail "cannot bring vcan0 up"
 
 job=
+foreign=0
 for arg in $(cat /proc/cmdline); do
-  case "$arg" in spinhold.job=*) job="${arg#spinhold.job=}" ;; esac
+  case "$arg" in
+    spinhold.job=*) job="${arg#spinhold.job=}" ;;
+    spinhold.foreign=1) foreign=1 ;;
+  esac
 done
 [ -n "$job" ] || fail "no spinhold.job= on the kernel command line"
 
@@ -73,7 +84,19 @@ for p in /sys/class/virtio-ports/*; do
 done
 [ "$out" != /dev/null ] && [ "$err" != /dev/null ] || fail "virtio-serial ports not found"
 
-chroot /newroot /bin/sh "$job/run.sh" </dev/null >"$out" 2>"$err"
+shell=/bin/sh
+if [ "$foreign" = 1 ]; then
+  mkdir -p /newroot/.spinhold/bin
+  cp /bin/busybox /newroot/.spinhold/bin/busybox || fail "cannot install busybox in the guest root"
+  chroot /newroot /.spinhold/bin/busybox --install -s /.spinhold/bin || fail "busybox --install"
+  # The cross builds' dynamically linked programs ask for their loader under /lib; the host
+  # root keeps it in /usr/<triple>/lib (LD_LIBRARY_PATH, set by run-in-vm.sh, finds the rest).
+  for l in aarch64-linux-gnu/lib/ld-linux-aarch64.so.1 arm-linux-gnueabihf/lib/ld-linux-armhf.so.3; do
+    [ -e "/newroot/usr/$l" ] && ln -sf "/usr/$l" "/newroot/lib/${l##*/}"
+  done
+  shell=/.spinhold/bin/sh
+fi
+chroot /newroot "$shell" "$job/run.sh" </dev/null >"$out" 2>"$err"
 rc=$?
 sync
 finish "$rc"

@@ -6,6 +6,14 @@
 # stdout/stderr, its exit status is this script's exit status. See docs/hil.md (HIL-01..).
 #
 # Usage: run-in-vm.sh [options] -- COMMAND [ARGS...]
+#   --arch ARCH        x86_64 (default; the host build's programs, the host's root as the
+#                      guest's) or aarch64 (qemu-system-aarch64 -M virt, Debian's arm64
+#                      kernel: the cross builds' aarch64 and armhf programs run natively, the
+#                      host root's /usr/<triple> serving their shared libraries; the command
+#                      runs under the arm64 busybox, whose applets come first on PATH)
+#   --link SOCKET,server|client  join a virtio-serial port named spinhold.link to the Unix
+#                      socket SOCKET, listening (server) or connecting (client): two VMs started
+#                      with the same SOCKET share a byte stream (test/hil/target/can_link.cpp)
 #   --share DIR        share DIR read-write at the same path (repeatable); results written
 #                      anywhere else are lost with the VM
 #   --env NAME=VALUE   set NAME in the command's environment (repeatable); --env NAME passes
@@ -35,7 +43,7 @@ say() { [ "$verbose" = 0 ] || echo "$me: $*" >&2; }
 now() { date +%s.%N; }
 elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
 
-shares=(); envs=(); force_vm=0; timeout_s=600; smp=1; mem=512; verbose=0; prepare_only=0
+shares=(); envs=(); arch=x86_64; link=""; force_vm=0; timeout_s=600; smp=1; mem=512; verbose=0; prepare_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --share) [ $# -ge 2 ] || bad_usage "--share needs a directory"
@@ -47,6 +55,11 @@ while [ $# -gt 0 ]; do
            if [[ "$2" == *=* ]]; then envs+=("$2")
            elif [ -n "${!name+x}" ]; then envs+=("$name=${!name}"); fi
            shift 2 ;;
+    --arch) case "${2:-}" in x86_64|aarch64) arch="$2" ;; *) bad_usage "--arch needs x86_64 or aarch64" ;; esac
+            shift 2 ;;
+    --link) [[ "${2:-}" =~ ^[A-Za-z0-9/._-]+,(server|client)$ ]] \
+              || bad_usage "--link needs SOCKET,server or SOCKET,client (SOCKET without commas or spaces)"
+            link="$2"; shift 2 ;;
     --vm) force_vm=1; shift ;;
     --timeout) [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || bad_usage "--timeout needs whole seconds > 0"
                timeout_s="$2"; shift 2 ;;
@@ -63,6 +76,12 @@ while [ $# -gt 0 ]; do
 done
 [ "$prepare_only" = 1 ] || [ $# -gt 0 ] || bad_usage "no command given after --"
 [ -n "${CI+x}" ] && envs=("CI=$CI" "${envs[@]}")
+# A guest of another architecture, or one joined to another VM, is always a VM.
+[ "$arch" = "$(uname -m)" ] && [ -z "$link" ] || force_vm=1
+case "$arch" in
+  x86_64) qemu=qemu-system-x86_64; qemu_pkg=qemu-system-x86; debarch=amd64 ;;
+  aarch64) qemu=qemu-system-aarch64; qemu_pkg=qemu-system-arm; debarch=arm64 ;;
+esac
 
 # ---- Direct run where the host kernel has CAN -------------------------------------------
 host_vcan0() {
@@ -83,13 +102,13 @@ fi
 
 # ---- Prerequisites: all missing ones are reported at once, as a failure -----------------
 missing=()
-for tool in qemu-system-x86_64:qemu-system-x86 busybox:busybox-static cpio:cpio \
+for tool in "$qemu:$qemu_pkg" busybox:busybox-static cpio:cpio \
             modinfo:kmod xz:xz-utils apt-get:apt dpkg:dpkg dpkg-deb:dpkg timeout:coreutils \
             flock:util-linux readelf:binutils; do
   command -v "${tool%%:*}" >/dev/null || missing+=("${tool%%:*} (Debian package ${tool#*:})")
 done
 busybox_bin="$(command -v busybox || true)"
-if [ -n "$busybox_bin" ] && LC_ALL=C readelf -l "$busybox_bin" 2>/dev/null | grep -q INTERP; then
+if [ "$arch" = x86_64 ] && [ -n "$busybox_bin" ] && LC_ALL=C readelf -l "$busybox_bin" 2>/dev/null | grep -q INTERP; then
   missing+=("a static busybox ($busybox_bin is dynamic: install busybox-static)")
 fi
 [ ${#missing[@]} -eq 0 ] || die "the HIL VM needs: $(printf "%s; " "${missing[@]}")run: toolchain/bootstrap-deps.sh hil"
@@ -104,42 +123,69 @@ fi
 exec 9>"$cache/.lock"
 flock 9
 
-# Prints "PACKAGE VERSION" of the kernel image linux-image-amd64 currently points to (the
-# package apt-get download would fetch). apt-cache takes a second to read the package lists,
-# so the answer is kept until the lists change (apt-get update).
-resolve_kernel() {
-  local stamp
+# Prints "PACKAGE VERSION" of KIND for $debarch: kernel, the image linux-image-$debarch currently
+# points to (the package apt-get download would fetch); busybox, busybox-static's candidate.
+# apt-cache takes a second to read the package lists, so the answer is kept until the lists
+# change (apt-get update).
+resolve() {
+  local kind="$1" file="$cache/resolved-$1-$debarch" stamp answer
   stamp="$(stat -c '%n %Y %s' /var/lib/apt/lists/*Packages* 2>/dev/null | sha256sum | cut -c1-16)"
-  if [ -f "$cache/resolved" ] && [ "$(cut -d' ' -f1 "$cache/resolved")" = "$stamp" ]; then
-    cut -d' ' -f2- "$cache/resolved"; return
+  if [ -f "$file" ] && [ "$(cut -d' ' -f1 "$file")" = "$stamp" ]; then
+    cut -d' ' -f2- "$file"; return
   fi
-  local answer
-  answer="$(LC_ALL=C apt-cache show --no-all-versions linux-image-amd64 2>/dev/null \
-    | sed -n 's/^Depends: *\(linux-image-[^ ,]*\) *(= *\([^)]*\)).*/\1 \2/p' | head -n 1)"
-  [ -z "$answer" ] || echo "$stamp $answer" >"$cache/resolved"
+  case "$kind" in
+    kernel) answer="$(LC_ALL=C apt-cache show --no-all-versions "linux-image-$debarch:$debarch" 2>/dev/null \
+              | sed -n 's/^Depends: *\(linux-image-[^ ,]*\) *(= *\([^)]*\)).*/\1 \2/p' | head -n 1)" ;;
+    busybox) answer="$(LC_ALL=C apt-cache show --no-all-versions "busybox-static:$debarch" 2>/dev/null \
+               | sed -n 's/^Version: *\(.*\)/busybox-static \1/p' | head -n 1)" ;;
+  esac
+  [ -z "$answer" ] || echo "$stamp $answer" >"$file"
   echo "$answer"
 }
 apt_update() {
   [ "$(id -u)" = 0 ] || return 1
-  echo "$me: apt-get update (resolving linux-image-amd64)" >&2
-  rm -f "$cache/resolved"
+  echo "$me: apt-get update (resolving linux-image-$debarch)" >&2
+  rm -f "$cache"/resolved-*
   apt-get update -q >/dev/null 2>&1
 }
-# Downloads and unpacks the kernel package into $cache/kernel/PKG_VERSION (once).
-fetch_kernel() {
-  local pkg="$1" ver="$2" dir="$cache/kernel/${1}_${2}" tmp deb
+# Downloads PKG:$debarch VERSION and unpacks it into $cache/SUB/PKG_VERSION/root (once).
+fetch_deb() {
+  local pkg="$1" ver="$2" dir="$cache/$3/${1}_${2}" tmp deb
   [ -f "$dir/.complete" ] && return 0
-  echo "$me: fetching $pkg $ver (once per kernel version) into $cache" >&2
-  tmp="$(mktemp -d "$cache/kernel.tmp.XXXXXX")"
-  if ! (cd "$tmp" && apt-get download -q "$pkg=$ver" >/dev/null 2>&1); then
+  echo "$me: fetching $pkg:$debarch $ver (once per version) into $cache" >&2
+  tmp="$(mktemp -d "$cache/fetch.tmp.XXXXXX")"
+  if ! (cd "$tmp" && apt-get download -q "$pkg:$debarch=$ver" >/dev/null 2>&1); then
     rm -rf "$tmp"; return 1
   fi
   deb="$(ls "$tmp"/*.deb)"
   dpkg -x "$deb" "$tmp/root" || { rm -rf "$tmp"; return 1; }
   rm -rf "$deb" "$tmp/root/usr/share"
-  extract_vmlinux "$tmp/root/boot/vmlinuz-${pkg#linux-image-}" "$tmp/vmlinux" || true
+  if [ "$3" = kernel ] && [ "$arch" = x86_64 ]; then
+    extract_vmlinux "$tmp/root/boot/vmlinuz-${pkg#linux-image-}" "$tmp/vmlinux" || true
+  fi
   chmod 0755 "$tmp"; touch "$tmp/.complete"
-  rm -rf "$dir"; mkdir -p "$cache/kernel"; mv "$tmp" "$dir"
+  rm -rf "$dir"; mkdir -p "$cache/$3"; mv "$tmp" "$dir"
+}
+# Sets got to the cached, unpacked package of KIND (resolved and fetched as needed) under
+# $cache/SUB; a stale answer (the version left the archive) is retried after apt-get update;
+# offline, the newest cached copy matching GLOB is used with a warning.
+obtain() {
+  local kind="$1" sub="$2" glob="$3" pkg ver
+  got=""
+  read -r pkg ver <<<"$(resolve "$kind")" || true
+  if [ -z "${pkg:-}" ]; then apt_update || true; read -r pkg ver <<<"$(resolve "$kind")" || true; fi
+  if [ -n "${pkg:-}" ]; then
+    if fetch_deb "$pkg" "$ver" "$sub" || { apt_update && read -r pkg ver <<<"$(resolve "$kind")" \
+                                          && fetch_deb "$pkg" "$ver" "$sub"; }; then
+      got="$cache/$sub/${pkg}_${ver}"
+      return
+    fi
+  fi
+  got="$(ls -d "$cache/$sub"/$glob/ 2>/dev/null | sort -V | tail -n 1 || true)"
+  got="${got%/}"
+  [ -n "$got" ] && [ -f "$got/.complete" ] \
+    || die "cannot resolve or download Debian's $kind for $debarch (apt sources, network? for arm64: dpkg --add-architecture arm64, see toolchain/bootstrap-deps.sh) and none is cached in $cache"
+  echo "$me: WARNING: the $kind for $debarch could not be resolved or downloaded; using cached $(basename "$got")" >&2
 }
 # The bzImage carries the kernel as a compressed ELF; the uncompressed ELF boots through PVH,
 # skipping SeaBIOS and the in-guest decompression (about half the boot time under TCG).
@@ -159,21 +205,12 @@ extract_vmlinux() {
 }
 
 prepare_start="$(now)"
-read -r kpkg kver <<<"$(resolve_kernel)" || true
-if [ -z "${kpkg:-}" ]; then apt_update || true; read -r kpkg kver <<<"$(resolve_kernel)" || true; fi
-kdir=""
-if [ -n "${kpkg:-}" ]; then
-  if fetch_kernel "$kpkg" "$kver" || { apt_update && read -r kpkg kver <<<"$(resolve_kernel)" \
-                                       && fetch_kernel "$kpkg" "$kver"; }; then
-    kdir="$cache/kernel/${kpkg}_${kver}"
-  fi
-fi
-if [ -z "$kdir" ]; then
-  kdir="$(ls -d "$cache"/kernel/*/ 2>/dev/null | sort -V | tail -n 1 || true)"
-  kdir="${kdir%/}"
-  [ -n "$kdir" ] && [ -f "$kdir/.complete" ] \
-    || die "cannot resolve or download Debian's linux-image-amd64 (apt sources, network?) and no kernel is cached in $cache"
-  echo "$me: WARNING: linux-image-amd64 could not be resolved or downloaded; using cached $(basename "$kdir")" >&2
+obtain kernel kernel "linux-image-*-${debarch}_*"
+kdir="$got"
+if [ "$arch" != x86_64 ]; then
+  obtain busybox "busybox-$debarch" "*"
+  bbdir="$got"; busybox_bin="$bbdir/root/bin/busybox"
+  [ -x "$busybox_bin" ] || die "no bin/busybox in $bbdir (delete it and run again)"
 fi
 krel="$(basename "$kdir")"; krel="${krel%%_*}"; krel="${krel#linux-image-}"
 moddir="$kdir/root/lib/modules/$krel"
@@ -223,9 +260,9 @@ if [ ! -f "$initrd" ]; then
 fi
 # Other checkouts (other init.sh versions) may use other images at the same time: prune only
 # what no run has used for a day.
-touch "$initrd" "$kdir/.complete"
+touch "$initrd" "$kdir/.complete" ${bbdir:+"$bbdir/.complete"}
 find "$cache" -maxdepth 1 -name 'initramfs-*.cpio' -mtime +0 -delete
-find "$cache/kernel" -mindepth 2 -maxdepth 2 -name .complete -mtime +0 -printf '%h\0' \
+find "$cache/kernel" "$cache"/busybox-* -mindepth 2 -maxdepth 2 -name .complete -mtime +0 -printf '%h\0' \
   | xargs -0 -r rm -rf
 flock -u 9
 say "kernel $krel ($(basename "$kernel")), initramfs $(basename "$initrd"), ready in $(elapsed "$prepare_start") s"
@@ -245,12 +282,21 @@ trap 'exit 130' INT
 trap 'exit 143' TERM
 
 quote() { printf "'%s' " "${1//\'/\'\\\'\'}"; }
+path=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
+guest_env=()
+env_bin=/usr/bin/env
+if [ "$arch" != x86_64 ]; then
+  # The host root's programs cannot run here: init.sh installs the guest's busybox applets in
+  # /.spinhold/bin, and links the cross loaders to where the cross builds' programs look.
+  path="/.spinhold/bin:$path"; env_bin=/.spinhold/bin/env
+  guest_env=(LD_LIBRARY_PATH=/usr/aarch64-linux-gnu/lib:/usr/arm-linux-gnueabihf/lib)
+fi
 {
   echo "cd $(quote "$(pwd -P)") || exit 125"
-  printf 'exec /usr/bin/env -i '
-  for e in PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin HOME=/root \
-           LANG=C.UTF-8 TERM=dumb NO_COLOR=1 GTEST_COLOR=no SPINHOLD_HIL_VM=1 \
-           SPINHOLD_HIL_REQUIRE_CAN=1 "${envs[@]}"; do
+  printf 'exec %s -i ' "$env_bin"
+  for e in PATH="$path" HOME=/root \
+           LANG=C.UTF-8 TERM=dumb NO_COLOR=1 GTEST_COLOR=no SPINHOLD_HIL_VM=1 SPINHOLD_HIL_ARCH="$arch" \
+           SPINHOLD_HIL_REQUIRE_CAN=1 ${guest_env[@]+"${guest_env[@]}"} "${envs[@]}"; do
     quote "$e"
   done
   for a in "$@"; do quote "$a"; done
@@ -262,15 +308,28 @@ printf '%s\n' "${shares[@]}" >"$run/shares"
 # A throw-away test VM needs no hardening: every emulated instruction counts under TCG
 # (measured: echo round-trip median ~20 % lower, less QEMU CPU time per run).
 guest_tuning="mitigations=off init_on_alloc=0 lsm=capability audit=0"
-args=(-nodefaults -no-user-config -display none -no-reboot -accel tcg -cpu max
+case "$arch" in
+  x86_64) machine=(-cpu max); console=ttyS0
+          result=(-serial "file:$run/result") ;;
+  # cortex-a57: ARMv8.0-A like the cross build's -march=armv8-a, with AArch32 at EL0 (armhf).
+  # The virt board has one UART: the exit status goes through a virtio-serial port.
+  aarch64) machine=(-M virt -cpu cortex-a57); console=ttyAMA0
+           result=(-chardev "file,id=result,path=$run/result" -device virtserialport,chardev=result,name=spinhold.result) ;;
+esac
+args=(-nodefaults -no-user-config -display none -no-reboot -accel tcg "${machine[@]}"
       -m "$mem" -smp "$smp" -kernel "$kernel" -initrd "$initrd"
-      -append "console=ttyS0 $([ "$verbose" = 1 ] || echo quiet) panic=-1 $guest_tuning ${SPINHOLD_VM_APPEND:-} spinhold.job=$run"
-      -serial "file:$run/console" -serial "file:$run/result"
-      -device virtio-serial-pci
+      -append "console=$console $([ "$verbose" = 1 ] || echo quiet) panic=-1 $guest_tuning ${SPINHOLD_VM_APPEND:-} spinhold.job=$run$([ "$arch" = x86_64 ] || echo " spinhold.foreign=1")"
+      -serial "file:$run/console"
+      -device virtio-serial-pci "${result[@]}"
       -chardev "file,id=out,path=$run/out" -device virtserialport,chardev=out,name=spinhold.out
       -chardev "file,id=err,path=$run/err" -device virtserialport,chardev=err,name=spinhold.err
       -fsdev local,id=hostroot,path=/,security_model=none,readonly=on,multidevs=remap
       -device virtio-9p-pci,fsdev=hostroot,mount_tag=hostroot)
+if [ -n "$link" ]; then
+  # The client retries each second until the server VM listens (either may start first).
+  case "${link##*,}" in server) how="server=on,wait=off" ;; client) how="reconnect=1" ;; esac
+  args+=(-chardev "socket,id=link,path=${link%,*},$how" -device virtserialport,chardev=link,name=spinhold.link)
+fi
 i=0
 for d in "${shares[@]}"; do
   [[ "$d" != *,* ]] || die "--share $d: QEMU cannot take a path with a comma"
@@ -280,8 +339,8 @@ for d in "${shares[@]}"; do
 done
 
 start="$(now)"
-say "booting: qemu-system-x86_64 ${args[*]}"
-timeout -k 5 "$timeout_s" qemu-system-x86_64 "${args[@]}" </dev/null >"$run/qemu.log" 2>&1 &
+say "booting: $qemu ${args[*]}"
+timeout -k 5 "$timeout_s" "$qemu" "${args[@]}" </dev/null >"$run/qemu.log" 2>&1 &
 qpid=$!
 qrc=0; wait "$qpid" || qrc=$?
 qpid=""
