@@ -7,7 +7,7 @@
 #                       [ECHO_JSON [THREAD_ECHO_JSON]]
 #        closed_loop.sh realtime SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR [CYCLICTEST_JSON
 #                       [CYCLICTEST_TASK_PERIOD_JSON]]
-#   lockstep  full reference extraction in lockstep over CAN; must meet peak |w - w_ref|/|w0|
+#   lockstep  full reference extraction (or SPINHOLD_HIL_DURATION s) in lockstep over CAN; must meet peak |w - w_ref|/|w0|
 #             <= 1e-3, equal the --inproc run bit for bit (CSV and bus log), replay bit for bit,
 #             and its log must play back through canplayer; tick-to-command round trip beside
 #             the bare echo round trips of ECHO_JSON (echo in a second process: the same
@@ -60,6 +60,15 @@ start_fsw() {
   fsw_pid=$!
   sleep 0.3
   kill -0 "$fsw_pid" 2>/dev/null || { cat "$out/fsw.log" >&2; fail "spinhold-fsw did not start"; }
+  # A flight task in another VM (test/hil/target/remote_fsw.sh) is listening once this exists.
+  if [ -n "${SPINHOLD_HIL_FSW_READY:-}" ]; then
+    for _ in $(seq 3000); do
+      [ -e "$SPINHOLD_HIL_FSW_READY" ] && return
+      kill -0 "$fsw_pid" 2>/dev/null || { cat "$out/fsw.log" >&2; fail "the remote spinhold-fsw did not start"; }
+      sleep 0.1
+    done
+    fail "the remote spinhold-fsw was not linked within 300 s"
+  fi
 }
 # SIGTERM: spinhold-fsw ends after the cycle in progress and exits 0 (writing its timing log).
 stop_fsw() {
@@ -70,6 +79,9 @@ stop_fsw() {
   [ "$rc" = 0 ] || { cat "$out/fsw.log" >&2; fail "spinhold-fsw did not stop cleanly on SIGTERM (exit $rc)"; }
 }
 
+# Lockstep: the scenario's first SPINHOLD_HIL_DURATION simulated seconds only, if set.
+duration=()
+[ -z "${SPINHOLD_HIL_DURATION:-}" ] || duration=(--duration "$SPINHOLD_HIL_DURATION")
 case "$mode" in lockstep|realtime) ;; *) echo "$me: unknown mode '$mode' (lockstep or realtime)" >&2; exit 2 ;; esac
 mkdir -p "$out"
 rm -rf "$out/can" "$out/inproc" "$out/rt"   # only what this script writes there
@@ -80,10 +92,10 @@ lockstep)
   sim_rt=0
   [ "$(id -u)" = 0 ] && sim_rt=20
   "$spinhold" sim "$scenario" --fsw-config "$cfg" --can "$iface" --lockstep --out "$out/can" \
-    --no-plots --timeout-ms 5000 --rt-priority "$sim_rt" || fail "spinhold sim over $iface exited with $?"
+    --no-plots --timeout-ms 5000 --rt-priority "$sim_rt" "${duration[@]}" || fail "spinhold sim over $iface exited with $?"
   stop_fsw
   "$spinhold" sim "$scenario" --fsw-config "$cfg" --inproc --out "$out/inproc" --no-plots \
-    >/dev/null || fail "spinhold sim --inproc exited with $?"
+    "${duration[@]}" >/dev/null || fail "spinhold sim --inproc exited with $?"
 
   peak=$(json_in "$out/can/summary.json" rate_error peak_rel)
   peak_torque=$(json_num "$out/can/summary.json" peak_applied_torque_Nm)
