@@ -1,6 +1,7 @@
 # HIL-12 (docs/sdd/hil.md): can this build's programs, as they run here (natively, or under the
 # cross build's qemu-user), use a CAN_RAW socket with every option bsp/socketcan.cpp sets?
-# Label hil-target: run in the HIL VM (toolchain/test.sh, one boot with the hil label).
+# Label hil-target: run in the HIL VM (toolchain/test.sh, one boot with the hil label); the
+# qemu-system guest tests at the end boot their own VMs (label vm-pair, run on the host).
 add_executable(spinhold_probe_can_raw probe_can_raw.cpp)
 spinhold_warnings(spinhold_probe_can_raw)
 add_test(NAME hil_target_can_raw_probe COMMAND spinhold_probe_can_raw)
@@ -29,3 +30,32 @@ endif()
 add_executable(spinhold_can_link can_link.cpp)
 target_link_libraries(spinhold_can_link PRIVATE spinhold_bsp spinhold_fsw_can)
 spinhold_warnings(spinhold_can_link)
+
+# HIL-13: this cross build's programs in a qemu-system-aarch64 guest (Debian's arm64 kernel;
+# armhf programs run there as AArch32), on the guest's own vcan0: the probe, then spinhold-fsw
+# closing the loop against the host build's spinhold sim in the x86-64 HIL VM. These tests boot
+# their VMs themselves, so they run on the host (label vm-pair; toolchain/test.sh), not inside
+# the HIL VM (which runs -L hil-target -LE vm-pair).
+if(CMAKE_CROSSCOMPILING AND TARGET spinhold-fsw AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm)")
+  set(SPINHOLD_HOST_BUILD_DIR ${PROJECT_SOURCE_DIR}/build/host-release CACHE PATH
+      "host-release build whose spinhold sim and spinhold_can_link the hil-target VM tests use")
+  set(_vm ${CMAKE_CURRENT_SOURCE_DIR}/../vm/run-in-vm.sh)
+  add_test(NAME hil_target_guest_can_raw_probe
+           COMMAND ${_vm} --arch aarch64 --timeout 300 -- $<TARGET_FILE:spinhold_probe_can_raw>)
+  set_tests_properties(hil_target_guest_can_raw_probe PROPERTIES
+    LABELS "hil-target;vm-pair" RUN_SERIAL TRUE TIMEOUT 330 PASS_REGULAR_EXPRESSION "probe: PASSED \\(0 failed\\)")
+  set(_loop ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_target.sh)
+  set(_loop_args aarch64 ${SPINHOLD_HOST_BUILD_DIR} $<TARGET_FILE:spinhold-fsw> $<TARGET_FILE:spinhold_can_link>
+      ${PROJECT_SOURCE_DIR}/sim/scenarios/reference.toml ${PROJECT_SOURCE_DIR}/sim/fsw-config/reference.cfg)
+  add_test(NAME hil_target_guest_lockstep
+           COMMAND ${_loop} lockstep ${_loop_args} ${CMAKE_CURRENT_BINARY_DIR}/guest_lockstep 60)
+  set_tests_properties(hil_target_guest_lockstep PROPERTIES
+    LABELS "hil-target;vm-pair" RUN_SERIAL TRUE TIMEOUT 700)
+  # Real time costs another pair of boots and 60 s: once, for the lander computer's aarch64.
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^aarch64")
+    add_test(NAME hil_target_guest_realtime_60s
+             COMMAND ${_loop} realtime ${_loop_args} ${CMAKE_CURRENT_BINARY_DIR}/guest_realtime)
+    set_tests_properties(hil_target_guest_realtime_60s PROPERTIES
+      LABELS "hil-target;vm-pair" RUN_SERIAL TRUE TIMEOUT 700)
+  endif()
+endif()
