@@ -46,4 +46,13 @@ done
 echo "==== hil: ctest -L hil on real SocketCAN (vcan0; in a QEMU VM when the host kernel has no CAN), then hil-target ===="
 test/hil/vm/run-in-vm.sh --share "$PWD" --timeout 1200 -- sh -c '
   ctest --preset host-release -L hil && for preset in cross-aarch64 cross-armhf; do
-    ctest --test-dir "build/$preset" -L hil-target --output-on-failure || exit 1; done'
+    ctest --test-dir "build/$preset" -L hil-target -LE vm-pair --output-on-failure || exit 1; done'
+# The cross builds' spinhold-fsw natively in a qemu-system-aarch64 guest on its own vcan0,
+# closing the loop against the host's simulator in the x86-64 HIL VM (HIL-13). These tests boot
+# their VMs themselves, from the host (label vm-pair).
+echo "==== hil-target: the cross builds' spinhold-fsw in an aarch64 guest against spinhold sim (two VMs) ===="
+stage_start=$SECONDS
+for preset in cross-aarch64 cross-armhf; do
+  ctest --test-dir "build/$preset" -L vm-pair --output-on-failure
+done
+echo "test.sh: hil-target guest tests in $((SECONDS - stage_start)) s" >&2

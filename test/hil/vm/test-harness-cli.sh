@@ -26,6 +26,9 @@ expect 2 "--timeout needs" "$harness" --timeout 0 -- true
 expect 2 "--smp needs" "$harness" --smp two -- true
 expect 2 "not a directory" "$harness" --share "$tmp/none" -- true
 expect 2 "bad variable name" "$harness" --env 1X=2 -- true
+expect 2 "--arch needs x86_64 or aarch64" "$harness" --arch riscv64 -- true
+expect 2 "--link needs SOCKET,server" "$harness" --link /tmp/x.sock -- true
+expect 2 "--link needs SOCKET,server" "$harness" --link "/tmp/a b,client" -- true
 expect 0 "Usage: run-in-vm.sh" "$harness" --help
 
 # A machine without the VM packages: only bash and dirname on PATH.
@@ -34,6 +37,7 @@ ln -s "$(command -v bash)" "$tmp/bin/bash"
 ln -s "$(command -v dirname)" "$tmp/bin/dirname"
 expect 125 "qemu-system-x86_64 (Debian package qemu-system-x86)" env PATH="$tmp/bin" "$harness" --vm -- true
 expect 125 "run: toolchain/bootstrap-deps.sh hil" env PATH="$tmp/bin" "$harness" --vm -- true
+expect 125 "qemu-system-aarch64 (Debian package qemu-system-arm)" env PATH="$tmp/bin" "$harness" --arch aarch64 -- true
 
 expect 2 "usage: cyclictest-baseline" "$baseline"
 expect 2 "is not a whole number" "$baseline" "$tmp/x.json" 0
