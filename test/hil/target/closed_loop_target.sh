@@ -37,7 +37,7 @@ cleanup() {
   wait 2>/dev/null; rm -f "$sock"
 }
 trap cleanup EXIT
-vm_timeout=600
+vm_timeout=$((300 + 2 * dur))   # each VM; under load a lockstep cycle costs ~30 ms here
 start=$SECONDS
 # The simulator's VM listens on the link socket, the target's connects (and retries until then).
 "$here/../vm/run-in-vm.sh" --link "$sock,server" --share "$out" --timeout "$vm_timeout" \
