@@ -39,23 +39,17 @@ spinhold_warnings(spinhold_can_link)
 if(CMAKE_CROSSCOMPILING AND TARGET spinhold-fsw AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm)")
   set(SPINHOLD_HOST_BUILD_DIR ${PROJECT_SOURCE_DIR}/build/host-release CACHE PATH
       "host-release build whose spinhold sim and spinhold_can_link the hil-target VM tests use")
-  set(_vm ${CMAKE_CURRENT_SOURCE_DIR}/../vm/run-in-vm.sh)
-  add_test(NAME hil_target_guest_can_raw_probe
-           COMMAND ${_vm} --arch aarch64 --timeout 300 -- $<TARGET_FILE:spinhold_probe_can_raw>)
-  set_tests_properties(hil_target_guest_can_raw_probe PROPERTIES
-    LABELS "hil-target;vm-pair" RUN_SERIAL TRUE TIMEOUT 330 PASS_REGULAR_EXPRESSION "probe: PASSED \\(0 failed\\)")
-  set(_loop ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_target.sh)
-  set(_loop_args aarch64 ${SPINHOLD_HOST_BUILD_DIR} $<TARGET_FILE:spinhold-fsw> $<TARGET_FILE:spinhold_can_link>
-      ${PROJECT_SOURCE_DIR}/sim/scenarios/reference.toml ${PROJECT_SOURCE_DIR}/sim/fsw-config/reference.cfg)
-  add_test(NAME hil_target_guest_lockstep
-           COMMAND ${_loop} lockstep ${_loop_args} ${CMAKE_CURRENT_BINARY_DIR}/guest_lockstep 60)
-  set_tests_properties(hil_target_guest_lockstep PROPERTIES
-    LABELS "hil-target;vm-pair" RUN_SERIAL TRUE TIMEOUT 700)
-  # Real time costs another pair of boots and 60 s: once, for the lander computer's aarch64.
+  # One boot of each VM per target: the probe, lockstep and (aarch64, the lander computer's:
+  # another 60 s) real time.
+  set(_modes lockstep)
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "^aarch64")
-    add_test(NAME hil_target_guest_realtime_60s
-             COMMAND ${_loop} realtime ${_loop_args} ${CMAKE_CURRENT_BINARY_DIR}/guest_realtime)
-    set_tests_properties(hil_target_guest_realtime_60s PROPERTIES
-      LABELS "hil-target;vm-pair" RUN_SERIAL TRUE TIMEOUT 700)
+    set(_modes lockstep,realtime)
   endif()
+  add_test(NAME hil_target_guest_closed_loop
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_target.sh ${_modes} aarch64
+                   ${SPINHOLD_HOST_BUILD_DIR} $<TARGET_FILE:spinhold-fsw> $<TARGET_FILE:spinhold_can_link>
+                   $<TARGET_FILE:spinhold_probe_can_raw> ${PROJECT_SOURCE_DIR}/sim/scenarios/reference.toml
+                   ${PROJECT_SOURCE_DIR}/sim/fsw-config/reference.cfg ${CMAKE_CURRENT_BINARY_DIR}/guest 60)
+  set_tests_properties(hil_target_guest_closed_loop PROPERTIES
+    LABELS "hil-target;vm-pair" RUN_SERIAL TRUE TIMEOUT 900)
 endif()

@@ -7,13 +7,16 @@
 // Stream records (little endian): 0xA5, kind, then for kind 'F' (frame) id u32, flags u8,
 // len u8, len data bytes; 'H' (hello) and 'B' (bye) carry nothing. Each side sends hellos until
 // it has heard one, answers the first it hears with one more, and forwards frames only then: a
-// stream that is not yet connected on the QEMU side drops what is written into it. A record
-// that is not well formed ends the program with an error (the link is a reliable stream: a bad
-// byte is a defect, never resynchronised over).
+// stream that is not yet connected on the QEMU side drops what is written into it. The side
+// told to stop says bye and keeps forwarding until the peer answers bye, so that a session
+// leaves nothing unread in the stream for the next one on the same ports. A record that is not
+// well formed ends the program with an error (the link is a reliable stream: a bad byte is a
+// defect, never resynchronised over).
 //
 // Usage: can_link IFACE DEVICE [READY_FILE]
 //   READY_FILE is created once the peer has answered (scripts wait for it).
-// Exit: 0 the peer said bye, the stream ended, or SIGTERM/SIGINT (then it says bye itself);
+// Exit: 0 the peer said bye (answered), the stream ended, or SIGTERM/SIGINT and the peer
+//       answered the bye within 10 s;
 //       1 a failure (CAN, device, malformed record, a frame the bus refused); 2 bad usage.
 #include <fcntl.h>
 #include <poll.h>
@@ -23,6 +26,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 
 #include "bsp/can_frame.hpp"
 #include "bsp/socketcan.hpp"
@@ -156,9 +160,21 @@ int main(int argc, char** argv) {
   std::uint8_t buf[4096];
   std::size_t have = 0;
   pollfd fds[2] = {{port.native_handle(), POLLIN, 0}, {link, POLLIN, 0}};
-  while (!spinhold::bsp::stop_requested()) {
+  bool closing = false;
+  timespec bye_at{};
+  for (;;) {
+    if (!closing && spinhold::bsp::stop_requested()) {
+      if (!send_marker(link, kKindBye)) return fail("cannot write bye to the link", counts);
+      closing = true;
+      if (::clock_gettime(CLOCK_MONOTONIC, &bye_at) != 0) return fail("clock_gettime failed", counts);
+    }
+    if (closing) {
+      timespec now{};
+      if (::clock_gettime(CLOCK_MONOTONIC, &now) != 0) return fail("clock_gettime failed", counts);
+      if (now.tv_sec - bye_at.tv_sec > 10) return fail("the peer did not answer bye within 10 s", counts);
+    }
     if (!linked && !send_marker(link, kKindHello)) return fail("cannot write a hello to the link", counts);
-    const int pr = ::poll(fds, 2, linked ? 100 : 200);
+    const int pr = ::poll(fds, 2, linked || closing ? 100 : 200);
     if (pr < 0 && errno != EINTR) return fail("poll failed", counts);
     if (pr <= 0) continue;
     if ((fds[0].revents & POLLIN) != 0) {
@@ -167,8 +183,9 @@ int main(int argc, char** argv) {
         const spinhold::bsp::RxStatus rs = port.receive(f);
         if (rs == spinhold::bsp::RxStatus::kEmpty) break;
         if (rs == spinhold::bsp::RxStatus::kError) return fail("CAN receive failed", counts);
-        // Frames before the peer answered would be dropped by an unconnected stream.
-        if (!linked) continue;
+        // Frames before the peer answered would be dropped by an unconnected stream; after our
+        // bye the peer no longer reads.
+        if (!linked || closing) continue;
         if (!send_frame(link, f)) return fail("cannot write a frame to the link", counts);
         ++counts.to_link;
       }
@@ -207,8 +224,10 @@ int main(int argc, char** argv) {
             }
           }
         } else if (p == Parse::kBye) {
-          std::printf("can_link: the peer said bye; forwarded %llu frames to the link, %llu to CAN\n",
-                      counts.to_link, counts.to_can);
+          if (!closing && !send_marker(link, kKindBye)) return fail("cannot answer bye", counts);
+          std::printf("can_link: %s; forwarded %llu frames to the link, %llu to CAN\n",
+                      closing ? "stopped, the peer answered bye" : "the peer said bye", counts.to_link,
+                      counts.to_can);
           return 0;
         } else {
           if (port.send(f) != spinhold::bsp::TxStatus::kOk) {
@@ -222,8 +241,4 @@ int main(int argc, char** argv) {
       have -= at;
     }
   }
-  if (!send_marker(link, kKindBye)) return fail("cannot write bye to the link", counts);
-  std::printf("can_link: stopped; forwarded %llu frames to the link, %llu to CAN\n", counts.to_link,
-              counts.to_can);
-  return 0;
 }

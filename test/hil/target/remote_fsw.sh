@@ -5,7 +5,8 @@
 # joins this VM's CAN interface to the target's through can_link and the virtio-serial port
 # spinhold.link, and creates $SPINHOLD_HIL_FSW_READY once the link is up (the target's
 # spinhold-fsw is listening then). On SIGTERM it ends the link, which stops the target's
-# spinhold-fsw the same way (SIGTERM), and exits with that program's exit status.
+# spinhold-fsw the same way (SIGTERM), and exits with that program's exit status. Each call is
+# one run (N = 1, 2, ...: EXCHANGE/fsw.args.N, fsw.rc.N, fsw.log.N).
 # Environment: SPINHOLD_HIL_EXCHANGE (the shared directory), SPINHOLD_HIL_CAN_LINK (this VM's
 # can_link), SPINHOLD_HIL_FSW_READY. Arguments: spinhold-fsw's (--can IFACE first).
 set -uo pipefail
@@ -18,7 +19,10 @@ for p in /sys/class/virtio-ports/*; do
   [ "$(cat "$p/name" 2>/dev/null)" = spinhold.link ] && dev="/dev/${p##*/}"
 done
 [ -n "$dev" ] || { echo "$me: FAILED: no virtio-serial port spinhold.link in this VM" >&2; exit 1; }
-printf '%s\n' "$@" >"$x/fsw.args.tmp" && mv "$x/fsw.args.tmp" "$x/fsw.args"
+# Runs are numbered in the order this VM asks for them; fsw_side.sh serves them in that order.
+n=$(( $(cat "$x/runs" 2>/dev/null || echo 0) + 1 ))
+echo "$n" >"$x/runs"
+printf '%s\n' "$@" >"$x/fsw.args.tmp" && mv "$x/fsw.args.tmp" "$x/fsw.args.$n"
 
 "$link" "$iface" "$dev" "$ready" &
 link_pid=$!
@@ -29,8 +33,8 @@ wait "$link_pid"; lrc=$?
 kill -TERM "$link_pid" 2>/dev/null
 wait "$link_pid"; lrc=$?
 # The target's side writes spinhold-fsw's exit status once the program has ended.
-for _ in $(seq 600); do [ -f "$x/fsw.rc" ] && break; sleep 0.1; done
-cat "$x/fsw.log" 2>/dev/null
-[ -f "$x/fsw.rc" ] || { echo "$me: FAILED: the target's spinhold-fsw did not report its exit within 60 s" >&2; exit 1; }
+for _ in $(seq 600); do [ -f "$x/fsw.rc.$n" ] && break; sleep 0.1; done
+cat "$x/fsw.log.$n" 2>/dev/null
+[ -f "$x/fsw.rc.$n" ] || { echo "$me: FAILED: the target's spinhold-fsw did not report its exit within 60 s" >&2; exit 1; }
 [ "$lrc" = 0 ] || { echo "$me: FAILED: can_link exited with $lrc" >&2; exit 1; }
-exit "$(cat "$x/fsw.rc")"
+exit "$(cat "$x/fsw.rc.$n")"
