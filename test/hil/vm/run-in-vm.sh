@@ -262,7 +262,9 @@ fi
 # what no run has used for a day.
 touch "$initrd" "$kdir/.complete" ${bbdir:+"$bbdir/.complete"}
 find "$cache" -maxdepth 1 -name 'initramfs-*.cpio' -mtime +0 -delete
-find "$cache/kernel" "$cache"/busybox-* -mindepth 2 -maxdepth 2 -name .complete -mtime +0 -printf '%h\0' \
+unpacked=("$cache/kernel")
+for d in "$cache"/busybox-*; do [ -d "$d" ] && unpacked+=("$d"); done
+find "${unpacked[@]}" -mindepth 2 -maxdepth 2 -name .complete -mtime +0 -printf '%h\0' \
   | xargs -0 -r rm -rf
 flock -u 9
 say "kernel $krel ($(basename "$kernel")), initramfs $(basename "$initrd"), ready in $(elapsed "$prepare_start") s"
