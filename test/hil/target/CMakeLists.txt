@@ -53,3 +53,10 @@ if(CMAKE_CROSSCOMPILING AND TARGET spinhold-fsw AND CMAKE_SYSTEM_PROCESSOR MATCH
   set_tests_properties(hil_target_guest_closed_loop PROPERTIES
     LABELS "hil-target;vm-pair" RUN_SERIAL TRUE TIMEOUT 900)
 endif()
+# Its command line and its refusal of a missing interface (no CAN needed: label unit).
+add_test(NAME hil_can_link_usage COMMAND spinhold_can_link vcan0)
+set_tests_properties(hil_can_link_usage PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "^usage: can_link IFACE DEVICE \\[READY_FILE\\]")
+add_test(NAME hil_can_link_no_interface COMMAND spinhold_can_link nosuch0 /dev/null)
+set_tests_properties(hil_can_link_no_interface PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "can_link: FAILED: .*CAN interface 'nosuch0'")

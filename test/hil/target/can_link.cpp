@@ -145,8 +145,7 @@ int main(int argc, char** argv) {
   spinhold::bsp::SocketCanPort port;
   const spinhold::bsp::OpenResult o = port.open(cc);
   if (!o.ok()) {
-    std::snprintf(msg, sizeof msg, "CAN interface '%s': %s", iface, o.message);
-    return fail(msg, counts);
+    return fail(o.message, counts);  // names the call and the interface
   }
   const int link = ::open(device, O_RDWR | O_NOCTTY | O_CLOEXEC);
   if (link < 0) {
