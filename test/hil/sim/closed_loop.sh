@@ -8,8 +8,8 @@
 #        closed_loop.sh realtime SPINHOLD SPINHOLD_FSW SCENARIO FSW_CONFIG OUT_DIR [CYCLICTEST_JSON
 #                       [CYCLICTEST_TASK_PERIOD_JSON]]
 #   lockstep  full reference extraction (or its first SPINHOLD_HIL_DURATION s) in lockstep over
-#             CAN; must meet peak |w - w_ref|/|w0| <= 1e-3, equal the --inproc run bit for bit (CSV and bus log), replay bit for bit,
-#             and its log must play back through canplayer; tick-to-command round trip beside
+#             CAN; must meet peak |w - w_ref|/|w0| <= 1e-3, equal the --inproc run bit for bit
+#             (CSV and bus log), replay bit for bit, and its log must play back through canplayer; tick-to-command round trip beside
 #             the bare echo round trips of ECHO_JSON (echo in a second process: the same
 #             topology, the baseline) and THREAD_ECHO_JSON (echo thread), when present. As
 #             root the simulator runs at SCHED_FIFO (--rt-priority), spinhold-fsw does not:
