@@ -49,7 +49,7 @@ if(CMAKE_CROSSCOMPILING AND TARGET spinhold-fsw AND CMAKE_SYSTEM_PROCESSOR MATCH
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_target.sh ${_modes} aarch64
                    ${SPINHOLD_HOST_BUILD_DIR} $<TARGET_FILE:spinhold-fsw> $<TARGET_FILE:spinhold_can_link>
                    $<TARGET_FILE:spinhold_probe_can_raw> ${PROJECT_SOURCE_DIR}/sim/scenarios/reference.toml
-                   ${PROJECT_SOURCE_DIR}/sim/fsw-config/reference.cfg ${CMAKE_CURRENT_BINARY_DIR}/guest 60)
+                   ${PROJECT_SOURCE_DIR}/sim/fsw-config/reference.cfg ${CMAKE_CURRENT_BINARY_DIR}/guest 30)
   set_tests_properties(hil_target_guest_closed_loop PROPERTIES
     LABELS "hil-target;vm-pair" RUN_SERIAL TRUE TIMEOUT 900)
 endif()
