@@ -336,7 +336,11 @@ Status Estimator::update(const DrillSample* sample) {
     // anything beyond the configured margin, what is left is sensor noise at the ends.
     massprops::ExtractionState cs{};
     model_.core_from_drill(sample->core_bottom_z_m, sample->core_bottom_rate_mps, 0.0, cs);
-    z = cs.core_bottom_z_m;
+    // The sample was taken age_s before this cycle, at a time that varies from cycle to cycle
+    // when the sensor's rate does not divide the cycle's: carry it to the cycle's instant
+    // (EST-34), so that the per-cycle out-flow is not modulated by the sampling phase.
+    const double age_s = std::isfinite(sample->age_s) ? std::max(sample->age_s, 0.0) : 0.0;
+    z = cs.core_bottom_z_m + cs.core_bottom_rate_mps * age_s;
     rate = cs.core_bottom_rate_mps;
     stored_kg_ = sample->stored_kg;
     discarded_kg_ = sample->discarded_kg;

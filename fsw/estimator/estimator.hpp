@@ -27,6 +27,8 @@ struct DrillSample {
   double core_bottom_rate_mps{0.0};
   double stored_kg{0.0};
   double discarded_kg{0.0};
+  double age_s{0.0};  ///< time from the sample's instant to this cycle (the task's sample
+                      ///< clock), >= 0: the core is placed at this cycle's instant
 };
 
 enum class Status : std::uint8_t {

@@ -9,8 +9,9 @@ namespace spinhold::modes {
 /// Fault bits (FSW status frame). "Active" bits describe this cycle; "latched" bits stay set
 /// until a ground reset-faults command.
 enum FaultBit : std::uint32_t {
-  kFaultRateStale = 1u << 0,             ///< no valid rate sample for rate_stale_cycles
-  kFaultDrillStale = 1u << 1,            ///< no valid drill sample for drill_stale_cycles
+  kFaultRateStale = 1u << 0,             ///< no new valid rate sample for rate_stale_cycles
+                                         ///< beyond the gyro's own gap (detection only)
+  kFaultDrillStale = 1u << 1,            ///< the same for the drill sample (detection only)
   kFaultRateE2e = 1u << 2,               ///< rate frame failed the E2E check this cycle
   kFaultDrillE2e = 1u << 3,              ///< drill frame failed the E2E check this cycle
   kFaultRateRange = 1u << 4,             ///< rate sample non-finite or beyond its range
@@ -27,16 +28,25 @@ enum FaultBit : std::uint32_t {
                                          ///< (actuator.hpp); stands until a ground reset.
                                          ///< Reported, not acted on: its false-alarm rate over
                                          ///< the robust campaign is not yet zero
+  kFaultSensorDataOld = 1u << 15,        ///< the newest valid rate sample is older than
+                                         ///< rate_max_age_s, or the drill's than
+                                         ///< drill_max_age_s: too old to control on
 };
 
 /// Faults that make the torque command untrustworthy: any of them puts the task in safe mode
 /// in the same cycle.
+/// Staleness is detected (bits 0, 1) apart from acted on (bit 15): the loop rides through a
+/// short gap on the last sample and the estimator's dead reckoning.
 inline constexpr std::uint32_t kUntrustworthyMask =
-    kFaultRateStale | kFaultDrillStale | kFaultEstimateInconsistent | kFaultBusOff |
-    kFaultOverrunPersistent | kFaultCommandInvalid;
+    kFaultSensorDataOld | kFaultEstimateInconsistent | kFaultBusOff | kFaultOverrunPersistent |
+    kFaultCommandInvalid;
 
 /// What the task saw this cycle, before fault logic.
 struct Observations {
+  double elapsed_s{0.0};           ///< time since the previous cycle (missed releases included)
+  int rate_gap_cycles{0};          ///< cycles the gyro goes without a new sample between two
+                                   ///< (expected_gap_cycles, freshness.hpp)
+  int drill_gap_cycles{0};         ///< the same for the drill sensors
   bool rate_valid{false};          ///< a new rate sample (sample number advanced) that passed
                                    ///< E2E and range checks
   bool rate_e2e_error{false};
@@ -55,21 +65,28 @@ struct Observations {
 };
 
 struct FaultConfig {
-  int rate_stale_cycles{2};       ///< cycles without a new rate sample before kFaultRateStale
-                                  ///< (at least the cycles between two samples of the gyro)
-  int drill_stale_cycles{2};      ///< cycles without a new drill sample before kFaultDrillStale
+  int rate_stale_cycles{2};       ///< cycles without a new rate sample, beyond the gyro's own
+                                  ///< gap, before kFaultRateStale
+  int drill_stale_cycles{2};      ///< the same for kFaultDrillStale
   int overrun_cycles_to_safe{3};  ///< consecutive overrun cycles before kFaultOverrunPersistent
+  double rate_max_age_s{2.5};     ///< age of the newest valid rate sample beyond which the loop
+                                  ///< is not trusted (kFaultSensorDataOld): a 1 Hz gyro that
+                                  ///< lost one sample, delayed by 2 cycles, is still below
+  double drill_max_age_s{3.5};    ///< the same for the drill sample (dead-reckoned meanwhile):
+                                  ///< a 1 Hz drill sensor that lost two samples is below
 };
 
 struct FaultState {
   std::uint16_t rate_missing{0};   ///< consecutive cycles without a valid rate sample
   std::uint16_t drill_missing{0};
+  double rate_age_s{0.0};          ///< time since the last valid rate sample (saturates)
+  double drill_age_s{0.0};
   std::uint16_t overrun_run{0};
   std::uint32_t active{0};
   std::uint32_t latched{0};
 };
 
-/// True if the configuration is usable (all counts in [1, 1000]).
+/// True if the configuration is usable (all counts in [1, 1000], ages in (0, 60] s).
 bool valid(const FaultConfig& cfg);
 
 /// Updates counters and returns this cycle's active fault bits (also stored in state.active,

@@ -144,6 +144,8 @@ void build_table(Table& t, FswConfig& c) {
   t.add("faults.rate_stale_cycles", Kind::kInt, &c.faults.rate_stale_cycles, false);
   t.add("faults.drill_stale_cycles", Kind::kInt, &c.faults.drill_stale_cycles, false);
   t.add("faults.overrun_cycles_to_safe", Kind::kInt, &c.faults.overrun_cycles_to_safe, false);
+  t.add("faults.rate_max_age_s", Kind::kReal, &c.faults.rate_max_age_s, false);
+  t.add("faults.drill_max_age_s", Kind::kReal, &c.faults.drill_max_age_s, false);
   t.add("modes.recovery_cycles", Kind::kInt, &c.modes.recovery_cycles, false);
   t.add("actuator.window_cycles", Kind::kInt, &c.actuator.window_cycles, false);
   t.add("actuator.gain_tolerance", Kind::kReal, &c.actuator.gain_tolerance, false);
@@ -232,6 +234,12 @@ bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
                      "must be >= 0") &&
          check_range(err, t, "limits.extraction_start_m", l.extraction_start_m > 0.0,
                      "must be > 0") &&
+         check_range(err, t, "faults.rate_max_age_s",
+                     c.faults.rate_max_age_s > 0.0 && c.faults.rate_max_age_s <= 60.0,
+                     "must be in (0, 60] s") &&
+         check_range(err, t, "faults.drill_max_age_s",
+                     c.faults.drill_max_age_s > 0.0 && c.faults.drill_max_age_s <= 60.0,
+                     "must be in (0, 60] s") &&
          check_range(err, t, "faults.rate_stale_cycles", modes::valid(c.faults),
                      "fault cycle counts must be in [1, 1000]") &&
          check_range(err, t, "modes.recovery_cycles", modes::valid(c.modes),

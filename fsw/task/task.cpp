@@ -168,6 +168,14 @@ Inputs receive(State& s, const can::CanFrame* frames, int count, std::uint32_t c
   if (!in.rate.checked) nothing_new(s.rx.rate, in.rate);
   if (!in.drill.checked) nothing_new(s.rx.drill, in.drill);
   if (!in.ground.checked) nothing_new(s.rx.ground, in.ground);
+  // Date the new samples on the FSW's time axis from their numbers (TSK-28).
+  const double dt_s = s.config.sample_time_s;
+  s.rx.time_s += dt_s * (1.0 + static_cast<double>(missed_cycles));
+  if (in.rate.fresh)
+    in.rate.age_s = modes::clock_update(s.rx.rate_clock, in.rate.msg.sample, s.rx.time_s, dt_s);
+  if (in.drill.fresh)
+    in.drill.age_s =
+        modes::clock_update(s.rx.drill_clock, in.drill.msg.sample, s.rx.time_s, dt_s);
   return in;
 }
 
@@ -207,7 +215,8 @@ Outputs step(State& s, const Inputs& in) {
     if (drill_in_range(s, d)) {
       drill_usable = true;
       obs.drill_valid = in.drill.fresh;
-      sample = {d.core_bottom_pos_m, d.core_bottom_rate_mps, d.stored_mass_kg, d.discarded_mass_kg};
+      sample = {d.core_bottom_pos_m, d.core_bottom_rate_mps, d.stored_mass_kg, d.discarded_mass_kg,
+                in.drill.age_s};
     } else {
       obs.drill_range_error = true;
     }
@@ -225,6 +234,9 @@ Outputs step(State& s, const Inputs& in) {
   const estimator::Status est = s.estimator.update(obs.drill_valid ? &sample : nullptr);
   obs.estimate_inconsistent = est != estimator::Status::kOk || s.estimator.inconsistent();
   obs.bus_off = in.bus_off;
+  obs.elapsed_s = elapsed_s;
+  obs.rate_gap_cycles = modes::expected_gap_cycles(s.rx.rate_clock, c.sample_time_s);
+  obs.drill_gap_cycles = modes::expected_gap_cycles(s.rx.drill_clock, c.sample_time_s);
   obs.overrun = in.missed_cycles > 0;
   obs.command_invalid = s.command_invalid_pending;
   obs.ground_e2e_error = in.ground.e2e_error || in.ground.range_error;

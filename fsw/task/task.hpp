@@ -46,6 +46,7 @@ struct Received {
   bool e2e_error{false};  ///< a frame failed E2E (CRC, sequence) or had a wrong length
   bool range_error{false};  ///< a frame passed E2E but carried a value beyond its range
   bool sequence_error{false};  ///< a sensor frame's sample number was out of sequence
+  double age_s{0.0};   ///< fresh sensor sample: its age now, from the sensor's sample clock
   M msg{};             ///< content of the newest usable frame (valid if usable)
 };
 
@@ -86,6 +87,8 @@ struct Outputs {
 struct RxState {
   can::E2eP01CheckState rate{}, drill{}, ground{};
   modes::SampleTrack rate_sample{}, drill_sample{};  ///< the sensors' sample numbers
+  modes::SampleClock rate_clock{}, drill_clock{};    ///< their sample instants
+  double time_s{0.0};  ///< FSW time axis: elapsed time since init, at this cycle
   std::uint32_t dropped_frames{0};  ///< beyond kMaxRxFrames in a cycle
   std::uint32_t foreign_frames{0};  ///< identifiers the task does not consume
 };
