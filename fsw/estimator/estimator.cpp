@@ -8,6 +8,10 @@ namespace {
 
 constexpr int kBoxes = massprops::kMaxBoxes;
 
+double sample_age_s(const DrillSample& s) {
+  return std::isfinite(s.age_s) ? std::max(s.age_s, 0.0) : 0.0;
+}
+
 }  // namespace
 
 massprops::InitResult Estimator::init(const massprops::Config& prior, const Config& cfg,
@@ -72,7 +76,7 @@ massprops::InitResult Estimator::init(const massprops::Config& prior, const Conf
   quarantine_cycles_ =
       static_cast<int>(std::min(std::ceil(kQuarantineAfter_s / dt_s - 1e-9), 1.0e6));  // dt_s > 0
   revision_ = 0;
-  const Entry start{core_z_m_, 0.0, 0.0, 0.0, 0.0, -1.0, false};
+  const Entry start{core_z_m_, 0.0, 0.0, 0.0, 0.0, -1.0, false, 0.0};
   cycles_since_sample_ = 0;
   moments_.fill(0.0);
   history_.fill(start);
@@ -121,29 +125,34 @@ feedforward::MassState Estimator::mass_state() const {
   return m;
 }
 
-void Estimator::push(const double z, const double rate, const bool sampled) {
+void Estimator::push(const double z, const double rate, const bool sampled,
+                     const double sample_age_s) {
   const double out_kg = model_.core_mass_at_kg(core_z_m_) - model_.core_mass_at_kg(z);
   head_ = (head_ + 1) % kMaxHistory;
   count_ = std::min(count_ + 1, kMaxHistory);
   history_[static_cast<std::size_t>(head_)] =
-      Entry{z, rate, out_kg, stored_kg_, discarded_kg_, -1.0, sampled};
+      Entry{z, rate, out_kg, stored_kg_, discarded_kg_, -1.0, sampled, sample_age_s};
   shift_moments(out_kg);
   core_z_m_ = z;
   rate_mps_ = rate;
 }
 
-double Estimator::sampled_acceleration_mps2(const double rate) const {
+double Estimator::sampled_acceleration_mps2(const double rate, const double sample_age_s) const {
   // The core-bottom rate's change since the newest sample at least accel_baseline_cycles old
-  // (or the oldest one while the history is younger), over the time between the two: at a
-  // sensor rate equal to the cycle's, the baseline itself; at a slower one, the time between
-  // samples.
+  // (or the oldest one while the history is younger), over the time between the two samples'
+  // instants (EST-34): the cycles between them corrected by their ages, as a sensor whose
+  // rate does not divide the cycle's has its samples anywhere within a cycle.
   int best = 0;  // age of the chosen earlier sample, in cycles (pre-push: back(age - 1))
   for (int age = 1; age < count_; ++age) {  // bounded by kMaxHistory
     if (!back(age - 1).sampled) continue;
     best = age;
     if (age >= cfg_.accel_baseline_cycles) break;
   }
-  return best > 0 ? (rate - back(best - 1).rate_mps) / (best * dt_s_) : 0.0;
+  if (best == 0) return 0.0;
+  const Entry& then = back(best - 1);
+  const double cycles_s = best * dt_s_;
+  const double span_s = cycles_s + then.sample_age_s - sample_age_s;
+  return (rate - then.rate_mps) / (span_s > 0.5 * cycles_s ? span_s : cycles_s);
 }
 
 void Estimator::predict_arrivals() {
@@ -179,7 +188,7 @@ bool Estimator::warm_start(const DrillSample& s, const double lift_threshold_m) 
   const int ages = std::min(kMaxHistory - 2, transit_cycles_ + cfg_.split_baseline_cycles + 1);
   core_z_m_ = std::min(std::max(z_now - rate * ages * dt_s_, low), 0.0);
   for (int age = ages - 1; age >= 1; --age)
-    push(std::min(std::max(z_now - rate * age * dt_s_, low), 0.0), rate, true);
+    push(std::min(std::max(z_now - rate * age * dt_s_, low), 0.0), rate, true, 0.0);
   return true;
 }
 
@@ -339,12 +348,9 @@ Status Estimator::update(const DrillSample* sample) {
     // The sample was taken age_s before this cycle, at a time that varies from cycle to cycle
     // when the sensor's rate does not divide the cycle's: carry it to the cycle's instant
     // (EST-34), so that the per-cycle out-flow is not modulated by the sampling phase.
-    const double age_s = std::isfinite(sample->age_s) ? std::max(sample->age_s, 0.0) : 0.0;
-    z = cs.core_bottom_z_m + cs.core_bottom_rate_mps * age_s;
+    z = cs.core_bottom_z_m + cs.core_bottom_rate_mps * sample_age_s(*sample);
     rate = cs.core_bottom_rate_mps;
-    stored_kg_ = sample->stored_kg;
-    discarded_kg_ = sample->discarded_kg;
-    accel_mps2_ = sampled_acceleration_mps2(rate);
+    accel_mps2_ = sampled_acceleration_mps2(rate, sample_age_s(*sample));
     cycles_since_sample_ = 0;
   } else {
     // Dead reckoning between samples (a sensor slower than the cycle, or a lost sample):
@@ -359,9 +365,22 @@ Status Estimator::update(const DrillSample* sample) {
     }
   }
   z = std::min(std::max(z, low), 0.0);
-  push(z, rate, sample != nullptr);
+  push(z, rate, sample != nullptr, sample != nullptr ? sample_age_s(*sample) : 0.0);
 
-  if (sample != nullptr) measurement_update(*sample);
+  DrillSample now{};
+  if (sample != nullptr) {
+    // The load cells too, by what the model says arrived since the sample was taken (EST-34).
+    now = *sample;
+    const double age_s = sample_age_s(*sample);
+    const double arriving_kgps = transit_cycles_ > 0 ? back(transit_cycles_).out_kg / dt_s_ : 0.0;
+    const double share = split_at_age(transit_cycles_ * dt_s_);
+    now.stored_kg += share * arriving_kgps * age_s;
+    now.discarded_kg += (1.0 - share) * arriving_kgps * age_s;
+    Entry& e = history_[static_cast<std::size_t>(head_)];
+    stored_kg_ = e.stored_kg = now.stored_kg;
+    discarded_kg_ = e.discarded_kg = now.discarded_kg;
+    measurement_update(now);
+  }
   if (sample != nullptr && !inconsistent_) {
     split_update();
     apply_correction();

@@ -120,10 +120,12 @@ class Estimator {
     double discarded_kg;
     double alpha_arrived;  // stored fraction measured from the arrivals (-1: none)
     bool sampled;          // the entry holds a drill sample (not dead reckoning)
+    double sample_age_s;   // sampled: the sample's age at this cycle
   };
   const Entry& back(int age) const;  // age 0: newest; clamped to the oldest kept
-  void push(double core_z_m, double rate_mps, bool sampled);  // a cycle's entry and out-flow
-  double sampled_acceleration_mps2(double rate_mps) const;
+  // A cycle's entry and out-flow.
+  void push(double core_z_m, double rate_mps, bool sampled, double sample_age_s);
+  double sampled_acceleration_mps2(double rate_mps, double sample_age_s) const;
   void predict_arrivals();  // the load cells' masses from the modelled arrivals
   static constexpr int kAccelHoldCycles = 20;  // dead reckoning uses the acceleration this long
   void measurement_update(const DrillSample& s);
