@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "sim/simulator/replay.hpp"
 #include "sim/simulator/simulator.hpp"
@@ -273,5 +275,76 @@ TEST(SimLoop, GyroAtItsOwnRateKeepsEveryCycleFed) {
     for (const auto& t : r.summary["mode_transitions"])
       EXPECT_NE(t["to"].get<int>(), 2) << rate_hz << " Hz: safe mode at t = " << t["t_s"];
     EXPECT_EQ(r.summary["e2e_errors"].get<long long>(), 0);
+  }
+}
+
+namespace {
+
+// Column index of `name` in the header line of a time-series CSV (-1: absent).
+int column(const std::string& header, const std::string& name) {
+  std::istringstream in(header);
+  std::string field;
+  for (int i = 0; std::getline(in, field, ','); ++i)
+    if (field == name) return i;
+  return -1;
+}
+
+// rms over consecutive ACTIVE cycles of |tau_cmd(k) - tau_cmd(k-1)| (vector norm) [N m].
+double rms_command_change_Nm(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  const int tx = column(line, "torque_command_Nm_x"), mode = column(line, "mode");
+  EXPECT_GE(tx, 0);
+  EXPECT_GE(mode, 0);
+  double sum2 = 0.0;
+  int n = 0;
+  bool prev_active = false;
+  Vec3 prev = Vec3::Zero();
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::istringstream fields(line);
+    std::string f;
+    while (std::getline(fields, f, ',')) v.push_back(std::strtod(f.c_str(), nullptr));
+    if (static_cast<int>(v.size()) <= std::max(tx + 2, mode)) continue;
+    const Vec3 cmd{v[static_cast<std::size_t>(tx)], v[static_cast<std::size_t>(tx + 1)],
+                   v[static_cast<std::size_t>(tx + 2)]};
+    const bool active = v[static_cast<std::size_t>(mode)] == 1.0;
+    if (active && prev_active) {
+      sum2 += (cmd - prev).squaredNorm();
+      ++n;
+    }
+    prev = cmd;
+    prev_active = active;
+  }
+  EXPECT_GT(n, 10000);
+  return n > 0 ? std::sqrt(sum2 / n) : 0.0;
+}
+
+}  // namespace
+
+// EST-34, TSK-28, MOD-23 (issue 15's sample-time test): a drill sensor at any rate the ICD
+// allows, dividing the cycle or not, with and without 10 % frame loss, gives a smooth command
+// (rms cycle-to-cycle change <= 10 N m; the sample taken as the cycle's gave 80-130 N m at
+// 5-14.5 Hz) and an impulse within 2 % of the ideal feed-forward's, with no SAFE episode.
+TEST(SimLoop, DrillSensorAtAnyIcdRateGivesASmoothCommand) {
+  for (const double loss_p : {0.0, 0.1}) {
+    for (const double rate_hz : {1.0, 5.0, 7.0, 10.0, 13.0, 20.0}) {
+      auto s = st::reference_scenario();
+      s.sim.params.drill.rate_hz = rate_hz;
+      s.sim.params.bus.loss_p = loss_p;
+      const LoopRun r = run_inproc(s, 0.0);
+      const double rms = rms_command_change_Nm(r.csv);
+      const auto& imp = r.summary["angular_impulse_Nms"];
+      const double ratio = imp["applied"].get<double>() / imp["ideal_feedforward"].get<double>();
+      std::printf("drill %4.1f Hz, loss %.0f %%: rms cycle-to-cycle command change %.2f N m, "
+                  "impulse ratio %.4f, peak error %.3g\n",
+                  rate_hz, 100.0 * loss_p, rms, ratio,
+                  r.summary["rate_error"]["peak_rel"].get<double>());
+      EXPECT_LE(rms, 10.0) << rate_hz << " Hz, loss " << loss_p;
+      EXPECT_LE(ratio, 1.02) << rate_hz << " Hz, loss " << loss_p;
+      for (const auto& t : r.summary["mode_transitions"])
+        EXPECT_NE(t["to"].get<int>(), 2) << rate_hz << " Hz: safe mode at t = " << t["t_s"];
+    }
   }
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "test/unit/fsw/estimator/truth.hpp"
@@ -305,6 +306,59 @@ TEST(Estimator, RejectsBadTuning) {
   cfg.capture_gain = 0.0;
   EXPECT_FALSE(est.init(massprops::reference_config(), cfg, kDt).ok());
   EXPECT_EQ(est.update(nullptr), Status::kNotInitialised);
+}
+
+// A drill sensor at rate_hz seen through the cycle: each cycle gets the newest sample taken
+// by then (or none), dated by its true age when `aligned`, else taken as the cycle's. Returns
+// the rms cycle-to-cycle change of what the feed-forward uses, |d(h')| + |d(I_G')| w0 with
+// |w0| = 1e-3 rad/s [N m], over 120 s to the end.
+double feedforward_roughness_Nm(double rate_hz, bool aligned) {
+  Truth truth;
+  EXPECT_TRUE(truth.init(massprops::reference_config(), kDuration));
+  Estimator est;
+  EXPECT_TRUE(est.init(massprops::reference_config(), Config{}, kDt).ok());
+  const double period = 1.0 / rate_hz;
+  long last = -1;
+  double sum2 = 0.0;
+  int n = 0;
+  massprops::MassProperties prev;
+  for (int k = 1; k <= static_cast<int>(kDuration / kDt); ++k) {
+    const double t = k * kDt;
+    const long newest = static_cast<long>(std::floor(t / period + 1e-9));
+    DrillSample s{};
+    const bool fresh = newest > last;
+    if (fresh) {
+      last = newest;
+      const double taken = static_cast<double>(newest) * period;
+      s = truth.sample(taken);
+      s.age_s = aligned ? t - taken : 0.0;
+    }
+    EXPECT_EQ(est.update(fresh ? &s : nullptr), Status::kOk);
+    const massprops::MassProperties& p = est.properties();
+    if (t > 120.0) {
+      const double d = (p.h_rel_rate_Nm - prev.h_rel_rate_Nm).norm() +
+                       1e-3 * (p.inertia_G_rate_kgm2ps - prev.inertia_G_rate_kgm2ps).norm();
+      sum2 += d * d;
+      ++n;
+    }
+    prev = p;
+  }
+  return std::sqrt(sum2 / std::max(n, 1));
+}
+
+// EST-34: a drill sensor whose rate does not divide the cycle's (7.3, 13.7 Hz), its samples
+// dated by their ages, gives the feed-forward's inputs as smooth as a sensor in step with the
+// cycle (10 Hz); taken as the cycle's samples they are far rougher.
+TEST(Estimator, SampleAgesAlignIncommensurateSensors) {
+  const double in_step = feedforward_roughness_Nm(10.0, true);
+  for (const double rate_hz : {7.3, 13.7}) {
+    const double aligned = feedforward_roughness_Nm(rate_hz, true);
+    const double as_cycle = feedforward_roughness_Nm(rate_hz, false);
+    std::printf("%.1f Hz: feed-forward input roughness %.3g N m aligned, %.3g as the cycle's "
+                "(10 Hz: %.3g)\n", rate_hz, aligned, as_cycle, in_step);
+    EXPECT_LE(aligned, 3.0 * in_step + 0.05) << rate_hz;
+    EXPECT_GE(as_cycle, 10.0 * aligned) << rate_hz;
+  }
 }
 
 }  // namespace

@@ -75,6 +75,8 @@ TEST(ConfigParser, RejectsBadInputWithLineAndKey) {
       {"actuator window", "", "actuator.window_cycles = 5\n", last_line + 1, "actuator.window_cycles", "[10, 10000]"},
       {"actuator tolerance", "", "actuator.gain_tolerance = 1.0\n", last_line + 1, "actuator.gain_tolerance", "(0, 1)"},
       {"actuator floor", "", "actuator.floor_Nms = 0\n", last_line + 1, "actuator.floor_Nms", "> 0"},
+      {"rate max age", "", "faults.rate_max_age_s = 0\n", last_line + 1, "faults.rate_max_age_s", "(0, 60]"},
+      {"drill max age", "", "faults.drill_max_age_s = 61\n", last_line + 1, "faults.drill_max_age_s", "(0, 60]"},
       {"transit", "transfer.transit_time_s = 30.0", "transfer.transit_time_s = 200", -1,
        "transfer.transit_time_s", "1022"},
   };

@@ -2,7 +2,11 @@
 // determinism (requirements TSK-xx in docs/sdd/task.md, faults in docs/fsw.md).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <functional>
+#include <memory>
+#include <optional>
 
 #include "fsw/hinf/generated/reference_controller.hpp"
 #include "test/integration/closedloop/harness.hpp"
@@ -29,6 +33,7 @@ bool command_ok(const task::Outputs& o, const Vec3& limit) {
 /// (1-based) of the fault window at which safe mode was entered (0: never) and checks the
 /// command in every cycle and the recovery.
 struct Outcome {
+  int detected_at{0};  ///< first cycle with an active fault bit (0: none)
   int safe_at{0};
   int recovered_after{-1};
   std::uint32_t bits{0};
@@ -41,6 +46,7 @@ Outcome inject(ClosedLoop& loop, int faulty, const Hook& hook) {
     loop.cycle(hook);
     EXPECT_TRUE(command_ok(loop.last(), limit));
     r.bits |= loop.last().faults_active;
+    if (r.detected_at == 0 && loop.last().faults_active != 0) r.detected_at = i;
     if (r.safe_at == 0 && loop.last().mode == Mode::kSafe) r.safe_at = i;
     if (loop.last().mode == Mode::kSafe) {
       EXPECT_EQ(loop.last().torque_Nm, Vec3::Zero());
@@ -77,36 +83,60 @@ void drop(std::vector<can::CanFrame>& frames, std::uint32_t id) {
   std::erase_if(frames, [id](const can::CanFrame& f) { return f.id == id; });
 }
 
-// TSK-10: rate data stale -> safe by the 2nd cycle (<= 3), zero torque; back to active
-// within 10 good cycles.
-TEST(TaskFaults, RateStale) {
-  ClosedLoop loop = active_loop();
-  const Outcome r = inject(loop, 10, [](int, double, CycleTamper& t) {
-    drop(t.frames, can::kIdRateTelemetry);
-  });
-  EXPECT_NE(r.bits & modes::kFaultRateStale, 0u);
-  EXPECT_GE(r.safe_at, 1);
-  EXPECT_LE(r.safe_at, 3);
-  EXPECT_GE(r.recovered_after, 1);
-  EXPECT_LE(r.recovered_after, 10);
+// Cycles after which a sensor's newest valid sample is too old to control on (FLT-06).
+int max_age_cycles(const ClosedLoop& loop, std::uint32_t id) {
+  const modes::FaultConfig& f = loop.fsw().config.faults;
+  const double age_s = id == can::kIdRateTelemetry ? f.rate_max_age_s : f.drill_max_age_s;
+  return static_cast<int>(std::lround(age_s / loop.dt_s()));
 }
 
-// TSK-11: drill data stale -> safe within 3 cycles, recovery within 10.
-TEST(TaskFaults, DrillStale) {
+// A sensor fault the loop rides through while it is short, and acts on once the data is too
+// old (TSK-10, TSK-11): `bit` raised within 3 cycles; a fault of 10 cycles leaves the loop
+// ACTIVE throughout; one longer than the sensor's max age gives SAFE (zero torque) exactly
+// when the newest valid sample passes that age, and ACTIVE within 10 cycles of good data.
+// make_hook gives each of the two loops its own (possibly stateful) fault.
+void expect_detected_then_safe_when_old(const std::function<Hook()>& make_hook, std::uint32_t bit,
+                                        std::uint32_t id) {
+  {
+    ClosedLoop loop = active_loop();
+    const Outcome r = inject(loop, 10, make_hook());
+    EXPECT_NE(r.bits & bit, 0u) << id;
+    EXPECT_GE(r.detected_at, 1) << id;
+    EXPECT_LE(r.detected_at, 3) << id;
+    EXPECT_EQ(r.safe_at, 0) << id;
+    EXPECT_EQ(r.recovered_after, 1) << id;
+  }
   ClosedLoop loop = active_loop();
-  const Outcome r = inject(loop, 10, [](int, double, CycleTamper& t) {
-    drop(t.frames, can::kIdDrillTelemetry);
-  });
-  EXPECT_NE(r.bits & modes::kFaultDrillStale, 0u);
-  EXPECT_GE(r.safe_at, 1);
-  EXPECT_LE(r.safe_at, 3);
-  EXPECT_LE(r.recovered_after, 10);
-  EXPECT_GE(r.recovered_after, 1);
+  const int old = max_age_cycles(loop, id);
+  const Outcome r = inject(loop, old + 10, make_hook());
+  EXPECT_NE(r.bits & bit, 0u) << id;
+  EXPECT_NE(r.bits & modes::kFaultSensorDataOld, 0u) << id;
+  EXPECT_GE(r.safe_at, old) << id;
+  EXPECT_LE(r.safe_at, old + 1) << id;
+  EXPECT_GE(r.recovered_after, 1) << id;
+  EXPECT_LE(r.recovered_after, 10) << id;
+}
+
+void expect_detected_then_safe_when_old(const Hook& hook, std::uint32_t bit, std::uint32_t id) {
+  expect_detected_then_safe_when_old([&hook] { return hook; }, bit, id);
+}
+
+// TSK-10: rate frames lost.
+TEST(TaskFaults, RateStale) {
+  expect_detected_then_safe_when_old(
+      [](int, double, CycleTamper& t) { drop(t.frames, can::kIdRateTelemetry); },
+      modes::kFaultRateStale, can::kIdRateTelemetry);
+}
+
+// TSK-11: drill frames lost.
+TEST(TaskFaults, DrillStale) {
+  expect_detected_then_safe_when_old(
+      [](int, double, CycleTamper& t) { drop(t.frames, can::kIdDrillTelemetry); },
+      modes::kFaultDrillStale, can::kIdDrillTelemetry);
 }
 
 // TSK-12: E2E failure (corrupted payload, CRC no longer matches): one bad frame raises the
-// bit and keeps the loop active with a held, limited command; persistent ones give safe mode
-// within 3 cycles.
+// bit and keeps the loop active with a held, limited command; persistent ones as lost data.
 TEST(TaskFaults, E2eFailure) {
   ClosedLoop loop = active_loop();
   auto corrupt = [](int, double, CycleTamper& t) {
@@ -116,20 +146,15 @@ TEST(TaskFaults, E2eFailure) {
   const Outcome once = inject(loop, 1, corrupt);
   EXPECT_NE(once.bits & modes::kFaultRateE2e, 0u);
   EXPECT_EQ(once.safe_at, 0);
-  const Outcome many = inject(loop, 10, corrupt);
-  EXPECT_GE(many.safe_at, 1);
-  EXPECT_LE(many.safe_at, 3);
-  EXPECT_GE(many.recovered_after, 1);
-  EXPECT_LE(many.recovered_after, 10);
+  expect_detected_then_safe_when_old(corrupt, modes::kFaultRateE2e, can::kIdRateTelemetry);
 }
 
 // TSK-13: values out of range (a 0.5 rad/s rate: inside the frame's range, beyond the
-// configured limit; a core bottom 5 m above the mouth) -> range bit, then safe within 3.
+// configured limit; a core bottom 5 m above the mouth) -> range bit at once, SAFE once the last valid sample is too old.
 TEST(TaskFaults, OutOfRange) {
   for (const std::uint32_t id : {can::kIdRateTelemetry, can::kIdDrillTelemetry}) {
-    ClosedLoop loop = active_loop();
     can::E2eP01ProtectState rate_tx{}, drill_tx{};
-    const Outcome r = inject(loop, 10, [&](int, double, CycleTamper& t) {
+    const Hook hook = [&](int, double, CycleTamper& t) {
       for (can::CanFrame& f : t.frames) {
         if (f.id != id) continue;
         if (id == can::kIdRateTelemetry) {
@@ -146,12 +171,9 @@ TEST(TaskFaults, OutOfRange) {
           ASSERT_TRUE(can::encode_protected(m, drill_tx, f).ok());
         }
       }
-    });
-    EXPECT_NE(r.bits & (id == can::kIdRateTelemetry ? modes::kFaultRateRange : modes::kFaultDrillRange), 0u);
-    EXPECT_GE(r.safe_at, 1);
-    EXPECT_LE(r.safe_at, 3);
-    EXPECT_GE(r.recovered_after, 1);
-    EXPECT_LE(r.recovered_after, 10);
+    };
+    expect_detected_then_safe_when_old(
+        hook, id == can::kIdRateTelemetry ? modes::kFaultRateRange : modes::kFaultDrillRange, id);
   }
 }
 
@@ -295,48 +317,38 @@ TEST(TaskFaults, LongStallRestartsTheReference) {
   EXPECT_LT(loop.rel_error_now(), 1e-3);
 }
 
-// TSK-24 (B4): a gyro pegged at its range (limits.rate_max_radps) is a saturated gyro: range
-// bit, safe within 3 cycles, recovery within 10.
+// TSK-24 (B4): a gyro pegged at its range (limits.rate_max_radps) is a saturated gyro, not a
+// rate: range bit at once, SAFE once the last valid sample is too old, recovery within 10.
 TEST(TaskFaults, GyroAtItsRangeIsInvalid) {
-  ClosedLoop loop = active_loop();
-  const double range = loop.fsw().config.limits.rate_max_radps;
-  const Outcome r = inject(loop, 10, [range](int, double, CycleTamper& t) {
-    rewrite_all<can::RateTelemetry>(t.frames, [range](can::RateTelemetry& m) { m.rate_radps.y() = range; });
-  });
-  EXPECT_NE(r.bits & modes::kFaultRateRange, 0u);
-  EXPECT_GE(r.safe_at, 1);
-  EXPECT_LE(r.safe_at, 3);
-  EXPECT_GE(r.recovered_after, 1);
-  EXPECT_LE(r.recovered_after, 10);
+  const double range = reference_fsw_config().limits.rate_max_radps;
+  expect_detected_then_safe_when_old(
+      [range](int, double, CycleTamper& t) {
+        rewrite_all<can::RateTelemetry>(t.frames, [range](can::RateTelemetry& m) { m.rate_radps.y() = range; });
+      },
+      modes::kFaultRateRange, can::kIdRateTelemetry);
 }
 
 // TSK-25 (B5): freshness from the sample numbers. A gyro whose sample number stops (frozen:
-// its frames keep coming with fresh E2E counters) is stale: safe within 3 cycles, recovery
-// within 10; so is a frozen drill sensor.
+// its frames keep coming with fresh E2E counters) is stale, and so is a frozen drill sensor.
 TEST(TaskFaults, FrozenSensorIsStale) {
   for (const std::uint32_t id : {can::kIdRateTelemetry, can::kIdDrillTelemetry}) {
-    ClosedLoop loop = active_loop();
-    can::CanFrame frozen{};
-    bool have = false;
-    const Outcome r = inject(loop, 10, [&](int, double, CycleTamper& t) {
-      for (can::CanFrame& f : t.frames) {
-        if (f.id != id) continue;
-        if (!have) {
-          frozen = f;
-          have = true;
+    auto make_hook = [id]() -> Hook {
+      auto frozen = std::make_shared<std::optional<can::CanFrame>>();
+      return [id, frozen](int, double, CycleTamper& t) {
+        for (can::CanFrame& f : t.frames) {
+          if (f.id != id) continue;
+          if (!frozen->has_value()) *frozen = f;
+          if (id == can::kIdRateTelemetry) {
+            replace_content<can::RateTelemetry>(f, **frozen);
+          } else {
+            replace_content<can::DrillTelemetry>(f, **frozen);
+          }
         }
-        if (id == can::kIdRateTelemetry) {
-          replace_content<can::RateTelemetry>(f, frozen);
-        } else {
-          replace_content<can::DrillTelemetry>(f, frozen);
-        }
-      }
-    });
-    EXPECT_NE(r.bits & (id == can::kIdRateTelemetry ? modes::kFaultRateStale : modes::kFaultDrillStale), 0u) << id;
-    EXPECT_GE(r.safe_at, 1) << id;
-    EXPECT_LE(r.safe_at, 3) << id;
-    EXPECT_GE(r.recovered_after, 1) << id;
-    EXPECT_LE(r.recovered_after, 10) << id;
+      };
+    };
+    expect_detected_then_safe_when_old(
+        make_hook,
+        id == can::kIdRateTelemetry ? modes::kFaultRateStale : modes::kFaultDrillStale, id);
   }
 }
 
@@ -376,13 +388,12 @@ TEST(TaskFaults, WrongLengthFramesDoNotDesynchronise) {
   EXPECT_EQ(loop.last().mode, Mode::kActive);
 }
 
-// TSK-25: a drill sensor at 1 Hz (the ICD's slowest; it repeats its sample number in the
-// frames between) with drill_stale_cycles set for it: repeated samples are not new data, so
-// the command is smooth — rms cycle-to-cycle change <= 10 N m — and the loop stays active.
+// TSK-25, MOD-24: a drill sensor at 1 Hz (the ICD's slowest; it repeats its sample number in
+// the frames between), with the default configuration: repeated samples are not new data, so
+// the command is smooth — rms cycle-to-cycle change <= 10 N m —, the loop stays active, and
+// the stale bit, judged beyond the sensor's own 9-cycle gap, stays clear.
 TEST(TaskFaults, SlowDrillSensorRepeatsAreNotNewData) {
-  task::FswConfig cfg = reference_fsw_config();
-  cfg.faults.drill_stale_cycles = 12;
-  ClosedLoop loop(LoopOptions{}, cfg, hinf::generated::kReference);
+  ClosedLoop loop(LoopOptions{}, reference_fsw_config(), hinf::generated::kReference);
   can::CanFrame held{};
   auto one_hz = [&](int k, double, CycleTamper& t) {
     for (can::CanFrame& f : t.frames) {
@@ -402,6 +413,7 @@ TEST(TaskFaults, SlowDrillSensorRepeatsAreNotNewData) {
   while (loop.t_s() < 300.0) {
     loop.cycle(one_hz);
     ASSERT_EQ(loop.last().mode, Mode::kActive) << loop.t_s();
+    EXPECT_EQ(loop.last().faults_active & modes::kFaultDrillStale, 0u) << loop.t_s();
     sum2 += (loop.last().torque_Nm - prev).squaredNorm();
     prev = loop.last().torque_Nm;
     ++n;
