@@ -84,7 +84,7 @@ void drop(std::vector<can::CanFrame>& frames, std::uint32_t id) {
 }
 
 // Cycles after which a sensor's newest valid sample is too old to control on (FLT-06).
-int max_age_cycles(const ClosedLoop& loop, std::uint32_t id) {
+int max_age_cycles(ClosedLoop& loop, std::uint32_t id) {
   const modes::FaultConfig& f = loop.fsw().config.faults;
   const double age_s = id == can::kIdRateTelemetry ? f.rate_max_age_s : f.drill_max_age_s;
   return static_cast<int>(std::lround(age_s / loop.dt_s()));
@@ -394,15 +394,20 @@ TEST(TaskFaults, WrongLengthFramesDoNotDesynchronise) {
 // the stale bit, judged beyond the sensor's own 9-cycle gap, stays clear.
 TEST(TaskFaults, SlowDrillSensorRepeatsAreNotNewData) {
   ClosedLoop loop(LoopOptions{}, reference_fsw_config(), hinf::generated::kReference);
-  can::CanFrame held{};
+  // The harness's drill sensor runs at the cycle rate: every 10th of its samples, numbered
+  // on (a 1 Hz sensor counts its own samples), is repeated in the frames between.
+  can::DrillTelemetry held{};
+  std::uint32_t number = 0;
   auto one_hz = [&](int k, double, CycleTamper& t) {
     for (can::CanFrame& f : t.frames) {
       if (f.id != can::kIdDrillTelemetry) continue;
-      if (k % 10 == 0) {
-        held = f;
-        continue;
-      }
-      replace_content<can::DrillTelemetry>(f, held);
+      rewrite<can::DrillTelemetry>(f, [&](can::DrillTelemetry& m) {
+        if (k % 10 == 0) {
+          held = m;
+          held.sample = ++number;
+        }
+        m = held;
+      });
     }
   };
   loop.run_until(60.0, one_hz);
