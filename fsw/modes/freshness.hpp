@@ -34,7 +34,7 @@ struct SampleTrack {
 Freshness classify(SampleTrack& track, std::uint32_t sample);
 
 /// New samples over which the sample clock averages once settled (its memory).
-inline constexpr int kClockMemorySamples = 64;
+inline constexpr int kClockMemorySamples = 256;
 /// New samples the clock needs before it dates a sample (before, ages are zero).
 inline constexpr int kClockLockSamples = 4;
 
