@@ -367,10 +367,9 @@ Status Estimator::update(const DrillSample* sample) {
   z = std::min(std::max(z, low), 0.0);
   push(z, rate, sample != nullptr, sample != nullptr ? sample_age_s(*sample) : 0.0);
 
-  DrillSample now{};
   if (sample != nullptr) {
     // The load cells too, by what the model says arrived since the sample was taken (EST-34).
-    now = *sample;
+    DrillSample now = *sample;
     const double age_s = sample_age_s(*sample);
     const double arriving_kgps = transit_cycles_ > 0 ? back(transit_cycles_).out_kg / dt_s_ : 0.0;
     const double share = split_at_age(transit_cycles_ * dt_s_);
