@@ -12,6 +12,9 @@ bool capture_update(SpinCapture& c, const Mat3& inertia_kgm2, const Vec3* rate_r
     if (!m.valid) return false;
     c.model = m;
     c.cycles = 1;
+    c.since_first_s = 0.0;
+    // A full window only ends the identification's data, never the capture.
+    (void)reference::add_sample(c.samples, 0.0, *rate_radps);
     return true;
   }
   reference::TorqueFree next = c.model;
@@ -23,11 +26,21 @@ bool capture_update(SpinCapture& c, const Mat3& inertia_kgm2, const Vec3* rate_r
     if (c.cycles < 0xFFFFFFFFu) ++c.cycles;
   }
   c.model = next;
+  c.since_first_s += dt_s;
+  // Past the window (or for a non-finite time) the sample is not used; the capture goes on.
+  if (rate_radps != nullptr) (void)reference::add_sample(c.samples, c.since_first_s, *rate_radps);
   return true;
 }
 
+void capture_identify(SpinCapture& c, const Mat3& inertia_kgm2, double sigmas) {
+  c.ident = sigmas > 0.0 ? reference::test_spin(c.samples, inertia_kgm2, sigmas)
+                         : reference::SpinTest{};
+}
+
 Vec3 captured_rate_radps(const SpinCapture& c) {
-  return c.cycles == 0 ? Vec3::Zero() : reference::rate_radps(c.model);
+  if (c.cycles == 0) return Vec3::Zero();
+  if (c.ident.verdict == reference::SpinVerdict::kSteady) return c.ident.mean_rate_radps;
+  return reference::rate_radps(c.model);
 }
 
 }  // namespace spinhold::estimator

@@ -12,9 +12,14 @@
 // estimate bias: a ground-calibrated bias (estimator.gyro_bias_radps) is subtracted from
 // every measurement, and the residual bias enters the reference's initial rate (see
 // docs/sdd/estimator.md for what that costs).
+//
+// Identification: beside the filter the capture keeps the running sums of the samples
+// (reference::SpinSamples); at the end of the standby capture_identify() decides whether the
+// spin is steady (a principal axis of the true body) or nutating (docs/sdd/reference.md).
 #include <cstdint>
 
 #include "fsw/common/linalg.hpp"
+#include "fsw/reference/spin_ident.hpp"
 #include "fsw/reference/torque_free.hpp"
 
 namespace spinhold::estimator {
@@ -22,6 +27,9 @@ namespace spinhold::estimator {
 struct SpinCapture {
   reference::TorqueFree model{};
   std::uint32_t cycles{0};  ///< measurements used so far
+  double since_first_s{0.0};          ///< time since the first measurement
+  reference::SpinSamples samples{};   ///< the measurements, for the identification
+  reference::SpinTest ident{};        ///< set by capture_identify(); undecided before
 };
 
 /// Restarts the capture (first measurement initialises it).
@@ -33,7 +41,13 @@ void capture_reset(SpinCapture& c);
 bool capture_update(SpinCapture& c, const Mat3& inertia_kgm2, const Vec3* rate_radps,
                     double gain, double dt_s);
 
-/// The captured rate [rad/s] (zero before the first measurement).
+/// Ends the capture: tests the samples against the prior inertia (reference::test_spin with
+/// threshold sigmas) and keeps the verdict in c.ident. sigmas == 0 switches the
+/// identification off (undecided: the prior is kept).
+void capture_identify(SpinCapture& c, const Mat3& inertia_kgm2, double sigmas);
+
+/// The captured rate [rad/s] (zero before the first measurement): the samples' mean once
+/// the spin is identified steady (the best estimate of a constant rate), else the filter's.
 Vec3 captured_rate_radps(const SpinCapture& c);
 
 }  // namespace spinhold::estimator

@@ -20,6 +20,7 @@ struct Config {
   double capture_gain{0.05};          ///< spin-capture correction gain per cycle, (0, 1]
   int capture_cycles{100};            ///< capture cycles before the reference may start
   Vec3 gyro_bias_radps{Vec3::Zero()}; ///< ground-calibrated gyro bias, subtracted
+  double spin_test_sigmas{3.5};       ///< standby spin test threshold k, [0, 10]; 0: off
 };
 
 /// True if every tuning value is in its documented range (the configuration parser reports
@@ -31,7 +32,7 @@ inline bool valid(const Config& c) {
          c.accel_baseline_cycles >= 1 && c.accel_baseline_cycles < kMaxHistory / 2 &&
          c.split_baseline_cycles >= 1 && c.split_baseline_cycles < kMaxHistory / 2 &&
          c.capture_gain > 0.0 && c.capture_gain <= 1.0 && c.capture_cycles >= 1 &&
-         c.gyro_bias_radps.allFinite();
+         c.gyro_bias_radps.allFinite() && c.spin_test_sigmas >= 0.0 && c.spin_test_sigmas <= 10.0;
 }
 
 }  // namespace spinhold::estimator

@@ -1,1 +1,1 @@
-spinhold_fsw_library(spinhold_fsw_reference SOURCES torque_free.cpp DEPENDS spinhold_fsw_common)
+spinhold_fsw_library(spinhold_fsw_reference SOURCES torque_free.cpp spin_ident.cpp DEPENDS spinhold_fsw_common)

@@ -97,6 +97,12 @@ std::uint8_t clamp_axes(Vec3& v, const Vec3& limit) {
 
 bool engaged(modes::Mode m) { return m == modes::Mode::kActive || m == modes::Mode::kSafe; }
 
+// The inertia every reference is built or re-based with: the estimated I_G0, projected so
+// that a standby spin identified steady stays a principal axis of it (REF-13).
+Mat3 reference_inertia(const State& s) {
+  return reference::identified_inertia(s.capture.ident, s.estimator.initial_inertia_kgm2());
+}
+
 }  // namespace
 
 InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
@@ -268,7 +274,9 @@ Outputs step(State& s, const Inputs& in) {
   }
   if (ev.engaged) {
     s.warm_started = false;
-    s.reference = reference::make_reference(s.estimator.initial_inertia_kgm2(),
+    estimator::capture_identify(s.capture, s.estimator.initial_inertia_kgm2(),
+                                c.estimator.spin_test_sigmas);
+    s.reference = reference::make_reference(reference_inertia(s),
                                             estimator::captured_rate_radps(s.capture));
     s.reference_revision = s.estimator.correction_revision();
     s.controller = hinf::reset();
@@ -279,13 +287,13 @@ Outputs step(State& s, const Inputs& in) {
   // A reference lost to a stall too long to propagate over starts afresh from the body's
   // present rate, the best knowledge of where its torque-free motion is (TSK-23).
   if (engaged(s.mode.mode) && !s.reference.valid && rate_usable) {
-    s.reference = reference::make_reference(s.estimator.initial_inertia_kgm2(), rate);
+    s.reference = reference::make_reference(reference_inertia(s), rate);
     s.reference_revision = s.estimator.correction_revision();
   }
   // A better density estimate gives a better initial inertia: re-base the reference on it,
   // keeping the reference rate continuous.
   if (s.reference.valid && s.reference_revision != s.estimator.correction_revision()) {
-    s.reference = reference::make_reference(s.estimator.initial_inertia_kgm2(),
+    s.reference = reference::make_reference(reference_inertia(s),
                                             reference::rate_radps(s.reference));
     s.reference_revision = s.estimator.correction_revision();
   }
