@@ -5,7 +5,7 @@ namespace spinhold::estimator {
 void capture_reset(SpinCapture& c) { c = SpinCapture{}; }
 
 bool capture_update(SpinCapture& c, const Mat3& inertia_kgm2, const Vec3* rate_radps,
-                    double gain, double dt_s) {
+                    bool fresh, double gain, double dt_s) {
   if (c.cycles == 0) {
     if (rate_radps == nullptr) return true;  // nothing to start from yet
     const reference::TorqueFree m = reference::make_reference(inertia_kgm2, *rate_radps);
@@ -14,7 +14,7 @@ bool capture_update(SpinCapture& c, const Mat3& inertia_kgm2, const Vec3* rate_r
     c.cycles = 1;
     c.since_first_s = 0.0;
     // A full window only ends the identification's data, never the capture.
-    (void)reference::add_sample(c.samples, 0.0, *rate_radps);
+    if (fresh) (void)reference::add_sample(c.samples, 0.0, *rate_radps);
     return true;
   }
   reference::TorqueFree next = c.model;
@@ -28,7 +28,8 @@ bool capture_update(SpinCapture& c, const Mat3& inertia_kgm2, const Vec3* rate_r
   c.model = next;
   c.since_first_s += dt_s;
   // Past the window (or for a non-finite time) the sample is not used; the capture goes on.
-  if (rate_radps != nullptr) (void)reference::add_sample(c.samples, c.since_first_s, *rate_radps);
+  if (rate_radps != nullptr && fresh)
+    (void)reference::add_sample(c.samples, c.since_first_s, *rate_radps);
   return true;
 }
 

@@ -36,10 +36,11 @@ struct SpinCapture {
 void capture_reset(SpinCapture& c);
 
 /// One cycle: propagates by dt_s and, if rate_radps is non-null, corrects with gain
-/// (0, 1]. inertia_kgm2 is used when the capture starts. Returns false (capture unchanged)
-/// if the model cannot be built or propagated.
+/// (0, 1]; a fresh measurement (a new sample, not a slower sensor's repeat) is also kept for
+/// the identification. inertia_kgm2 is used when the capture starts. Returns false (capture
+/// unchanged) if the model cannot be built or propagated.
 bool capture_update(SpinCapture& c, const Mat3& inertia_kgm2, const Vec3* rate_radps,
-                    double gain, double dt_s);
+                    bool fresh, double gain, double dt_s);
 
 /// Ends the capture: tests the samples against the prior inertia (reference::test_spin with
 /// threshold sigmas) and keeps the verdict in c.ident. sigmas == 0 switches the

@@ -249,8 +249,8 @@ Outputs step(State& s, const Inputs& in) {
   const modes::Mode before = s.mode.mode;
   if (before == modes::Mode::kStandby &&
       !estimator::capture_update(s.capture, s.estimator.initial_inertia_kgm2(),
-                                 rate_usable ? &rate : nullptr, c.estimator.capture_gain,
-                                 elapsed_s))
+                                 rate_usable ? &rate : nullptr, in.rate.fresh,
+                                 c.estimator.capture_gain, elapsed_s))
     estimator::capture_reset(s.capture);
 
   // ---- Modes -----------------------------------------------------------------------------

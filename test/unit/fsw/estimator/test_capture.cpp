@@ -24,7 +24,7 @@ TEST(SpinCapture, FollowsNutationAndAveragesNoise) {
     }
     const Vec3 w = reference::rate_radps(truth);
     const Vec3 meas = w + sigma * Vec3{noise.normal(), noise.normal(), noise.normal()};
-    ASSERT_TRUE(capture_update(c, inertia, &meas, gain, dt));
+    ASSERT_TRUE(capture_update(c, inertia, &meas, true, gain, dt));
     if (k >= 500) {
       sq += (captured_rate_radps(c) - w).squaredNorm() / 3.0;
       ++n;
@@ -41,11 +41,11 @@ TEST(SpinCapture, FollowsNutationAndAveragesNoise) {
 TEST(SpinCapture, PropagatesWithoutSamplesAndResets) {
   const Mat3 inertia = Vec3{2e8, 5e8, 6e8}.asDiagonal();
   SpinCapture c;
-  EXPECT_TRUE(capture_update(c, inertia, nullptr, 0.05, 0.1));
+  EXPECT_TRUE(capture_update(c, inertia, nullptr, false, 0.05, 0.1));
   EXPECT_EQ(c.cycles, 0u);
   const Vec3 w{1e-4, 2e-4, 8e-4};
-  ASSERT_TRUE(capture_update(c, inertia, &w, 0.05, 0.1));
-  ASSERT_TRUE(capture_update(c, inertia, nullptr, 0.05, 0.1));
+  ASSERT_TRUE(capture_update(c, inertia, &w, true, 0.05, 0.1));
+  ASSERT_TRUE(capture_update(c, inertia, nullptr, false, 0.05, 0.1));
   EXPECT_EQ(c.cycles, 1u);
   EXPECT_LT((captured_rate_radps(c) - w).norm(), 1e-3 * w.norm());
   capture_reset(c);

@@ -1,1 +1,2 @@
-spinhold_gtest(test_fsw_reference LABELS unit SOURCES test_torque_free.cpp LIBS spinhold_fsw_reference)
+spinhold_gtest(test_fsw_reference LABELS unit SOURCES test_torque_free.cpp test_spin_ident.cpp
+  LIBS spinhold_fsw_reference)
