@@ -1,6 +1,8 @@
 // Tests for the spin capture (requirements EST-1x in docs/sdd/estimator.md).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "fsw/estimator/capture.hpp"
 #include "test/unit/fsw/estimator/truth.hpp"
 
@@ -50,6 +52,37 @@ TEST(SpinCapture, PropagatesWithoutSamplesAndResets) {
   EXPECT_LT((captured_rate_radps(c) - w).norm(), 1e-3 * w.norm());
   capture_reset(c);
   EXPECT_EQ(captured_rate_radps(c), Vec3::Zero());
+}
+
+// EST-12: the capture keeps its fresh samples (a repeat is filtered, not counted) for the
+// identification; a steady verdict makes the samples' mean the captured rate, threshold 0
+// switches the identification off, and a reset forgets the verdict.
+TEST(SpinCapture, IdentifiesASteadySpinFromFreshSamples) {
+  const Mat3 truth = Vec3{1.5e8, 5.5e8, 5.8e8}.asDiagonal();
+  const Mat3 r = Eigen::AngleAxisd(0.03, Vec3::UnitX()).toRotationMatrix();
+  const Mat3 prior = r * truth * r.transpose();
+  const Vec3 w = 8.7e-4 * Vec3::UnitZ();
+  SpinCapture c;
+  testing::Noise noise;
+  for (int k = 0; k < 300; ++k) {
+    const Vec3 meas = w + 1e-8 * Vec3{noise.normal(), noise.normal(), noise.normal()};
+    const bool fresh = k % 3 != 2;  // a slower sensor: every third cycle repeats
+    ASSERT_TRUE(capture_update(c, prior, &meas, fresh, 0.05, 0.1));
+  }
+  EXPECT_EQ(c.cycles, 300u);
+  EXPECT_EQ(c.samples.count, 200u);
+  capture_identify(c, prior, 0.0);
+  EXPECT_EQ(c.ident.verdict, reference::SpinVerdict::kUndecided);
+  const Vec3 filtered = captured_rate_radps(c);
+  capture_identify(c, prior, 3.5);
+  ASSERT_EQ(c.ident.verdict, reference::SpinVerdict::kSteady);
+  EXPECT_EQ(captured_rate_radps(c), c.ident.mean_rate_radps);
+  EXPECT_NE(captured_rate_radps(c), filtered);
+  // Independent: the mean of 200 samples is within 4 sigma / sqrt(200) of the rate per axis.
+  EXPECT_LE((c.ident.mean_rate_radps - w).cwiseAbs().maxCoeff(), 4.0 * 1e-8 / std::sqrt(200.0));
+  capture_reset(c);
+  EXPECT_EQ(c.ident.verdict, reference::SpinVerdict::kUndecided);
+  EXPECT_EQ(c.samples.count, 0u);
 }
 
 }  // namespace

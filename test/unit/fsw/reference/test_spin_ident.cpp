@@ -91,7 +91,9 @@ SpinSamples record(const Mat3* nutating_inertia, double sigma, std::mt19937_64& 
   TorqueFree truth = make_reference(nutating_inertia ? *nutating_inertia : kTruth, w0);
   SpinSamples s;
   for (int k = 0; k < kSamples; ++k) {
-    if (k > 0 && nutating_inertia) EXPECT_TRUE(propagate(truth, kDt_s));
+    if (k > 0 && nutating_inertia) {
+      EXPECT_TRUE(propagate(truth, kDt_s));
+    }
     const Vec3 w = nutating_inertia ? rate_radps(truth) : w0;
     EXPECT_TRUE(add_sample(s, k * kDt_s, w + sigma * Vec3{n(g), n(g), n(g)}));
   }
@@ -200,7 +202,9 @@ TEST(SpinIdent, NoisyDecisionsHaveTheStatedRates) {
     EXPECT_GE(st.steady, power - bound);
     EXPECT_GE(nu.nutating, power - bound);
     // The power formula is the rate, not only a bound, for a steady truth at small d.
-    if (d < 6.0) EXPECT_NEAR(st.steady, power, bound);
+    if (d < 6.0) {
+      EXPECT_NEAR(st.steady, power, bound);
+    }
   }
 }
 
