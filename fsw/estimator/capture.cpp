@@ -33,8 +33,10 @@ bool capture_update(SpinCapture& c, const Mat3& inertia_kgm2, const Vec3* rate_r
   return true;
 }
 
-void capture_identify(SpinCapture& c, const Mat3& inertia_kgm2, double sigmas) {
-  c.ident = sigmas > 0.0 ? reference::test_spin(c.samples, inertia_kgm2, sigmas)
+void capture_identify(SpinCapture& c, const Mat3& inertia_kgm2, double sigmas,
+                      double bias_walk_radps_per_sqrts) {
+  c.ident = sigmas > 0.0 ? reference::test_spin(c.samples, inertia_kgm2, sigmas,
+                                                bias_walk_radps_per_sqrts)
                          : reference::SpinTest{};
 }
 

@@ -43,9 +43,10 @@ bool capture_update(SpinCapture& c, const Mat3& inertia_kgm2, const Vec3* rate_r
                     bool fresh, double gain, double dt_s);
 
 /// Ends the capture: tests the samples against the prior inertia (reference::test_spin with
-/// threshold sigmas) and keeps the verdict in c.ident. sigmas == 0 switches the
-/// identification off (undecided: the prior is kept).
-void capture_identify(SpinCapture& c, const Mat3& inertia_kgm2, double sigmas);
+/// threshold sigmas and the gyro's bias walk) and keeps the verdict in c.ident. sigmas == 0
+/// switches the identification off (undecided: the prior is kept).
+void capture_identify(SpinCapture& c, const Mat3& inertia_kgm2, double sigmas,
+                      double bias_walk_radps_per_sqrts);
 
 /// The captured rate [rad/s] (zero before the first measurement): the samples' mean once
 /// the spin is identified steady (the best estimate of a constant rate), else the filter's.

@@ -21,6 +21,7 @@ struct Config {
   int capture_cycles{100};            ///< capture cycles before the reference may start
   Vec3 gyro_bias_radps{Vec3::Zero()}; ///< ground-calibrated gyro bias, subtracted
   double spin_test_sigmas{3.5};       ///< standby spin test threshold k, [0, 10]; 0: off
+  double gyro_bias_walk_radps_per_sqrts{0.0};  ///< the gyro's bias random walk, >= 0
 };
 
 /// True if every tuning value is in its documented range (the configuration parser reports
@@ -32,7 +33,8 @@ inline bool valid(const Config& c) {
          c.accel_baseline_cycles >= 1 && c.accel_baseline_cycles < kMaxHistory / 2 &&
          c.split_baseline_cycles >= 1 && c.split_baseline_cycles < kMaxHistory / 2 &&
          c.capture_gain > 0.0 && c.capture_gain <= 1.0 && c.capture_cycles >= 1 &&
-         c.gyro_bias_radps.allFinite() && c.spin_test_sigmas >= 0.0 && c.spin_test_sigmas <= 10.0;
+         c.gyro_bias_radps.allFinite() && c.spin_test_sigmas >= 0.0 && c.spin_test_sigmas <= 10.0 &&
+         c.gyro_bias_walk_radps_per_sqrts >= 0.0 && c.gyro_bias_walk_radps_per_sqrts < 1e-3;
 }
 
 }  // namespace spinhold::estimator

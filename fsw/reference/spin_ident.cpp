@@ -13,6 +13,7 @@ bool add_sample(SpinSamples& s, double t_s, const Vec3& rate_radps) {
     s.first_radps = rate_radps;
   }
   const Vec3 d = rate_radps - s.first_radps;
+  s.last_t_s = std::max(s.last_t_s, t_s);
   s.sum_t_s += t_s;
   s.sum_tt_s2 += t_s * t_s;
   s.sum_d_radps += d;
@@ -22,13 +23,17 @@ bool add_sample(SpinSamples& s, double t_s, const Vec3& rate_radps) {
   return true;
 }
 
-SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double sigmas) {
+SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double sigmas,
+                   double bias_walk_radps_per_sqrts) {
   SpinTest r;
-  if (s.count < kMinSamples || !(sigmas > 0.0) || !prior_inertia_kgm2.allFinite()) return r;
+  const double q = bias_walk_radps_per_sqrts;
+  if (s.count < kMinSamples || !(sigmas > 0.0) || !(q >= 0.0) || !std::isfinite(q) ||
+      !prior_inertia_kgm2.allFinite())
+    return r;
   const double n = static_cast<double>(s.count);
   const double t_mean = s.sum_t_s / n;
   const double s_tt = s.sum_tt_s2 - n * t_mean * t_mean;
-  if (!(s_tt > 0.0)) return r;
+  if (!(s_tt > 0.0) || !(s.last_t_s > 0.0)) return r;
   const Vec3 d_mean = s.sum_d_radps / n;
   const Vec3 slope = (s.sum_td_rad - t_mean * s.sum_d_radps) / s_tt;
   // Residual sum of squares per axis: S_yy - s^2 S_tt (clipped at zero against rounding).
@@ -44,7 +49,9 @@ SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double 
   r.slope_radps2 = slope;
   r.predicted_slope_radps2 = predicted;
   r.noise_sigma_radps = sigma;
-  r.slope_sigma_radps2 = sigma / std::sqrt(s_tt);
+  // A random walk's least-squares slope over T has variance 1.2 q^2 / T (integrate the
+  // slope's weights against min(t, t')).
+  r.slope_sigma_radps2 = std::sqrt(sigma * sigma / s_tt + 1.2 * q * q / s.last_t_s);
   const double sp = predicted.norm();
   if (!(r.slope_sigma_radps2 > 0.0) || !(sp > 0.0) || !std::isfinite(sp) || !slope.allFinite())
     return r;

@@ -8,7 +8,8 @@
 //
 // The test: over the window (at most kMaxWindowSeconds) each axis of the gyro rate is fitted
 // with a straight line y = m + s (t - t_mean) by least squares. With white noise of sigma per
-// sample (estimated from the fit's residuals) the slope has sigma_s = sigma / sqrt(S_tt).
+// sample (estimated from the fit's residuals) and a bias random walk of q [rad/s/sqrt(s)]
+// over the window T the slope has sigma_s^2 = sigma^2 / S_tt + 1.2 q^2 / T.
 // Against the prior's predicted slope s_p = -I0^-1 (m x I0 m), along e = s_p / |s_p|:
 //   z = (s . e) / sigma_s,   d = |s_p| / sigma_s,   q = |s - (s . e) e| / sigma_s,
 // steady  (z ~ N(0, 1)):  z <= k, z <= d - k, q <= k;
@@ -30,6 +31,7 @@ inline constexpr std::uint32_t kMinSamples = 10;
 struct SpinSamples {
   std::uint32_t count{0};
   Vec3 first_radps{Vec3::Zero()};
+  double last_t_s{0.0};               ///< the window so far: time of the latest sample
   double sum_t_s{0.0};
   double sum_tt_s2{0.0};
   Vec3 sum_d_radps{Vec3::Zero()};     ///< sum of (y - first)
@@ -56,9 +58,11 @@ struct SpinTest {
   double q{0.0};                            ///< slope across s_p, in sigma_s
 };
 
-/// The test above with threshold k = sigmas (> 0). Undecided with fewer than kMinSamples
-/// samples, a zero time spread, a non-finite result or a prior that predicts no nutation.
-SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double sigmas);
+/// The test above with threshold k = sigmas (> 0) and the gyro's bias walk q >= 0. Undecided
+/// with fewer than kMinSamples samples, a zero time spread, a non-finite result or a prior
+/// that predicts no nutation.
+SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double sigmas,
+                   double bias_walk_radps_per_sqrts);
 
 /// P_u(I) = I - (u v^T + v u^T), u = axis / |axis|, v = I u - (u^T I u) u: the nearest
 /// symmetric matrix (Frobenius) with u as an eigenvector (eigenvalue u^T I u); the

@@ -161,6 +161,8 @@ void build_table(Table& t, FswConfig& c) {
   t.add("estimator.capture_cycles", Kind::kInt, &e.capture_cycles, false);
   t.add("estimator.gyro_bias_radps", Kind::kVec3, &e.gyro_bias_radps, false);
   t.add("estimator.spin_test_sigmas", Kind::kReal, &e.spin_test_sigmas, false);
+  t.add("estimator.gyro_bias_walk_radps_per_sqrts", Kind::kReal,
+        &e.gyro_bias_walk_radps_per_sqrts, false);
   massprops::Config& p = c.prior;
   t.add("lander.mass_kg", Kind::kReal, &p.lander.mass_kg, true);
   t.add("lander.center_m", Kind::kVec3, &p.lander.center_m, true);
@@ -269,6 +271,10 @@ bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
          check_range(err, t, "estimator.spin_test_sigmas",
                      e.spin_test_sigmas >= 0.0 && e.spin_test_sigmas <= 10.0,
                      "must be in [0, 10] (0: no identification)") &&
+         check_range(err, t, "estimator.gyro_bias_walk_radps_per_sqrts",
+                     e.gyro_bias_walk_radps_per_sqrts >= 0.0 &&
+                         e.gyro_bias_walk_radps_per_sqrts < 1e-3,
+                     "must be in [0, 1e-3)") &&
          check_range(err, t, "transfer.transit_time_s",
                      c.prior.transfer.transit_time_s >= 0.0 &&
                          transit_cycles <= static_cast<double>(estimator::kMaxHistory - 2),

@@ -275,7 +275,8 @@ Outputs step(State& s, const Inputs& in) {
   if (ev.engaged) {
     s.warm_started = false;
     estimator::capture_identify(s.capture, s.estimator.initial_inertia_kgm2(),
-                                c.estimator.spin_test_sigmas);
+                                c.estimator.spin_test_sigmas,
+                                c.estimator.gyro_bias_walk_radps_per_sqrts);
     s.reference = reference::make_reference(reference_inertia(s),
                                             estimator::captured_rate_radps(s.capture));
     s.reference_revision = s.estimator.correction_revision();

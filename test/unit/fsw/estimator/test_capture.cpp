@@ -71,10 +71,10 @@ TEST(SpinCapture, IdentifiesASteadySpinFromFreshSamples) {
   }
   EXPECT_EQ(c.cycles, 300u);
   EXPECT_EQ(c.samples.count, 200u);
-  capture_identify(c, prior, 0.0);
+  capture_identify(c, prior, 0.0, 0.0);
   EXPECT_EQ(c.ident.verdict, reference::SpinVerdict::kUndecided);
   const Vec3 filtered = captured_rate_radps(c);
-  capture_identify(c, prior, 3.5);
+  capture_identify(c, prior, 3.5, 0.0);
   ASSERT_EQ(c.ident.verdict, reference::SpinVerdict::kSteady);
   EXPECT_EQ(captured_rate_radps(c), c.ident.mean_rate_radps);
   EXPECT_NE(captured_rate_radps(c), filtered);

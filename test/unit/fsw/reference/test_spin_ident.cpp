@@ -84,18 +84,23 @@ Mat3 prior_turned(double theta_rad) {
 }
 
 // Standby record: the truth's rate (steady, or the torque-free motion of `nutating_inertia`
-// from the same start) plus white noise.
-SpinSamples record(const Mat3* nutating_inertia, double sigma, std::mt19937_64& g) {
+// from the same start) plus white noise and a bias random walk of walk [rad/s/sqrt(s)].
+SpinSamples record(const Mat3* nutating_inertia, double sigma, std::mt19937_64& g,
+                   double walk = 0.0) {
   std::normal_distribution<double> n(0.0, 1.0);
   const Vec3 w0 = kRate_radps * Vec3::UnitZ();
   TorqueFree truth = make_reference(nutating_inertia ? *nutating_inertia : kTruth, w0);
   SpinSamples s;
+  Vec3 bias = Vec3::Zero();
   for (int k = 0; k < kSamples; ++k) {
-    if (k > 0 && nutating_inertia) {
-      EXPECT_TRUE(propagate(truth, kDt_s));
+    if (k > 0) {
+      if (nutating_inertia) {
+        EXPECT_TRUE(propagate(truth, kDt_s));
+      }
+      bias += walk * std::sqrt(kDt_s) * Vec3{n(g), n(g), n(g)};
     }
     const Vec3 w = nutating_inertia ? rate_radps(truth) : w0;
-    EXPECT_TRUE(add_sample(s, k * kDt_s, w + sigma * Vec3{n(g), n(g), n(g)}));
+    EXPECT_TRUE(add_sample(s, k * kDt_s, w + bias + sigma * Vec3{n(g), n(g), n(g)}));
   }
   return s;
 }
@@ -110,14 +115,14 @@ TEST(SpinIdent, NoiseFreeRecordsAreDecidedExactly) {
   std::mt19937_64 g(1);
   const Mat3 prior = prior_turned(0.03);
   const SpinSamples steady = record(nullptr, 0.0, g);
-  const SpinTest a = test_spin(steady, prior, 3.5);
+  const SpinTest a = test_spin(steady, prior, 3.5, 0.0);
   EXPECT_EQ(a.verdict, SpinVerdict::kSteady);
   EXPECT_EQ(a.slope_radps2, Vec3::Zero());
   EXPECT_EQ(a.mean_rate_radps, (kRate_radps * Vec3::UnitZ()).eval());
   EXPECT_GT(a.separation, 1e6);
 
   const SpinSamples nut = record(&prior, 0.0, g);
-  const SpinTest b = test_spin(nut, prior, 3.5);
+  const SpinTest b = test_spin(nut, prior, 3.5, 0.0);
   EXPECT_EQ(b.verdict, SpinVerdict::kNutating);
   EXPECT_LE((b.slope_radps2 - b.predicted_slope_radps2).norm(),
             1e-6 * b.predicted_slope_radps2.norm());
@@ -125,18 +130,18 @@ TEST(SpinIdent, NoiseFreeRecordsAreDecidedExactly) {
               kRate_radps * kRate_radps * (5.8e8 - 5.5e8) * std::sin(0.03) * std::cos(0.03) / 1.5e8,
               1e-3 * b.predicted_slope_radps2.norm());  // |w|^2 I_yz / I_xx
 
-  EXPECT_EQ(test_spin(steady, kTruth, 3.5).verdict, SpinVerdict::kUndecided);  // s_p = 0
+  EXPECT_EQ(test_spin(steady, kTruth, 3.5, 0.0).verdict, SpinVerdict::kUndecided);  // s_p = 0
   SpinSamples few;
   for (int k = 0; k < static_cast<int>(kMinSamples) - 1; ++k)
     ASSERT_TRUE(add_sample(few, k * kDt_s, kRate_radps * Vec3::UnitZ()));
-  EXPECT_EQ(test_spin(few, prior, 3.5).verdict, SpinVerdict::kUndecided);
+  EXPECT_EQ(test_spin(few, prior, 3.5, 0.0).verdict, SpinVerdict::kUndecided);
   // A drift across the prediction fits neither hypothesis.
   SpinSamples across;
   const Vec3 drift = a.predicted_slope_radps2.cross(Vec3::UnitZ()).normalized() *
                      a.predicted_slope_radps2.norm();
   for (int k = 0; k < kSamples; ++k)
     ASSERT_TRUE(add_sample(across, k * kDt_s, kRate_radps * Vec3::UnitZ() + k * kDt_s * drift));
-  EXPECT_EQ(test_spin(across, prior, 3.5).verdict, SpinVerdict::kUndecided);
+  EXPECT_EQ(test_spin(across, prior, 3.5, 0.0).verdict, SpinVerdict::kUndecided);
   // Inputs outside the window or non-finite are refused.
   EXPECT_FALSE(add_sample(few, kMaxWindowSeconds + 1.0, Vec3::UnitZ()));
   EXPECT_FALSE(add_sample(few, -1.0, Vec3::UnitZ()));
@@ -149,12 +154,12 @@ struct Rates {
 };
 
 Rates decide_many(const Mat3* nutating_inertia, const Mat3& prior, double sigma, double k,
-                  int seeds) {
+                  int seeds, double walk = 0.0, double walk_told = 0.0) {
   std::mt19937_64 g(2026);
   Rates r;
   double z_sq = 0.0;
   for (int i = 0; i < seeds; ++i) {
-    const SpinTest t = test_spin(record(nutating_inertia, sigma, g), prior, k);
+    const SpinTest t = test_spin(record(nutating_inertia, sigma, g, walk), prior, k, walk_told);
     r.steady += t.verdict == SpinVerdict::kSteady;
     r.nutating += t.verdict == SpinVerdict::kNutating;
     const double z = nutating_inertia ? t.z - t.separation : t.z;  // N(0, 1) either way
@@ -206,6 +211,22 @@ TEST(SpinIdent, NoisyDecisionsHaveTheStatedRates) {
       EXPECT_NEAR(st.steady, power, bound);
     }
   }
+}
+
+// REF-12: a bias random walk q adds 1.2 q^2 / T to the slope's variance; told q, the test's
+// z stays N(0, 1) where the walk's slope is 1.5x the white noise's (told nothing: ~3.2x var).
+TEST(SpinIdent, BiasWalkEntersTheSlopeSigma) {
+  const int seeds = 2000;
+  const Mat3 prior = prior_turned(0.037);
+  const double sigma = 1e-8, walk = 1e-9;
+  const Rates told = decide_many(nullptr, prior, sigma, 3.5, seeds, walk, walk);
+  const Rates untold = decide_many(nullptr, prior, sigma, 3.5, seeds, walk, 0.0);
+  std::printf("walk told: z var %.3f, q2 %.3f, steady %.4f; untold: z var %.3f, steady %.4f\n",
+              told.z_var, told.q2_mean, told.steady, untold.z_var, untold.steady);
+  EXPECT_NEAR(told.z_var, 1.0, 4.0 * std::sqrt(2.0 / seeds));
+  EXPECT_NEAR(told.q2_mean, 2.0, 4.0 * std::sqrt(4.0 / seeds));
+  EXPECT_GT(untold.z_var, 2.0);
+  EXPECT_EQ(told.nutating, 0.0);
 }
 
 // REF-10 (use): identified_inertia projects only for a steady verdict.
