@@ -18,7 +18,7 @@ bool add_sample(SpinSamples& s, double t_s, const Vec3& rate_radps) {
   s.sum_tt_s2 += t_s * t_s;
   s.sum_d_radps += d;
   s.sum_td_rad += t_s * d;
-  s.sum_dd_radps2 += d.cwiseProduct(d);
+  s.sum_dd_rad2ps2 += d.cwiseProduct(d);
   ++s.count;
   return true;
 }
@@ -26,8 +26,8 @@ bool add_sample(SpinSamples& s, double t_s, const Vec3& rate_radps) {
 SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double sigmas,
                    double bias_walk_radps_per_sqrts) {
   SpinTest r;
-  const double q = bias_walk_radps_per_sqrts;
-  if (s.count < kMinSamples || !(sigmas > 0.0) || !(q >= 0.0) || !std::isfinite(q) ||
+  const double walk = bias_walk_radps_per_sqrts;
+  if (s.count < kMinSamples || !(sigmas > 0.0) || !(walk >= 0.0) || !std::isfinite(walk) ||
       !prior_inertia_kgm2.allFinite())
     return r;
   const double n = static_cast<double>(s.count);
@@ -37,7 +37,7 @@ SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double 
   const Vec3 d_mean = s.sum_d_radps / n;
   const Vec3 slope = (s.sum_td_rad - t_mean * s.sum_d_radps) / s_tt;
   // Residual sum of squares per axis: S_yy - s^2 S_tt (clipped at zero against rounding).
-  const Vec3 s_yy = s.sum_dd_radps2 - n * d_mean.cwiseProduct(d_mean);
+  const Vec3 s_yy = s.sum_dd_rad2ps2 - n * d_mean.cwiseProduct(d_mean);
   const double rss = (s_yy - s_tt * slope.cwiseProduct(slope)).cwiseMax(0.0).sum();
   const Vec3 mean = s.first_radps + d_mean;
   // A noise-free record still has rounding: floor the noise at a few ulps of the rate.
@@ -51,7 +51,7 @@ SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double 
   r.noise_sigma_radps = sigma;
   // A random walk's least-squares slope over T has variance 1.2 q^2 / T (integrate the
   // slope's weights against min(t, t')).
-  r.slope_sigma_radps2 = std::sqrt(sigma * sigma / s_tt + 1.2 * q * q / s.last_t_s);
+  r.slope_sigma_radps2 = std::sqrt(sigma * sigma / s_tt + 1.2 * walk * walk / s.last_t_s);
   const double sp = predicted.norm();
   if (!(r.slope_sigma_radps2 > 0.0) || !(sp > 0.0) || !std::isfinite(sp) || !slope.allFinite())
     return r;
@@ -59,10 +59,10 @@ SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double 
   const double along = slope.dot(e);
   r.separation = sp / r.slope_sigma_radps2;
   r.z = along / r.slope_sigma_radps2;
-  r.q = (slope - along * e).norm() / r.slope_sigma_radps2;
-  if (!std::isfinite(r.separation) || !std::isfinite(r.z) || !std::isfinite(r.q)) return r;
+  r.across = (slope - along * e).norm() / r.slope_sigma_radps2;
+  if (!std::isfinite(r.separation) || !std::isfinite(r.z) || !std::isfinite(r.across)) return r;
   const double k = sigmas;
-  if (r.q > k) return r;  // a slope across the prediction: neither hypothesis
+  if (r.across > k) return r;  // a slope across the prediction: neither hypothesis
   if (r.z <= k && r.z <= r.separation - k)
     r.verdict = SpinVerdict::kSteady;
   else if (r.z >= k && std::abs(r.z - r.separation) <= k)

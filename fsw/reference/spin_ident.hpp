@@ -11,9 +11,9 @@
 // sample (estimated from the fit's residuals) and a bias random walk of q [rad/s/sqrt(s)]
 // over the window T the slope has sigma_s^2 = sigma^2 / S_tt + 1.2 q^2 / T.
 // Against the prior's predicted slope s_p = -I0^-1 (m x I0 m), along e = s_p / |s_p|:
-//   z = (s . e) / sigma_s,   d = |s_p| / sigma_s,   q = |s - (s . e) e| / sigma_s,
-// steady  (z ~ N(0, 1)):  z <= k, z <= d - k, q <= k;
-// nutating (z ~ N(d, 1)): z >= k, |z - d| <= k, q <= k;
+//   z = (s . e) / sigma_s,   d = |s_p| / sigma_s,   p = |s - (s . e) e| / sigma_s,
+// steady  (z ~ N(0, 1)):  z <= k, z <= d - k, p <= k;
+// nutating (z ~ N(d, 1)): z >= k, |z - d| <= k, p <= k;
 // otherwise undecided (both or neither hypothesis fits). k = sigmas.
 #include <cstdint>
 
@@ -36,7 +36,7 @@ struct SpinSamples {
   double sum_tt_s2{0.0};
   Vec3 sum_d_radps{Vec3::Zero()};     ///< sum of (y - first)
   Vec3 sum_td_rad{Vec3::Zero()};      ///< sum of t (y - first)
-  Vec3 sum_dd_radps2{Vec3::Zero()};   ///< per axis, sum of (y - first)^2
+  Vec3 sum_dd_rad2ps2{Vec3::Zero()};   ///< per axis, sum of (y - first)^2
 };
 
 /// Adds the rate sample taken t_s after the first one (the first sample has t_s = 0).
@@ -55,7 +55,7 @@ struct SpinTest {
   double slope_sigma_radps2{0.0};           ///< sigma_s
   double separation{0.0};                   ///< d: the two hypotheses' distance in sigma_s
   double z{0.0};                            ///< slope along s_p, in sigma_s
-  double q{0.0};                            ///< slope across s_p, in sigma_s
+  double across{0.0};                       ///< p: slope across s_p, in sigma_s
 };
 
 /// The test above with threshold k = sigmas (> 0) and the gyro's bias walk q >= 0. Undecided

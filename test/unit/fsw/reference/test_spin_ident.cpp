@@ -165,7 +165,7 @@ Rates decide_many(const Mat3* nutating_inertia, const Mat3& prior, double sigma,
     const double z = nutating_inertia ? t.z - t.separation : t.z;  // N(0, 1) either way
     r.z_mean += z;
     z_sq += z * z;
-    r.q2_mean += t.q * t.q;
+    r.q2_mean += t.across * t.across;
     r.separation += t.separation;
   }
   const double n = seeds;
