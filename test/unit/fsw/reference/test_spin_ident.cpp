@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include <Eigen/Eigenvalues>
@@ -12,6 +13,8 @@
 
 namespace spinhold::reference {
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 Mat3 random_spd(std::mt19937_64& g) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -67,7 +70,7 @@ TEST(SpinIdent, ProjectionMakesTheAxisPrincipalWithTheLeastChange) {
   ASSERT_TRUE(principal_projection(diag, Vec3{0.0, 0.0, -3.0}, p));
   EXPECT_EQ(p, diag);
   EXPECT_FALSE(principal_projection(diag, Vec3::Zero(), p));
-  EXPECT_FALSE(principal_projection(diag, Vec3{NAN, 0.0, 1.0}, p));
+  EXPECT_FALSE(principal_projection(diag, Vec3{kNaN, 0.0, 1.0}, p));
 }
 
 constexpr double kRate_radps = 8.726289532212416e-4;
@@ -145,7 +148,7 @@ TEST(SpinIdent, NoiseFreeRecordsAreDecidedExactly) {
   // Inputs outside the window or non-finite are refused.
   EXPECT_FALSE(add_sample(few, kMaxWindowSeconds + 1.0, Vec3::UnitZ()));
   EXPECT_FALSE(add_sample(few, -1.0, Vec3::UnitZ()));
-  EXPECT_FALSE(add_sample(few, 1.0, Vec3{0.0, NAN, 0.0}));
+  EXPECT_FALSE(add_sample(few, 1.0, Vec3{0.0, kNaN, 0.0}));
   EXPECT_EQ(few.count, kMinSamples - 1);
 }
 
