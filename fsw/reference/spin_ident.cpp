@@ -63,9 +63,12 @@ SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double 
   if (!std::isfinite(r.separation) || !std::isfinite(r.z) || !std::isfinite(r.across)) return r;
   const double k = sigmas;
   if (r.across > k) return r;  // a slope across the prediction: neither hypothesis
-  if (r.z <= k && r.z <= r.separation - k)
+  // Steady whenever the data do not reject it: a relaxed rotator spins about a principal
+  // axis, and a prior nutation too slow to resolve in the window still turns the reference
+  // away over the extraction (REF-11).
+  if (r.z <= k)
     r.verdict = SpinVerdict::kSteady;
-  else if (r.z >= k && std::abs(r.z - r.separation) <= k)
+  else if (std::abs(r.z - r.separation) <= k)
     r.verdict = SpinVerdict::kNutating;
   return r;
 }

@@ -12,9 +12,13 @@
 // over the window T the slope has sigma_s^2 = sigma^2 / S_tt + 1.2 q^2 / T.
 // Against the prior's predicted slope s_p = -I0^-1 (m x I0 m), along e = s_p / |s_p|:
 //   z = (s . e) / sigma_s,   d = |s_p| / sigma_s,   p = |s - (s . e) e| / sigma_s,
-// steady  (z ~ N(0, 1)):  z <= k, z <= d - k, p <= k;
-// nutating (z ~ N(d, 1)): z >= k, |z - d| <= k, p <= k;
-// otherwise undecided (both or neither hypothesis fits). k = sigmas.
+// steady  (z ~ N(0, 1)):  z <= k, p <= k   (the steady hypothesis is not rejected);
+// nutating (z ~ N(d, 1)): z > k, |z - d| <= k, p <= k;
+// otherwise undecided (neither hypothesis fits). k = sigmas. When both fit (d < 2k) the
+// verdict is steady: an asteroid in relaxed rotation spins about a principal axis, and the
+// prior's nutation, though too slow to resolve in the window, would turn the reference away
+// over the extraction; the price is a steady verdict for a nutating spin with probability
+// Phi(k - d).
 #include <cstdint>
 
 #include "fsw/common/linalg.hpp"

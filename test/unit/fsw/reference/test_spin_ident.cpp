@@ -182,9 +182,11 @@ Rates decide_many(const Mat3* nutating_inertia, const Mat3& prior, double sigma,
 }
 
 // REF-12: with white gyro noise (sigma estimated from the residuals) z is N(0, 1) about its
-// hypothesis and q^2 is chi-square with 2 degrees of freedom; a false decision (steady for
-// the prior's nutation, or nutating for a steady spin) has probability <= Phi(-k); a true
-// one is made with probability Phi(d - k) (1 - exp(-k^2 / 2)) - Phi(-k) or more. 2000 seeds.
+// hypothesis and q^2 is chi-square with 2 degrees of freedom. A steady spin is called steady
+// with probability (1 - Phi(-k)) (1 - exp(-k^2 / 2)) and nutating with at most Phi(-k); the
+// prior's nutation is called steady with probability Phi(k - d) (1 - exp(-k^2 / 2)) (the
+// price of preferring a principal spin when d < 2k) and nutating with
+// (Phi(k) - Phi(max(k, d - k) - d)) (1 - exp(-k^2 / 2)). 2000 seeds.
 TEST(SpinIdent, NoisyDecisionsHaveTheStatedRates) {
   const int seeds = 2000;
   const double sigma = 3e-8, k = 3.5;
@@ -204,14 +206,14 @@ TEST(SpinIdent, NoisyDecisionsHaveTheStatedRates) {
       EXPECT_NEAR(r.q2_mean, 2.0, 4.0 * std::sqrt(4.0 / seeds));
     }
     EXPECT_LE(st.nutating * seeds, false_max);
-    EXPECT_LE(nu.steady * seeds, false_max);
     const double d = st.separation;
-    const double power = normal_tail(k - d) * (1.0 - std::exp(-0.5 * k * k)) - normal_tail(k);
-    EXPECT_GE(st.steady, power - bound);
-    EXPECT_GE(nu.nutating, power - bound);
-    // The power formula is the rate, not only a bound, for a steady truth at small d.
-    if (d < 6.0) {
-      EXPECT_NEAR(st.steady, power, bound);
+    const double across_ok = 1.0 - std::exp(-0.5 * k * k);  // P(q <= k), chi with 2 dof
+    EXPECT_NEAR(st.steady, (1.0 - normal_tail(k)) * across_ok, bound);
+    EXPECT_NEAR(nu.steady, normal_tail(d - k) * across_ok, bound);
+    EXPECT_NEAR(nu.nutating,
+                (normal_tail(std::max(k, d - k) - d) - normal_tail(k)) * across_ok, bound);
+    if (d > 2.0 * k + 3.0) {
+      EXPECT_LE(nu.steady * seeds, false_max);  // resolved: a false steady verdict is rare
     }
   }
 }
