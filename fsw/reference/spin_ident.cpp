@@ -62,7 +62,10 @@ SpinTest test_spin(const SpinSamples& s, const Mat3& prior_inertia_kgm2, double 
   r.across = (slope - along * e).norm() / r.slope_sigma_radps2;
   if (!std::isfinite(r.separation) || !std::isfinite(r.z) || !std::isfinite(r.across)) return r;
   const double k = sigmas;
-  if (r.across > k) return r;  // a slope across the prediction: neither hypothesis
+  // A slope across the prediction fits neither hypothesis (a torque, a gyro fault). Both put
+  // p^2 ~ chi-square(2), so p does not tell them apart: its bound k + 2 leaves a steady spin
+  // undecided only with probability exp(-(k + 2)^2 / 2) (3e-7 at k = 3.5; at k itself 0.2 %).
+  if (r.across > k + kAcrossMarginSigmas) return r;
   // Steady whenever the data do not reject it: a relaxed rotator spins about a principal
   // axis, and a prior nutation too slow to resolve in the window still turns the reference
   // away over the extraction (REF-11).

@@ -12,8 +12,8 @@
 // over the window T the slope has sigma_s^2 = sigma^2 / S_tt + 1.2 q^2 / T.
 // Against the prior's predicted slope s_p = -I0^-1 (m x I0 m), along e = s_p / |s_p|:
 //   z = (s . e) / sigma_s,   d = |s_p| / sigma_s,   p = |s - (s . e) e| / sigma_s,
-// steady  (z ~ N(0, 1)):  z <= k, p <= k   (the steady hypothesis is not rejected);
-// nutating (z ~ N(d, 1)): z > k, |z - d| <= k, p <= k;
+// steady  (z ~ N(0, 1)):  z <= k, p <= k + 2   (the steady hypothesis is not rejected);
+// nutating (z ~ N(d, 1)): z > k, |z - d| <= k, p <= k + 2;
 // otherwise undecided (neither hypothesis fits). k = sigmas. When both fit (d < 2k) the
 // verdict is steady: an asteroid in relaxed rotation spins about a principal axis, and the
 // prior's nutation, though too slow to resolve in the window, would turn the reference away
@@ -28,6 +28,9 @@ namespace spinhold::reference {
 /// Longest window of samples the test uses [s]: over it the prior's nutation is a straight
 /// line in the rate to (w_n T)^2 ~ 3e-3 relative (w_n ~ 2.6e-4 rad/s in the reference case).
 inline constexpr double kMaxWindowSeconds = 200.0;
+/// The across test's bound is k + this: p ~ chi(2) under both hypotheses, so it only guards
+/// against a slope neither explains and must not reject a steady spin by chance.
+inline constexpr double kAcrossMarginSigmas = 2.0;
 /// Fewest samples for a decision (the noise is estimated from 3 (n - 2) residuals).
 inline constexpr std::uint32_t kMinSamples = 10;
 

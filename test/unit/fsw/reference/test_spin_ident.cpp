@@ -183,10 +183,10 @@ Rates decide_many(const Mat3* nutating_inertia, const Mat3& prior, double sigma,
 
 // REF-12: with white gyro noise (sigma estimated from the residuals) z is N(0, 1) about its
 // hypothesis and q^2 is chi-square with 2 degrees of freedom. A steady spin is called steady
-// with probability (1 - Phi(-k)) (1 - exp(-k^2 / 2)) and nutating with at most Phi(-k); the
-// prior's nutation is called steady with probability Phi(k - d) (1 - exp(-k^2 / 2)) (the
-// price of preferring a principal spin when d < 2k) and nutating with
-// (Phi(k) - Phi(max(k, d - k) - d)) (1 - exp(-k^2 / 2)). 2000 seeds.
+// with probability (1 - Phi(-k)) A and nutating with at most Phi(-k); the prior's nutation is
+// called steady with probability Phi(k - d) A (the price of preferring a principal spin when
+// d < 2k) and nutating with (Phi(k) - Phi(max(k, d - k) - d)) A, A = 1 - exp(-(k + 2)^2 / 2)
+// the across test's pass rate. 2000 seeds.
 TEST(SpinIdent, NoisyDecisionsHaveTheStatedRates) {
   const int seeds = 2000;
   const double sigma = 3e-8, k = 3.5;
@@ -207,7 +207,8 @@ TEST(SpinIdent, NoisyDecisionsHaveTheStatedRates) {
     }
     EXPECT_LE(st.nutating * seeds, false_max);
     const double d = st.separation;
-    const double across_ok = 1.0 - std::exp(-0.5 * k * k);  // P(q <= k), chi with 2 dof
+    const double ka = k + kAcrossMarginSigmas;
+    const double across_ok = 1.0 - std::exp(-0.5 * ka * ka);  // P(p <= k + 2), chi with 2 dof
     EXPECT_NEAR(st.steady, (1.0 - normal_tail(k)) * across_ok, bound);
     EXPECT_NEAR(nu.steady, normal_tail(d - k) * across_ok, bound);
     EXPECT_NEAR(nu.nutating,
