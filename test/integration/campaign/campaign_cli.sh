@@ -23,6 +23,16 @@ for f in runs.csv runs.jsonl summary.json campaign.json peak_error_cdf.png impul
 done
 [ "$(wc -l < "$work/smoke/runs.jsonl")" -eq 64 ] || fail "smoke: not 64 rows"
 grep -q '"failed": 0' "$work/smoke/summary.json" || fail "smoke: runs failed"
+# Issue 15's goals at this size: every run stable and never in SAFE, peak error <= 5e-3.
+python3 - "$work/smoke/summary.json" <<'PY' || fail "smoke: robust-performance goals missed"
+import json, sys
+s = json.load(open(sys.argv[1]))
+f = s["figures"]
+ok = s["stable"] == 64 and f["safe_s"]["max"] == 0.0 and f["peak_error_rel"]["max"] <= 5e-3
+print("smoke: stable %d, safe_s max %g, peak max %.3g" % (s["stable"], f["safe_s"]["max"],
+                                                         f["peak_error_rel"]["max"]))
+sys.exit(0 if ok else 1)
+PY
 
 # 2. Byte identity: jobs, shards + merge, MPI ranks.
 "$spinhold" campaign "$robust" --runs 16 --jobs 1 --no-plots --out "$work/j1" 2>/dev/null >/dev/null
