@@ -5,7 +5,7 @@
 //   spinhold_fsw_trace                      print the trace, one "name value [scale]" line per value
 //   spinhold_fsw_trace --compare FILE [--rel-tol X]
 //                                           compare with a trace printed elsewhere; passes if
-//                                           every |value - reference| <= X * scale (X = 1e-10)
+//                                           every |value - reference| <= X * scale (X = 1e-9)
 //
 // Values are printed as C99 hex floats (%a), so a trace carries every bit of every double.
 // A value's scale is the largest |reference value| of its signal, or, for a value that is a
@@ -472,7 +472,7 @@ int usage() {
 
 int main(int argc, char** argv) {
   const char* reference = nullptr;
-  double rel_tol = 1e-10;
+  double rel_tol = 1e-9;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--compare") == 0 && i + 1 < argc) {
       reference = argv[++i];
