@@ -77,6 +77,7 @@ struct FswStatus {
   FswMode mode{FswMode::kStandby};
   std::uint32_t overruns{0};  ///< deadline overruns since start
   std::uint32_t faults{0};    ///< fault bits (meaning defined by the flight task, docs/icd.md)
+  std::uint8_t checkpoint{0};  ///< start-up checkpoint: task's checkpoint::Status (docs/icd.md)
 };
 
 /// FSW -> ground: the estimate, sent as two frames (MassPropsA, MassPropsB) carrying the
@@ -189,7 +190,8 @@ inline constexpr SignalDef kTorque[] = {
 inline constexpr SignalDef kStatus[] = {
     crc("STAT_CRC"), counter("STAT_Counter"),
     data("STAT_Mode", 12, 4, false, 1.0, 0.0, 2.0, ""),
-    u32("STAT_Cycle", 16), u32("STAT_Overruns", 48), u32("STAT_Faults", 80)};
+    u32("STAT_Cycle", 16), u32("STAT_Overruns", 48), u32("STAT_Faults", 80),
+    data("STAT_Checkpoint", 120, 4, false, 1.0, 0.0, 9.0, "")};
 
 inline constexpr SignalDef kMassA[] = {
     crc("MPA_CRC"), counter("MPA_Counter"),
@@ -304,6 +306,7 @@ template <> struct MessageTraits<FswStatus> {
     f(m.cycle);
     f(m.overruns);
     f(m.faults);
+    f(m.checkpoint);
   }
 };
 template <> struct MessageTraits<MassPropsA> {

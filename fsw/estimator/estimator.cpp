@@ -192,6 +192,32 @@ bool Estimator::warm_start(const DrillSample& s, const double lift_threshold_m) 
   return true;
 }
 
+Estimator::Learned Estimator::learned() const {
+  Learned l;
+  l.zone_scale = k_;
+  l.zone_covariance = p_;
+  l.load_cells_quarantined = quarantined_;
+  l.split_samples = alpha_seen_;
+  l.split_fraction = alpha_arrived_;
+  l.split_rate_ps = alpha_rate_ps_;
+  return l;
+}
+
+bool Estimator::restore(const Learned& l) {
+  if (!model_.initialised()) return false;
+  k_ = l.zone_scale;
+  p_ = l.zone_covariance;
+  quarantined_ = l.load_cells_quarantined;
+  // The split: the record's, once it had measured one (else warm_start's ratio stands).
+  if (l.split_samples > 0) {
+    alpha_seen_ = l.split_samples;
+    alpha_arrived_ = l.split_fraction;
+    alpha_rate_ps_ = l.split_rate_ps;
+  }
+  apply_correction();
+  return true;
+}
+
 void Estimator::measurement_update(const DrillSample& s) {
   // Scalar measurement of the zone scales k (docs/sdd/estimator.md, "Density correction"):
   // the load cells weigh y = a^T k + noise, a the prior-density zone masses that left the

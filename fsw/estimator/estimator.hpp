@@ -69,6 +69,26 @@ class Estimator {
   /// extraction has not started. Call it right after init, before the first update.
   bool warm_start(const DrillSample& sample, double lift_threshold_m);
 
+  /// What the estimator has learned beyond the drill telemetry's absolute values: the zone
+  /// scales k and their covariance P, the quarantine, the split (for a checkpoint, TSK-29).
+  struct Learned {
+    ZoneVector zone_scale{ZoneVector::Ones()};
+    ZoneMatrix zone_covariance{ZoneMatrix::Zero()};
+    bool load_cells_quarantined{false};
+    int split_samples{0};        ///< split baselines measured (0: the prior's split)
+    double split_fraction{0.0};  ///< last measured stored fraction
+    double split_rate_ps{0.0};   ///< its smoothed rate
+  };
+  Learned learned() const;
+  /// Takes a learned state back, after warm_start and before the first update, and applies
+  /// the density correction to the model at once. Returns false, changing nothing, if the
+  /// estimator is not initialised.
+  bool restore(const Learned& l);
+  /// Core bottom [m] and the load cells' masses [kg] at the last update.
+  double core_bottom_z_m() const { return core_z_m_; }
+  double stored_kg() const { return stored_kg_; }
+  double discarded_kg() const { return discarded_kg_; }
+
   bool initialised() const { return model_.initialised(); }
   /// The current estimate. The reference stays valid, but refers to the estimate of this
   /// cycle only: take it again after the next update().

@@ -5,7 +5,8 @@ spinhold_fsw_library(spinhold_fsw_task_config SOURCES config_parser.cpp
 if(EXISTS ${PROJECT_SOURCE_DIR}/fsw/hinf/generated/reference_controller.hpp)
   spinhold_fsw_library(spinhold_fsw_task SOURCES task.cpp
     DEPENDS spinhold_fsw_task_config spinhold_fsw_estimator spinhold_fsw_feedforward
-            spinhold_fsw_reference spinhold_fsw_modes spinhold_fsw_hinf spinhold_fsw_can)
+            spinhold_fsw_reference spinhold_fsw_modes spinhold_fsw_hinf spinhold_fsw_can
+            spinhold_fsw_checkpoint)
 else()
   message(STATUS "spinhold: fsw/hinf not present: flight task, spinhold-fsw and their tests skipped")
 endif()

@@ -103,7 +103,123 @@ Mat3 reference_inertia(const State& s) {
   return reference::identified_inertia(s.capture.ident, s.estimator.initial_inertia_kgm2());
 }
 
+void add_vec(checkpoint::Crc32& c, const Vec3& v) {
+  for (int i = 0; i < 3; ++i) c.add_f64(v(i));
+}
+
+template <std::size_t N>
+void add_array(checkpoint::Crc32& c, const std::array<double, N>& a) {
+  for (const double v : a) c.add_f64(v);
+}
+
+// At the first new drill sample after start-up, right after the warm start: the offered
+// checkpoint's learned state replaces the prior's, unless the extraction has not started or
+// the record is ahead of what the sample says has been extracted (TSK-29, CKP-07).
+void use_checkpoint(State& s, const estimator::DrillSample& d) {
+  if (s.checkpoint_status != checkpoint::Status::kPending) return;
+  const checkpoint::Record& r = s.checkpoint;
+  const double mass_tolerance_kg = 10.0 * s.config.estimator.load_cell_sigma_kg;
+  if (!s.warm_started) {
+    s.checkpoint_status = checkpoint::Status::kUnused;
+  } else if (r.core_bottom_z_m > d.core_bottom_z_m + s.config.limits.extraction_start_m ||
+             r.stored_kg > d.stored_kg + mass_tolerance_kg ||
+             r.discarded_kg > d.discarded_kg + mass_tolerance_kg) {
+    s.checkpoint_status = checkpoint::Status::kAheadOfTelemetry;
+  } else {
+    estimator::Estimator::Learned l;
+    int idx = 0;
+    for (int i = 0; i < checkpoint::kMaxZones; ++i) {
+      l.zone_scale(i) = i < r.zone_count ? r.zone_scale[static_cast<std::size_t>(i)] : 1.0;
+      for (int j = i; j < checkpoint::kMaxZones; ++j, ++idx)
+        l.zone_covariance(i, j) = l.zone_covariance(j, i) =
+            r.zone_covariance[static_cast<std::size_t>(idx)];
+    }
+    l.load_cells_quarantined = r.load_cells_quarantined != 0;
+    l.split_samples = static_cast<int>(std::min<std::uint32_t>(r.split_samples, 0x7FFFFFFFu));
+    l.split_fraction = r.split_fraction;
+    l.split_rate_ps = r.split_rate_ps;
+    s.checkpoint_status = s.estimator.restore(l) ? checkpoint::Status::kRestored
+                                                 : checkpoint::Status::kUnused;
+  }
+}
+
 }  // namespace
+
+std::uint32_t fingerprint(const FswConfig& c, const hinf::Design& d) {
+  checkpoint::Crc32 crc;
+  crc.add_f64(c.sample_time_s);
+  const massprops::Config& p = c.prior;
+  crc.add_u32(static_cast<std::uint32_t>(p.body.box_count));
+  for (int b = 0; b < p.body.box_count && b < massprops::kMaxBoxes; ++b) {
+    const massprops::Box& box = p.body.boxes[static_cast<std::size_t>(b)];
+    add_vec(crc, box.min_m);
+    add_vec(crc, box.max_m);
+    crc.add_f64(box.density_kgpm3);
+  }
+  crc.add_f64(p.lander.mass_kg);
+  add_vec(crc, p.lander.center_m);
+  for (int i = 0; i < 9; ++i) crc.add_f64(p.lander.inertia_about_center_kgm2(i));
+  crc.add_f64(p.drill.radius_m);
+  crc.add_f64(p.drill.bottom_z_m);
+  add_vec(crc, p.transfer.store_m);
+  add_vec(crc, p.transfer.discard_m);
+  crc.add_f64(p.transfer.transit_time_s);
+  crc.add_u32(static_cast<std::uint32_t>(d.order));
+  crc.add_f64(d.sample_time_s);
+  crc.add_u32(d.one_sample_delay ? 1u : 0u);
+  add_array(crc, d.obs_a);
+  add_array(crc, d.obs_b);
+  add_array(crc, d.obs_c);
+  add_array(crc, d.obs_h);
+  add_array(crc, d.fb_f);
+  add_array(crc, d.fb_l);
+  add_array(crc, d.w2);
+  add_array(crc, d.w1_c);
+  add_array(crc, d.w1_d);
+  add_array(crc, d.w1_d_inv);
+  add_array(crc, d.hanus_a);
+  add_array(crc, d.hanus_b);
+  add_array(crc, d.init_w1_from_torque);
+  add_array(crc, d.init_obs_from_w1);
+  return crc.value();
+}
+
+checkpoint::Status offer_checkpoint(State& s, const std::uint8_t* data, std::size_t n) {
+  if (!s.initialised || s.cycles != 0) return s.checkpoint_status;  // start-up only
+  s.checkpoint_status = checkpoint::decode(data, n, s.fingerprint, s.estimator.zone_count(),
+                                           s.checkpoint);
+  return s.checkpoint_status;
+}
+
+bool save_checkpoint(const State& s, checkpoint::Bytes& out) {
+  // Until the first drill sample has decided on the offered record, the stored one is kept.
+  if (!s.initialised || !s.drill_seen) return false;
+  checkpoint::Record r;
+  r.fingerprint = s.fingerprint;
+  r.cycle = s.cycles;
+  r.time_s = s.rx.time_s;
+  r.core_bottom_z_m = s.estimator.core_bottom_z_m();
+  r.stored_kg = std::max(s.estimator.stored_kg(), 0.0);
+  r.discarded_kg = std::max(s.estimator.discarded_kg(), 0.0);
+  const estimator::Estimator::Learned l = s.estimator.learned();
+  const int zones = std::min(s.estimator.zone_count(), checkpoint::kMaxZones);
+  r.zone_count = static_cast<std::uint8_t>(zones);
+  int idx = 0;
+  for (int i = 0; i < checkpoint::kMaxZones; ++i) {
+    r.zone_scale[static_cast<std::size_t>(i)] = i < zones ? l.zone_scale(i) : 1.0;
+    for (int j = i; j < checkpoint::kMaxZones; ++j, ++idx)
+      r.zone_covariance[static_cast<std::size_t>(idx)] = l.zone_covariance(i, j);
+  }
+  r.load_cells_quarantined = l.load_cells_quarantined ? 1 : 0;
+  r.split_samples = static_cast<std::uint32_t>(std::max(l.split_samples, 0));
+  r.split_fraction = l.split_fraction;
+  r.split_rate_ps = l.split_rate_ps;
+  r.spin_verdict = static_cast<std::uint8_t>(s.capture.ident.verdict);
+  for (int i = 0; i < 3; ++i)
+    r.spin_mean_rate_radps[static_cast<std::size_t>(i)] = s.capture.ident.mean_rate_radps(i);
+  checkpoint::encode(r, out);
+  return true;
+}
 
 InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   InitResult r;
@@ -121,6 +237,7 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   s.command_invalid_pending = false;
   s.drill_seen = false;
   s.warm_started = false;
+  s.checkpoint_status = checkpoint::Status::kNone;
   s.cycles = 0;
   s.overruns = 0;
   s.rx = RxState{};
@@ -147,6 +264,7 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   }
   s.config = config;
   s.design = &design;
+  s.fingerprint = fingerprint(config, design);
   s.controller = hinf::reset();
   s.initialised = true;
   return r;
@@ -236,6 +354,7 @@ Outputs step(State& s, const Inputs& in) {
   if (obs.drill_valid && !s.drill_seen) {
     s.drill_seen = true;
     s.warm_started = s.estimator.warm_start(sample, c.limits.extraction_start_m);
+    use_checkpoint(s, sample);
   }
   const estimator::Status est = s.estimator.update(obs.drill_valid ? &sample : nullptr);
   obs.estimate_inconsistent = est != estimator::Status::kOk || s.estimator.inconsistent();
@@ -285,10 +404,18 @@ Outputs step(State& s, const Inputs& in) {
     s.torque_fb_Nm.setZero();
   }
   if (ev.engaged) {
-    s.warm_started = false;
     estimator::capture_identify(s.capture, s.estimator.initial_inertia_kgm2(),
                                 c.estimator.spin_test_sigmas,
                                 c.estimator.gyro_bias_walk_radps_per_sqrts);
+    // A warm start's capture is one sample: the checkpoint's identification stands instead.
+    if (s.warm_started && s.checkpoint_status == checkpoint::Status::kRestored) {
+      s.capture.ident = reference::SpinTest{};
+      s.capture.ident.verdict = static_cast<reference::SpinVerdict>(s.checkpoint.spin_verdict);
+      for (int i = 0; i < 3; ++i)
+        s.capture.ident.mean_rate_radps(i) =
+            s.checkpoint.spin_mean_rate_radps[static_cast<std::size_t>(i)];
+    }
+    s.warm_started = false;
     s.reference = reference::make_reference(reference_inertia(s),
                                             estimator::captured_rate_radps(s.capture));
     s.reference_revision = s.estimator.correction_revision();
@@ -378,6 +505,7 @@ Outputs step(State& s, const Inputs& in) {
   out.faults_active = faults;
   out.faults_latched = s.faults.latched;
   out.overruns = s.overruns;
+  out.checkpoint = s.checkpoint_status;
   Telemetry& t = out.telemetry;
   const massprops::MassProperties& p = s.estimator.properties();
   t.rate_meas_radps = rate;
@@ -428,6 +556,7 @@ int transmit_telemetry(State& s, const Outputs& out, can::CanFrame* tx) {
   st.mode = mode_of(out);
   st.overruns = out.overruns;
   st.faults = (out.faults_active & 0xFFFFu) | ((out.faults_latched & 0xFFFFu) << 16);
+  st.checkpoint = static_cast<std::uint8_t>(out.checkpoint);
   count_encoded(s, can::encode_protected(st, s.tx.status, tx[n]), n);
   can::MassPropsEstimate e;
   e.cycle = out.cycle;

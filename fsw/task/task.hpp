@@ -19,6 +19,7 @@
 #include <cstdint>
 
 #include "fsw/can/dictionary.hpp"
+#include "fsw/checkpoint/checkpoint.hpp"
 #include "fsw/estimator/capture.hpp"
 #include "fsw/estimator/estimator.hpp"
 #include "fsw/hinf/controller.hpp"
@@ -81,6 +82,7 @@ struct Outputs {
   std::uint32_t faults_active{0};
   std::uint32_t faults_latched{0};
   std::uint32_t overruns{0};           ///< cycles with skipped releases, since start
+  checkpoint::Status checkpoint{checkpoint::Status::kNone};  ///< the start-up checkpoint's fate
   Telemetry telemetry{};
 };
 
@@ -114,6 +116,9 @@ struct State {
   bool command_invalid_pending{false};  ///< last cycle's command was non-finite
   bool drill_seen{false};     ///< a new drill sample has arrived since init
   bool warm_started{false};   ///< it showed the extraction under way: engage without a capture
+  std::uint32_t fingerprint{0};  ///< of config and design (checkpoints carry it)
+  checkpoint::Status checkpoint_status{checkpoint::Status::kNone};
+  checkpoint::Record checkpoint{};  ///< offered at start-up; used while kPending
   std::uint32_t cycles{0};              ///< cycles run
   std::uint32_t overruns{0};
   RxState rx{};
@@ -130,6 +135,21 @@ struct InitResult {
 /// Prepares a state from a parsed configuration and a controller design (which must outlive
 /// the state). The design's sample time must equal config.sample_time_s.
 InitResult init(State& state, const FswConfig& config, const hinf::Design& design);
+
+/// CRC-32 over the configuration's prior, period and the design: what a checkpoint's learned
+/// state belongs to (CKP-04).
+std::uint32_t fingerprint(const FswConfig& config, const hinf::Design& design);
+
+/// Offers a checkpoint read at start-up (after init, before the first cycle; TSK-29). It is
+/// decoded and checked at once (checkpoint::decode); a valid one waits for the first new drill
+/// sample, which applies it if the warm start shows the extraction under way and the record is
+/// not ahead of the sample. Returns the status (kPending, or why it was rejected: the task then
+/// warm-starts from the telemetry alone).
+checkpoint::Status offer_checkpoint(State& state, const std::uint8_t* data, std::size_t n);
+
+/// Encodes the learned state into out (after a cycle, never inside it). False if the state is
+/// not initialised or has not yet seen the drill (nothing learned to keep).
+bool save_checkpoint(const State& state, checkpoint::Bytes& out);
 
 /// E2E-checks and decodes this cycle's frames (in arrival order). Frames of identifiers the
 /// task does not consume are counted and ignored; for each consumed identifier every frame
