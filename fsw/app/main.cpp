@@ -3,10 +3,11 @@
 // cycle, the modes and the lockstep protocol.
 //
 //   spinhold-fsw --can IFACE --config FILE [--lockstep] [--rt-priority N] [--timing-log FILE]
+//                [--checkpoint FILE [--checkpoint-period-s S]]
 //   (options also as --opt=value; --version, --help)
 //
 // Exit status: 2 for bad arguments or configuration, a timing log that cannot be created or
-// a CAN interface that cannot be opened (as `spinhold sim`), 1 if the required real-time setup
+// a checkpoint path that cannot be used, a CAN interface that cannot be opened (as `spinhold sim`), 1 if the required real-time setup
 // fails or the timing log cannot be written at the end; otherwise it runs until SIGTERM or
 // SIGINT, ends after the cycle in progress and exits 0.
 #include <array>
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "bsp/checkpoint_store.hpp"
 #include "bsp/clock.hpp"
 #include "bsp/file.hpp"
 #include "bsp/options.hpp"
@@ -49,7 +51,8 @@ struct Msg {
 
 constexpr const char* kUsage =
     "usage: spinhold-fsw --can IFACE --config FILE [--lockstep] [--rt-priority N]\n"
-    "                    [--timing-log FILE] | --version | --help\n"
+    "                    [--timing-log FILE] [--checkpoint FILE [--checkpoint-period-s S]]\n"
+    "                    | --version | --help\n"
     "  (each option also as --opt=value)\n"
     "  --can IFACE        SocketCAN interface (CAN FD), e.g. vcan0\n"
     "  --config FILE      flight configuration (key = value lines, docs/fsw.md)\n"
@@ -57,6 +60,9 @@ constexpr const char* kUsage =
     "  --rt-priority N    SCHED_FIFO priority 1..99 and locked memory (0: none, default)\n"
     "  --timing-log FILE  free-running: each cycle's start and command latency from its\n"
     "                     release, written to FILE when stopped (SIGTERM or SIGINT)\n"
+    "  --checkpoint FILE  keep the task's learned state in FILE (replaced atomically after\n"
+    "                     a cycle's frames are sent) and offer it to the task at start-up\n"
+    "  --checkpoint-period-s S  seconds between checkpoints, [1, 3600] (default 10)\n"
     "  --version          print the version and exit\n";
 
 int usage_error(const char* what) {
@@ -71,14 +77,18 @@ struct Args {
   bool lockstep{false};
   int rt_priority{0};
   const char* timing_log{nullptr};
+  const char* checkpoint{nullptr};
+  double checkpoint_period_s{checkpoint::kDefaultPeriod_s};
 };
 
 int parse_args(int argc, char** argv, Args& a) {
-  enum : int { kCan = 1, kConfig, kLockstep, kRtPriority, kTimingLog, kHelp, kVersion };
+  enum : int { kCan = 1, kConfig, kLockstep, kRtPriority, kTimingLog, kCheckpoint,
+               kCheckpointPeriod, kHelp, kVersion };
   static constexpr bsp::LongOption kOptions[] = {
       {"can", true, kCan},           {"config", true, kConfig},
       {"lockstep", false, kLockstep}, {"rt-priority", true, kRtPriority},
-      {"timing-log", true, kTimingLog}, {"help", false, kHelp},
+      {"timing-log", true, kTimingLog}, {"checkpoint", true, kCheckpoint},
+      {"checkpoint-period-s", true, kCheckpointPeriod}, {"help", false, kHelp},
       {"version", false, kVersion}};
   bsp::OptionParser p(argc, argv, kOptions, sizeof kOptions / sizeof kOptions[0]);
   const char* value = nullptr;
@@ -96,6 +106,15 @@ int parse_args(int argc, char** argv, Args& a) {
         break;
       }
       case kTimingLog: a.timing_log = value; break;
+      case kCheckpoint: a.checkpoint = value; break;
+      case kCheckpointPeriod: {
+        const char* end = value + std::strlen(value);
+        const auto r = std::from_chars(value, end, a.checkpoint_period_s);
+        if (r.ec != std::errc{} || r.ptr != end || !(a.checkpoint_period_s >= 1.0) ||
+            !(a.checkpoint_period_s <= 3600.0))
+          return usage_error("--checkpoint-period-s: expected seconds in [1, 3600]");
+        break;
+      }
       case kHelp: bsp::write_stdout(kUsage); return 0;
       case kVersion: bsp::write_stdout("spinhold-fsw " SPINHOLD_VERSION "\n"); return 0;
       default:  // unknown, or missing its value
@@ -106,6 +125,8 @@ int parse_args(int argc, char** argv, Args& a) {
     return usage_error(Msg().add("unexpected argument '").add(argv[p.first_operand()]).add("'").text);
   if (a.iface == nullptr) return usage_error("--can IFACE is required");
   if (a.config == nullptr) return usage_error("--config FILE is required");
+  if (a.checkpoint == nullptr && a.checkpoint_period_s != checkpoint::kDefaultPeriod_s)
+    return usage_error("--checkpoint-period-s needs --checkpoint FILE");
   return -1;  // go on
 }
 
@@ -113,6 +134,51 @@ int parse_args(int argc, char** argv, Args& a) {
 task::State g_state;
 char g_config_text[task::kMaxConfigBytes];
 std::array<can::CanFrame, task::kMaxRxFrames> g_rx;
+
+// --checkpoint: the store, and the cycles since the last record was kept.
+bsp::FileCheckpointStore g_checkpoints;
+bool g_checkpointing = false;
+std::uint32_t g_checkpoint_period_cycles = 1;
+std::uint32_t g_cycles_since_checkpoint = 0;
+std::uint32_t g_checkpoint_failures = 0;
+
+// Opens the store and offers what it holds to the freshly initialised task (CKP-21, CKP-22).
+// A record the task rejects is reported and the task warm-starts from the telemetry; a path
+// that cannot be used is a bad argument.
+int open_checkpoint(const Args& a) {
+  if (a.checkpoint == nullptr) return -1;
+  const bsp::FileResult o = g_checkpoints.open(a.checkpoint);
+  if (!o.ok) return usage_error(Msg().add("--checkpoint: ").add(o.message).text);
+  static std::array<std::uint8_t, bsp::kMaxCheckpointBytes> buf;
+  std::size_t n = 0;
+  bsp::FileResult io;
+  const bsp::StoreRead r = g_checkpoints.read(buf.data(), buf.size(), n, io);
+  if (r == bsp::StoreRead::kError && io.err != 0)
+    return usage_error(Msg().add("--checkpoint: ").add(io.message).text);
+  if (r != bsp::StoreRead::kAbsent) {  // a file too large for any record: offered as empty
+    const checkpoint::Status st = task::offer_checkpoint(g_state, buf.data(), n);
+    bsp::write_stderr(Msg().add("spinhold-fsw: --checkpoint ").add(a.checkpoint).add(": ")
+                          .add(checkpoint::to_string(st)).add("\n").text);
+  }
+  g_checkpointing = true;
+  const double cycles = a.checkpoint_period_s / g_state.config.sample_time_s;
+  g_checkpoint_period_cycles = cycles < 1.0 ? 1u : static_cast<std::uint32_t>(cycles + 0.5);
+  return -1;
+}
+
+// After a cycle's frames are sent: the learned state to the store, every period. A failing
+// medium is reported (the first failure, then every 100th) and never stops the cycles.
+void keep_checkpoint() {
+  if (!g_checkpointing || ++g_cycles_since_checkpoint < g_checkpoint_period_cycles) return;
+  static checkpoint::Bytes bytes;
+  if (!task::save_checkpoint(g_state, bytes)) return;
+  g_cycles_since_checkpoint = 0;
+  const bsp::FileResult w = g_checkpoints.write(bytes.data(), bytes.size());
+  if (w.ok) return;
+  if (g_checkpoint_failures % 100 == 0)
+    bsp::write_stderr(Msg().add("spinhold-fsw: --checkpoint: ").add(w.message).add("\n").text);
+  if (g_checkpoint_failures < 0xFFFFFFFFu) ++g_checkpoint_failures;
+}
 
 int load(const Args& a) {
   std::size_t len = 0;
@@ -227,6 +293,7 @@ void run_cycle(bsp::CanPort& port, int n, std::uint32_t cycle, std::uint32_t mis
   send_all(port, tx.data(), task::transmit_command(g_state, out, tx.data()));
   if (command_sent_ns != nullptr) *command_sent_ns = bsp::monotonic_ns();
   send_all(port, tx.data(), task::transmit_telemetry(g_state, out, tx.data()));
+  keep_checkpoint();  // outside the step, after the cycle's outputs (CKP-22)
 }
 
 // Lockstep: collect frames until a tick arrives, run the cycle numbered by the tick, reply.
@@ -294,6 +361,7 @@ int main(int argc, char** argv) {
   Args args;
   if (const int rc = parse_args(argc, argv, args); rc >= 0) return rc;
   if (const int rc = load(args); rc >= 0) return rc;
+  if (const int rc = open_checkpoint(args); rc >= 0) return rc;
 
   if (args.timing_log != nullptr) {  // a path that cannot be written fails now, not at the end
     const bsp::FileResult w = bsp::write_file(args.timing_log, kTimingHeader, std::strlen(kTimingHeader));

@@ -15,6 +15,8 @@ namespace spinhold::checkpoint {
 inline constexpr std::uint32_t kMagic = 0x4B434853u;  ///< "SHCK" in the byte order below
 inline constexpr std::uint16_t kFormatVersion = 1;
 inline constexpr int kMaxZones = 16;                  ///< = massprops::kMaxBoxes
+/// How often spinhold-fsw and the simulator keep a checkpoint unless told otherwise [s].
+inline constexpr double kDefaultPeriod_s = 10.0;
 inline constexpr int kCovarianceTerms = kMaxZones * (kMaxZones + 1) / 2;  ///< upper triangle
 
 /// CRC-32 (IEEE 802.3: reflected polynomial 0xEDB88320, initial and final XOR 0xFFFFFFFF).

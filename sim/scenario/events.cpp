@@ -70,8 +70,18 @@ void read_events(TableReader& root, const simulator::GyroParams& gyro,
     if (kind_ok) {
       switch (e.kind) {
         case EventKind::kGyroFrozen:
-        case EventKind::kDrillStuck:
-        case EventKind::kFswRestart: break;
+        case EventKind::kDrillStuck: break;
+        case EventKind::kFswRestart:
+          if (auto v = t.string("checkpoint", std::string("kept"))) {
+            if (*v == "none")
+              e.checkpoint = simulator::RestartCheckpoint::kNone;
+            else if (*v == "corrupted")
+              e.checkpoint = simulator::RestartCheckpoint::kCorrupted;
+            else
+              t.check(*v == "kept", "checkpoint",
+                      "must be one of \"kept\", \"none\", \"corrupted\" (got \"" + *v + "\")");
+          }
+          break;
         case EventKind::kGyroSaturated: {
           const double range = gyro.range_radps > 0.0 ? gyro.range_radps : 0.01;
           if (auto v = t.number_or("value", range, Range{1e3, 0.0, "rad/s"}))

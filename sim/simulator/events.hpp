@@ -67,11 +67,15 @@ class EventSchedule {
     return th;
   }
 
-  /// True while an fsw_restart event holds the flight task down.
-  bool fsw_down_at(double t_s) const {
-    return std::any_of(events_.begin(), events_.end(), [t_s](const Event& e) {
-      return e.kind == EventKind::kFswRestart && e.active(t_s);
-    });
+  /// True while an fsw_restart event holds the flight task down; checkpoint: what that
+  /// event offers the restarted task (the first active one's).
+  bool fsw_down_at(double t_s, RestartCheckpoint* checkpoint = nullptr) const {
+    for (const Event& e : events_) {
+      if (e.kind != EventKind::kFswRestart || !e.active(t_s)) continue;
+      if (checkpoint != nullptr) *checkpoint = e.checkpoint;
+      return true;
+    }
+    return false;
   }
 
  private:

@@ -43,7 +43,9 @@ class FaultyLink final : public FswLink {
   }
   std::uint64_t rx_dropped() const override { return inner_.rx_dropped(); }
   bool answers_within_send() const override { return inner_.answers_within_send(); }
-  bool set_fsw_down(bool down) override { return inner_.set_fsw_down(down); }
+  bool set_fsw_down(bool down, RestartCheckpoint checkpoint) override {
+    return inner_.set_fsw_down(down, checkpoint);
+  }
   const BusFaultCounters& counters() const { return c_; }
 
  private:

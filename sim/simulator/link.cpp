@@ -1,6 +1,8 @@
 #include "sim/simulator/link.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -33,14 +35,26 @@ InprocLink::InprocLink(const task::FswConfig& config, const hinf::Design& design
   if (r.status != task::InitStatus::kOk)
     throw std::invalid_argument("flight task refused its configuration (init status " +
                                 std::to_string(static_cast<int>(r.status)) + ")");
+  checkpoint_period_cycles_ = static_cast<std::uint32_t>(
+      std::max(1.0, std::round(checkpoint::kDefaultPeriod_s / config.sample_time_s)));
 }
 
-bool InprocLink::set_fsw_down(bool down) {
+bool InprocLink::set_fsw_down(bool down, RestartCheckpoint checkpoint) {
   if (down && !down_) {
-    // A processor reset: whatever the task held is gone, and it starts again from init.
+    // A processor reset: whatever the task held is gone, and it starts again from init with
+    // what the store kept (CKP-30).
     const task::InitResult r = task::init(*state_, config_, *design_);
     if (r.status != task::InitStatus::kOk)
       throw std::logic_error("flight task refused on restart the configuration it accepted");
+    std::array<std::uint8_t, bsp::kMaxCheckpointBytes> buf{};
+    std::size_t n = 0;
+    bsp::FileResult io;
+    if (checkpoint != RestartCheckpoint::kNone &&
+        checkpoints_.read(buf.data(), buf.size(), n, io) == bsp::StoreRead::kRecord) {
+      if (checkpoint == RestartCheckpoint::kCorrupted) buf[n / 2] ^= 0x10u;
+      (void)task::offer_checkpoint(*state_, buf.data(), n);  // its status goes out in telemetry
+    }
+    cycles_since_checkpoint_ = 0;
     pending_count_ = 0;
     out_count_ = out_next_ = 0;
   }
@@ -69,6 +83,14 @@ void InprocLink::run_cycle(std::uint32_t cycle, std::uint32_t missed_cycles) {
   dropped_ += static_cast<std::uint64_t>(out_count_ - out_next_);
   (void)task::cycle(*state_, pending_.data(), pending_count_, cycle, missed_cycles, false, out_,
                     out_count_);
+  // After the cycle, at the bounded rate: the learned state to the store.
+  if (++cycles_since_checkpoint_ >= checkpoint_period_cycles_) {
+    checkpoint::Bytes bytes{};
+    if (task::save_checkpoint(*state_, bytes)) {
+      (void)checkpoints_.write(bytes.data(), bytes.size());  // memory: cannot fail at this size
+      cycles_since_checkpoint_ = 0;
+    }
+  }
   out_next_ = 0;
   pending_count_ = 0;
 }

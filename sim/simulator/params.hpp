@@ -86,8 +86,13 @@ enum class EventKind {
   kFswRestart,        ///< in process only: task re-initialised at start_s, silent until end_s
 };
 
+/// What an fsw_restart offers the re-initialised task: the checkpoint kept in memory across
+/// the restart, none, or the kept one with a byte flipped (rejected: telemetry warm start).
+enum class RestartCheckpoint { kKept, kNone, kCorrupted };
+
 struct Event {
   EventKind kind{EventKind::kGyroFrozen};
+  RestartCheckpoint checkpoint{RestartCheckpoint::kKept};  ///< fsw_restart only
   double start_s{0.0};
   double end_s{1e300};  ///< default: to the end of the run
   int axis{0};          ///< thruster events: 0, 1, 2 = x, y, z

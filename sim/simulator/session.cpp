@@ -50,7 +50,9 @@ class ProgressLink final : public FswLink {
   }
   std::uint64_t rx_dropped() const override { return inner_.rx_dropped(); }
   bool answers_within_send() const override { return inner_.answers_within_send(); }
-  bool set_fsw_down(bool down) override { return inner_.set_fsw_down(down); }
+  bool set_fsw_down(bool down, RestartCheckpoint checkpoint) override {
+    return inner_.set_fsw_down(down, checkpoint);
+  }
 
  private:
   FswLink& inner_;

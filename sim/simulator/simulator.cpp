@@ -549,8 +549,9 @@ class ClosedLoop {
 
   /// fsw_restart events: the flight task is down at cycle k (re-initialised when it goes down).
   bool hold_fsw(std::int64_t k) {
-    const bool down = events_.fsw_down_at(t0_s_ + seconds(k * cycle_ns_));
-    if (down != fsw_down_ && !link_.set_fsw_down(down))
+    RestartCheckpoint checkpoint = RestartCheckpoint::kKept;
+    const bool down = events_.fsw_down_at(t0_s_ + seconds(k * cycle_ns_), &checkpoint);
+    if (down != fsw_down_ && !link_.set_fsw_down(down, checkpoint))
       throw std::invalid_argument("[[event]] fsw_restart needs the flight task in process");
     return down;
   }
