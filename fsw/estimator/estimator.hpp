@@ -70,7 +70,7 @@ class Estimator {
   bool warm_start(const DrillSample& sample, double lift_threshold_m);
 
   /// What the estimator has learned beyond the drill telemetry's absolute values: the zone
-  /// scales k and their covariance P, the quarantine, the split (for a checkpoint, TSK-29).
+  /// scales k and their covariance P, the quarantine, the split (for a checkpoint, TSK-27).
   struct Learned {
     ZoneVector zone_scale{ZoneVector::Ones()};
     ZoneMatrix zone_covariance{ZoneMatrix::Zero()};

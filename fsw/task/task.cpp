@@ -114,7 +114,7 @@ void add_array(checkpoint::Crc32& c, const std::array<double, N>& a) {
 
 // At the first new drill sample after start-up, right after the warm start: the offered
 // checkpoint's learned state replaces the prior's, unless the extraction has not started or
-// the record is ahead of what the sample says has been extracted (TSK-29, CKP-07).
+// the record is ahead of what the sample says has been extracted (TSK-27, CKP-07).
 void use_checkpoint(State& s, const estimator::DrillSample& d) {
   if (s.checkpoint_status != checkpoint::Status::kPending) return;
   const checkpoint::Record& r = s.checkpoint;

@@ -140,7 +140,7 @@ InitResult init(State& state, const FswConfig& config, const hinf::Design& desig
 /// state belongs to (CKP-04).
 std::uint32_t fingerprint(const FswConfig& config, const hinf::Design& design);
 
-/// Offers a checkpoint read at start-up (after init, before the first cycle; TSK-29). It is
+/// Offers a checkpoint read at start-up (after init, before the first cycle; TSK-27). It is
 /// decoded and checked at once (checkpoint::decode); a valid one waits for the first new drill
 /// sample, which applies it if the warm start shows the extraction under way and the record is
 /// not ahead of the sample. Returns the status (kPending, or why it was rejected: the task then

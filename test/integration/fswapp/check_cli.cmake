@@ -43,6 +43,14 @@ expect(unknown_key 2 "unknown.cfg:[0-9]+: estimator.capture_gian: unknown key" $
 expect(missing_key 2 "drill.bottom_z_m: required key missing" ${FSW} --can vcan0 --config "${WORK}/missing.cfg")
 expect(overlap 2 "on-board prior rejected: boxes overlap \\(body.box.0 and body.box.1\\)" ${FSW} --can vcan0 --config "${WORK}/overlap.cfg")
 expect(period 2 "sample_time_s differs from the controller design" ${FSW} --can vcan0 --config "${WORK}/period.cfg")
+# --checkpoint (CKP-21): a path that cannot hold the record is exit 2 with what, where and why;
+# a stored record the task rejects is reported and the start goes on (here to the CAN error).
+expect(checkpoint_no_dir 2 "--checkpoint: checkpoint .*no-such-dir/f.ckp: its directory cannot be used: No such file" ${FSW} --can vcan0 ${cfg} --checkpoint "${WORK}/no-such-dir/f.ckp")
+expect(checkpoint_is_dir 2 "--checkpoint: checkpoint .*: exists and is not a regular file" ${FSW} --can vcan0 ${cfg} --checkpoint "${WORK}")
+expect(checkpoint_period 2 "--checkpoint-period-s: expected seconds in \\[1, 3600\\]" ${FSW} --can vcan0 ${cfg} --checkpoint "${WORK}/f.ckp" --checkpoint-period-s 0.5)
+expect(checkpoint_period_alone 2 "--checkpoint-period-s needs --checkpoint FILE" ${FSW} --can vcan0 ${cfg} --checkpoint-period-s 20)
+file(WRITE "${WORK}/garbage.ckp" "not a checkpoint")
+expect(checkpoint_rejected 2 "garbage.ckp: rejected: wrong length.*--can nosuchcan9: " ${FSW} --can nosuchcan9 ${cfg} --checkpoint "${WORK}/garbage.ckp")
 # --opt=value as well as --opt value (getopt_long).
 expect(bad_priority_eq 2 "--rt-priority: expected an integer" ${FSW} --can=vcan0 --config=${ROOT}/sim/fsw-config/reference.cfg --rt-priority=120)
 expect(no_file_eq 2 "cannot open .*nonexistent.cfg" ${FSW} --can=vcan0 --config=${WORK}/nonexistent.cfg)

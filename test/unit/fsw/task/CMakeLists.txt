@@ -2,7 +2,7 @@ spinhold_gtest(test_fsw_task_config LABELS unit SOURCES test_config_parser.cpp L
 target_compile_definitions(test_fsw_task_config PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(SPINHOLD_GROUND AND TARGET spinhold_fsw_task)
   # Against the in-process truth loop (sim/plant is ground code).
-  spinhold_gtest(test_fsw_task LABELS unit SOURCES test_task_faults.cpp
+  spinhold_gtest(test_fsw_task LABELS unit SOURCES test_task_faults.cpp test_task_checkpoint.cpp
     LIBS spinhold_fsw_task spinhold_plant)
   target_compile_definitions(test_fsw_task PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
