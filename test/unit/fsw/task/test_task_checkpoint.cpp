@@ -59,9 +59,10 @@ double max_covariance_ratio_error(const task::State& a, const task::State& b) {
 }
 
 // The restarted task's learned state against the uninterrupted twin's, 10 cycles after the
-// restart: zone scales within 2e-3 (the twin's own change over the 2 s down is ~1e-4), the
-// covariance's diagonal within 5 %, the spin identification identical. The telemetry-only
-// warm start is measured beside it and must be worse, so the comparison can fail.
+// restart: zone scales within 1e-4 (measured 9e-6: the twin's own learning over the 2 s
+// down), the covariance's diagonal within 0.1 % (measured 2e-7), the spin identification
+// identical. The telemetry-only warm start is measured beside it (scales 2e-2 off, diagonal
+// 6 %) and must be worse than 1e-3 and 2 %, so the comparison can fail.
 TEST(TaskCheckpoint, RestartWithTheCheckpointKeepsTheLearnedState) {
   ClosedLoop twin = loop_at(300.0);
   ClosedLoop kept = loop_at(300.0);
@@ -87,10 +88,10 @@ TEST(TaskCheckpoint, RestartWithTheCheckpointKeepsTheLearnedState) {
   const double dp_bare = max_covariance_ratio_error(twin.fsw(), bare.fsw());
   std::printf("zone scales vs uninterrupted: kept %.2e, telemetry only %.2e; P diagonal: kept "
               "%.2e, telemetry only %.2e\n", dk_kept, dk_bare, dp_kept, dp_bare);
-  EXPECT_LE(dk_kept, 2e-3);
-  EXPECT_LE(dp_kept, 0.05);
-  EXPECT_GT(dk_bare, 2.0 * dk_kept);
-  EXPECT_GT(dp_bare, 0.05);
+  EXPECT_LE(dk_kept, 1e-4);
+  EXPECT_LE(dp_kept, 1e-3);
+  EXPECT_GT(dk_bare, 1e-3);
+  EXPECT_GT(dp_bare, 0.02);
   const reference::SpinTest& a = twin.fsw().capture.ident;
   const reference::SpinTest& b = kept.fsw().capture.ident;
   EXPECT_EQ(b.verdict, a.verdict);

@@ -221,6 +221,22 @@ TEST(Events, FswRestartNeedsTheTaskInProcess) {  // SIM-18
   EXPECT_THROW((void)sim::run_closed_loop(s, s.sim.params, rec, opt, {}), std::invalid_argument);
 }
 
+TEST(Events, FswRestartCheckpointOption) {  // CKP-30
+  const auto ev = [](const std::string& extra) {
+    return with_events("[[event]]\nkind = \"fsw_restart\"\nstart_s = 1.0\nend_s = 2.0\n" + extra)
+        .sim.params.events.at(0)
+        .checkpoint;
+  };
+  EXPECT_EQ(ev(""), sim::RestartCheckpoint::kKept);
+  EXPECT_EQ(ev("checkpoint = \"none\"\n"), sim::RestartCheckpoint::kNone);
+  EXPECT_EQ(ev("checkpoint = \"corrupted\"\n"), sim::RestartCheckpoint::kCorrupted);
+  EXPECT_NE(error_of("[[event]]\nkind = \"fsw_restart\"\nstart_s = 1.0\ncheckpoint = \"lost\"\n")
+                .find("checkpoint: must be one of \"kept\", \"none\", \"corrupted\""),
+            std::string::npos);
+  // Only a restart has a checkpoint.
+  EXPECT_NE(error_of("[[event]]\nkind = \"gyro_frozen\"\nstart_s = 1.0\ncheckpoint = \"none\"\n"), "");
+}
+
 campaign::RunResult result(double detect, double peak, double recover) {
   campaign::RunResult r;
   r.ok = true;
