@@ -1,6 +1,5 @@
 // Checkpoint record: byte layout, CRC-32, round trip and every rejection (docs/sdd/checkpoint.md).
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <cmath>
 #include <cstring>
@@ -45,15 +44,24 @@ Status decode_bytes(const Bytes& b, Record& out) {
   return decode(b.data(), b.size(), kPrint, kZones, out);
 }
 
-// CKP-02: the CRC is CRC-32/IEEE: the catalogue's check value, and zlib's crc32 (another
-// implementation) over the whole record.
+// Bit by bit, from the polynomial's definition (no table): the independent route.
+std::uint32_t crc32_bitwise(const std::uint8_t* p, std::size_t n) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < n; ++i) {
+    c ^= p[i];
+    for (int b = 0; b < 8; ++b) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+  }
+  return ~c;
+}
+
+// CKP-02: the CRC is CRC-32/IEEE: the catalogue's check value, and a bitwise implementation
+// over the whole record.
 TEST(Checkpoint, Crc32IsIeee) {
   const char* check = "123456789";
   EXPECT_EQ(crc32(reinterpret_cast<const std::uint8_t*>(check), 9), 0xCBF43926u);
   Bytes b{};
   encode(sample_record(), b);
-  EXPECT_EQ(crc32(b.data(), b.size()),
-            static_cast<std::uint32_t>(::crc32(0L, b.data(), static_cast<uInt>(b.size()))));
+  EXPECT_EQ(crc32(b.data(), b.size()), crc32_bitwise(b.data(), b.size()));
   Crc32 c;
   c.add_u32(0x04030201u);
   const std::uint8_t le[4] = {1, 2, 3, 4};
