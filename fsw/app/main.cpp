@@ -6,10 +6,10 @@
 //                [--checkpoint FILE [--checkpoint-period-s S]]
 //   (options also as --opt=value; --version, --help)
 //
-// Exit status: 2 for bad arguments or configuration, a timing log that cannot be created or
-// a checkpoint path that cannot be used, a CAN interface that cannot be opened (as `spinhold sim`), 1 if the required real-time setup
-// fails or the timing log cannot be written at the end; otherwise it runs until SIGTERM or
-// SIGINT, ends after the cycle in progress and exits 0.
+// Exit status: 2 for bad arguments or configuration, a timing log that cannot be created, a
+// checkpoint path that cannot be used or a CAN interface that cannot be opened (as `spinhold
+// sim`), 1 if the required real-time setup fails or the timing log cannot be written at the
+// end; otherwise it runs until SIGTERM or SIGINT, ends after the cycle in progress and exits 0.
 #include <array>
 #include <charconv>
 #include <cstdint>
@@ -169,7 +169,9 @@ int open_checkpoint(const Args& a) {
 // After a cycle's frames are sent: the learned state to the store, every period. A failing
 // medium is reported (the first failure, then every 100th) and never stops the cycles.
 void keep_checkpoint() {
-  if (!g_checkpointing || ++g_cycles_since_checkpoint < g_checkpoint_period_cycles) return;
+  if (!g_checkpointing) return;
+  if (g_cycles_since_checkpoint < g_checkpoint_period_cycles) ++g_cycles_since_checkpoint;
+  if (g_cycles_since_checkpoint < g_checkpoint_period_cycles) return;
   static checkpoint::Bytes bytes;
   if (!task::save_checkpoint(g_state, bytes)) return;
   g_cycles_since_checkpoint = 0;
