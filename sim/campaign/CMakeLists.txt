@@ -1,7 +1,8 @@
 # Robustness campaigns (docs/campaign.md): campaign files, the runs' draws, the thread pool,
 # the output folder; `spinhold campaign` is sim/cli/cmd_campaign.cpp.
 find_package(Threads REQUIRED)
-add_library(spinhold_campaign STATIC spec.cpp resolve.cpp runner.cpp report.cpp world.cpp acceptance.cpp)
+add_library(spinhold_campaign STATIC spec.cpp resolve.cpp runner.cpp report.cpp world.cpp acceptance.cpp
+  goals.cpp)
 target_include_directories(spinhold_campaign PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spinhold_campaign PUBLIC spinhold_simulator spinhold_scenario
   spinhold_toml nlohmann_json::nlohmann_json Threads::Threads)

@@ -21,7 +21,8 @@ nlohmann::json criteria_json(const std::vector<CaseCriteria>& v) {
 }  // namespace
 
 CampaignInfo info_of(const Campaign& c) {
-  CampaignInfo i{c.file, c.name, c.seed, c.runs, c.stable_peak_rel, drawn_columns(c), {}, {}};
+  CampaignInfo i{c.file, c.name, c.seed, c.runs, c.stable_peak_rel, drawn_columns(c), {}, {},
+                 c.goals};
   for (const auto& fc : c.cases) {
     i.cases.push_back(fc.name);
     i.criteria.push_back({fc.expect, fc.recovers});
@@ -33,7 +34,8 @@ nlohmann::json to_json(const CampaignInfo& i) {
   return {{"file", i.file},   {"name", i.name},
           {"seed", i.seed},   {"runs", i.runs},
           {"stable_peak_rel", i.stable_peak_rel}, {"drawn", i.drawn},
-          {"cases", i.cases}, {"case_criteria", criteria_json(i.criteria)}};
+          {"cases", i.cases}, {"case_criteria", criteria_json(i.criteria)},
+          {"goals", to_json(i.goals)}};
 }
 
 CampaignInfo info_from_json(const nlohmann::json& j) {
@@ -45,6 +47,7 @@ CampaignInfo info_from_json(const nlohmann::json& j) {
   i.stable_peak_rel = j.at("stable_peak_rel").get<double>();
   i.drawn = j.at("drawn").get<std::vector<std::string>>();
   i.cases = j.at("cases").get<std::vector<std::string>>();
+  if (j.contains("goals")) i.goals = goals_from_json(j.at("goals"));
   for (const auto& c : j.at("case_criteria")) {
     const std::string e = c.at("expect").get<std::string>();
     i.criteria.push_back({e == "detect"     ? Expect::kDetect
@@ -132,6 +135,10 @@ nlohmann::json summarise(const CampaignInfo& info, const std::vector<RunResult>&
   }
   s["figures"] = figs;
 
+  auto reproduce = [&](int run) {
+    return "spinhold campaign " + info.file + " --run " + std::to_string(run) + " --out run-" +
+           std::to_string(run);
+  };
   // Ten worst by peak error (failed runs first: they are the worst of all).
   std::vector<std::size_t> order(results.size());
   std::iota(order.begin(), order.end(), 0);
@@ -148,13 +155,29 @@ nlohmann::json summarise(const CampaignInfo& info, const std::vector<RunResult>&
     nlohmann::json w = {{"run", r.index},
                         {"peak_error_rel", r.ok ? nlohmann::json(r.metrics[kPeakErrorRel])
                                                 : nlohmann::json(nullptr)},
-                        {"reproduce", "spinhold campaign " + info.file + " --run " +
-                                          std::to_string(r.index) + " --out run-" +
-                                          std::to_string(r.index)}};
+                        {"reproduce", reproduce(r.index)}};
     if (!r.ok) w["error"] = r.error;
     worst.push_back(w);
   }
   s["worst"] = worst;
+
+  if (info.goals.any()) {
+    nlohmann::json goals = nlohmann::json::array();
+    bool met = true;
+    for (const auto& g : check_goals(info.goals, results)) {
+      goals.push_back({{"goal", g.goal}, {"limit", g.limit},
+                       {"value", std::isfinite(g.value) ? nlohmann::json(g.value) : nlohmann::json()},
+                       {"met", g.met}});
+      met = met && g.met;
+    }
+    s["goals"] = goals;
+    s["goals_met"] = met;
+    nlohmann::json misses = nlohmann::json::array();
+    for (const auto& m : goal_misses(info.goals, info.drawn, results))
+      misses.push_back({{"run", m.run}, {"missed", m.missed}, {"cause", m.cause},
+                        {"reproduce", reproduce(m.run)}});
+    s["goal_misses"] = misses;
+  }
 
   // Sensitivity: Spearman of each drawn column with peak error and impulse ratio, ranked by
   // |rho| against peak error.

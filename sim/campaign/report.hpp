@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/campaign/acceptance.hpp"
+#include "sim/campaign/goals.hpp"
 #include "sim/campaign/runner.hpp"
 
 namespace spinhold::campaign {
@@ -22,6 +23,7 @@ struct CampaignInfo {
   std::vector<std::string> drawn;  ///< drawn_columns()
   std::vector<std::string> cases;  ///< fault matrix: the case names (run k is case k)
   std::vector<CaseCriteria> criteria;  ///< fault matrix: what each case must show
+  Goals goals;                     ///< Monte Carlo: the [goals] (CMP-25)
 };
 CampaignInfo info_of(const Campaign& c);
 nlohmann::json to_json(const CampaignInfo& i);
@@ -35,7 +37,9 @@ double percentile(std::vector<double> v, double p);
 double spearman(const std::vector<double>& x, const std::vector<double>& y);
 
 /// The summary of the results (in run order). A fault matrix's summary has a row per case
-/// with its verdict (judge()), and cases_failed: how many missed their criteria (CMP-19).
+/// with its verdict (judge()), and cases_failed: how many missed their criteria (CMP-19). A
+/// campaign with [goals] has each goal's value and verdict, goals_met, and every run that
+/// misses a goal with its cause and reproduce command (CMP-26).
 nlohmann::json summarise(const CampaignInfo& info, const std::vector<RunResult>& results);
 
 /// Writes campaign.json, runs.csv, runs.jsonl, summary.json into dir (created), results in

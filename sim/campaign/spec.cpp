@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -459,7 +460,28 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& source_na
     t.finish();
     c.cases.push_back(std::move(fc));
   }
+  if (auto g = root.table("goals", false)) {
+    // Upper limits (a peak error, an impulse ratio, seconds in SAFE) and a lower one (the
+    // stable fraction); each optional.
+    auto limit = [&](const char* key, std::optional<double>& into, double lo, double hi) {
+      if (!g->has(key)) return;
+      if (auto v = g->number(key))
+        if (g->check(*v >= lo && *v <= hi, key,
+                     "must be in [" + format_number(lo) + ", " + format_number(hi) + "] (got " +
+                         format_number(*v) + ")"))
+          into = *v;
+    };
+    const double inf = std::numeric_limits<double>::max();
+    limit("peak_error_rel_p99", c.goals.peak_error_rel_p99, 0.0, inf);
+    limit("peak_error_rel_max", c.goals.peak_error_rel_max, 0.0, inf);
+    limit("impulse_ratio_p99", c.goals.impulse_ratio_p99, 0.0, inf);
+    limit("safe_s_max", c.goals.safe_s_max, 0.0, inf);
+    limit("stable_fraction", c.goals.stable_fraction, 0.0, 1.0);
+    g->finish();
+  }
   if (c.kind == Kind::kFaultMatrix) {
+    if (c.goals.any())
+      diag.add("goals", "a fault matrix is judged per case ([[case]] expect): no [goals]");
     if (c.cases.empty())
       diag.add("case", "a fault matrix needs at least one [[case]]");
     if (!c.dispersions.empty())

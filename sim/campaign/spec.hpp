@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,6 +64,19 @@ struct FaultCase {
   bool recovers{true};
 };
 
+/// Monte Carlo goals ([goals], CMP-25; checked in sim/campaign/goals.hpp). Each is optional; a
+/// campaign without [goals] has none and always meets them.
+struct Goals {
+  std::optional<double> peak_error_rel_p99;  ///< p99 of peak |w - w_ref| / |w0| at most this
+  std::optional<double> peak_error_rel_max;  ///< every run's peak error at most this
+  std::optional<double> impulse_ratio_p99;   ///< p99 of the impulse ratio at most this
+  std::optional<double> safe_s_max;          ///< every run's time in SAFE at most this [s]
+  std::optional<double> stable_fraction;     ///< at least this fraction of the runs stable
+  bool any() const {
+    return peak_error_rel_p99 || peak_error_rel_max || impulse_ratio_p99 || safe_s_max ||
+           stable_fraction;
+  }
+};
 struct Campaign {
   std::string file;  ///< where it was read from
   std::string name;
@@ -80,6 +94,7 @@ struct Campaign {
   std::vector<std::pair<std::string, std::string>> base_fsw;
   std::vector<Dispersion> dispersions;
   std::vector<FaultCase> cases;  ///< fault matrix: runs = cases.size()
+  Goals goals;                   ///< Monte Carlo: [goals]
 };
 
 /// Deep merge of TOML tables: tables merge key by key, anything else (arrays too) replaces.

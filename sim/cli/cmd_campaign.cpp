@@ -83,6 +83,36 @@ void parse_shard(const std::string& s, int& i, int& n) {
   if (n < 1 || i < 0 || i >= n) throw InputError("--shard I/N needs 0 <= I < N (got " + s + ")");
 }
 
+// The goals, each met or not, and every run that misses one with its cause and reproduce
+// command (CMP-26); exits 1 when a goal is not met (CMP-27).
+void print_goals(const nlohmann::json& s, const std::string& dir) {
+  for (const auto& g : s.at("goals")) {
+    const auto& v = g.at("value");
+    const bool lower = g.at("goal").get<std::string>() == "stable_fraction";
+    std::printf("  goal %-20s %s %-9.4g got %-11.4g %s\n", g.at("goal").get<std::string>().c_str(),
+                lower ? ">=" : "<=", g.at("limit").get<double>(),
+                v.is_null() ? std::nan("") : v.get<double>(), g.at("met").get<bool>() ? "met" : "NOT MET");
+  }
+  const auto& misses = s.at("goal_misses");
+  std::printf("  %zu runs miss a goal%s\n", misses.size(), misses.empty() ? "" : ":");
+  for (const auto& m : misses) {
+    std::string which;
+    for (const auto& w : m.at("missed")) {
+      if (!which.empty()) which += ',';
+      which += w.get<std::string>();
+    }
+    std::printf("    run %d [%s]: %s\n      %s\n", m.at("run").get<int>(), which.c_str(),
+                m.at("cause").get<std::string>().c_str(),
+                m.at("reproduce").get<std::string>().c_str());
+  }
+  std::fflush(stdout);
+  if (!s.at("goals_met").get<bool>()) {
+    std::fprintf(stderr, "spinhold campaign: a goal is not met (summary in %s/summary.json)\n",
+                 dir.c_str());
+    throw CLI::RuntimeError(1);
+  }
+}
+
 // Prints the summary; a fault matrix whose cases missed their criteria then exits 1 (CMP-19).
 void print_summary(const nlohmann::json& s, const std::string& dir) {
   const auto& f = s.at("figures");
@@ -102,6 +132,7 @@ void print_summary(const nlohmann::json& s, const std::string& dir) {
             << fig("peak_error_rel") << fig("rms_error_rel") << fig("impulse_ratio")
             << fig("peak_torque_Nm") << fig("limited_s") << fig("safe_s")
             << "  outputs in " << dir << "/: runs.csv runs.jsonl summary.json campaign.json\n";
+  if (s.contains("goals")) print_goals(s, dir);
   if (!s.contains("cases")) return;
   std::printf("  %-30s %-8s %-8s %-7s %-7s %-7s %-10s %-7s %-9s %s\n", "case", "expect", "bits",
               "detect", "to_safe", "recover", "peak_err", "safe_s", "bad cmds", "verdict");

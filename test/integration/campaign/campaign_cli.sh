@@ -15,24 +15,42 @@ mkdir -p "$work"
 robust=$src/sim/campaigns/robust.toml
 fail() { echo "campaign_cli: FAIL: $*" >&2; exit 1; }
 
-# 1. Smoke: 64 runs of the 20-minute reference, plots included.
-"$spinhold" campaign "$robust" --runs 64 --jobs 2 --out "$work/smoke"
+# 1. Smoke: 64 runs of the 20-minute reference, plots included. Issue 15's goals at this size
+#    are robust.toml's [goals]: the command exits 1 when one is missed (CMP-27).
+"$spinhold" campaign "$robust" --runs 64 --jobs 2 --out "$work/smoke" > "$work/smoke.txt" ||
+  { cat "$work/smoke.txt"; fail "smoke: exit status $? (a goal missed?)"; }
 for f in runs.csv runs.jsonl summary.json campaign.json peak_error_cdf.png impulse_ratio_hist.png \
          scatter_1.png; do
   [ -s "$work/smoke/$f" ] || fail "smoke: $f missing"
 done
 [ "$(wc -l < "$work/smoke/runs.jsonl")" -eq 64 ] || fail "smoke: not 64 rows"
 grep -q '"failed": 0' "$work/smoke/summary.json" || fail "smoke: runs failed"
-# Issue 15's goals at this size: every run stable and never in SAFE, peak error <= 5e-3.
 python3 - "$work/smoke/summary.json" <<'PY' || fail "smoke: robust-performance goals missed"
 import json, sys
 s = json.load(open(sys.argv[1]))
 f = s["figures"]
-ok = s["stable"] == 64 and f["safe_s"]["max"] == 0.0 and f["peak_error_rel"]["max"] <= 5e-3
-print("smoke: stable %d, safe_s max %g, peak max %.3g" % (s["stable"], f["safe_s"]["max"],
-                                                         f["peak_error_rel"]["max"]))
+goals = {g["goal"]: g for g in s["goals"]}
+ok = (s["goals_met"] and all(g["met"] for g in goals.values()) and len(goals) == 5
+      and s["stable"] == 64 and f["safe_s"]["max"] == 0.0 and f["peak_error_rel"]["max"] <= 5e-3)
+print("smoke: stable %d, safe_s max %g, peak max %.3g, goals met: %s" % (
+    s["stable"], f["safe_s"]["max"], f["peak_error_rel"]["max"], s["goals_met"]))
 sys.exit(0 if ok else 1)
 PY
+
+# 1b. A goal the smoke runs cannot meet: exit 1, and each missing run listed with a cause and
+#     its reproduce command (CMP-26, CMP-27).
+sed -e 's/^peak_error_rel_p99 = .*/peak_error_rel_p99 = 1e-9/' -e "s#\"\\.\\./#\"$src/sim/#" \
+  "$robust" > "$work/strict.toml"
+set +e
+"$spinhold" campaign "$work/strict.toml" --runs 4 --jobs 2 --no-plots --out "$work/strict" \
+  > "$work/strict.txt" 2> "$work/strict.err"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || { cat "$work/strict.txt" "$work/strict.err"; fail "strict goal: exit $rc, not 1"; }
+grep -q 'goal peak_error_rel_p99 .*NOT MET' "$work/strict.txt" || fail "strict goal: not reported"
+[ "$(grep -c -- '--run [0-3] --out' "$work/strict.txt")" -eq 4 ] ||
+  { cat "$work/strict.txt"; fail "strict goal: not every run listed with its reproduce command"; }
+grep -q 'likely: \|no drawn value' "$work/strict.txt" || fail "strict goal: no cause line"
 
 # 2. Byte identity: jobs, shards + merge, MPI ranks.
 "$spinhold" campaign "$robust" --runs 16 --jobs 1 --no-plots --out "$work/j1" 2>/dev/null >/dev/null
