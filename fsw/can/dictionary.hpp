@@ -29,7 +29,7 @@ inline constexpr std::uint32_t kIdMassPropsB = 0x151;
 inline constexpr std::uint32_t kIdGroundCommand = 0x160;
 
 // ---- Enumerations carried in frames ---------------------------------------------------------
-enum class FswMode : std::uint8_t { kStandby = 0, kActive = 1, kSafe = 2 };
+enum class FswMode : std::uint8_t { kStandby = 0, kActive = 1, kSafe = 2, kCalibrate = 3 };
 enum class DrillState : std::uint8_t {
   kIdle = 0, kExtracting = 1, kPaused = 2, kDone = 3, kFault = 4
 };
@@ -77,6 +77,7 @@ struct FswStatus {
   FswMode mode{FswMode::kStandby};
   std::uint32_t overruns{0};  ///< deadline overruns since start
   std::uint32_t faults{0};    ///< fault bits (meaning defined by the flight task, docs/icd.md)
+  std::uint8_t calibration{0};  ///< calibration phase and outcome (calibration::Outcome)
 };
 
 /// FSW -> ground: the estimate, sent as two frames (MassPropsA, MassPropsB) carrying the
@@ -179,7 +180,7 @@ inline constexpr SignalDef kDrill[] = {
 
 inline constexpr SignalDef kTorque[] = {
     crc("TRQ_CRC"), counter("TRQ_Counter"),
-    data("TRQ_Mode", 12, 4, false, 1.0, 0.0, 2.0, ""),
+    data("TRQ_Mode", 12, 4, false, 1.0, 0.0, 3.0, ""),
     u32("TRQ_Cycle", 16),
     data("TRQ_X", 48, 32, true, 1e-3, -2e6, 2e6, "N.m"),
     data("TRQ_Y", 80, 32, true, 1e-3, -2e6, 2e6, "N.m"),
@@ -188,8 +189,9 @@ inline constexpr SignalDef kTorque[] = {
 
 inline constexpr SignalDef kStatus[] = {
     crc("STAT_CRC"), counter("STAT_Counter"),
-    data("STAT_Mode", 12, 4, false, 1.0, 0.0, 2.0, ""),
-    u32("STAT_Cycle", 16), u32("STAT_Overruns", 48), u32("STAT_Faults", 80)};
+    data("STAT_Mode", 12, 4, false, 1.0, 0.0, 3.0, ""),
+    u32("STAT_Cycle", 16), u32("STAT_Overruns", 48), u32("STAT_Faults", 80),
+    data("STAT_Calibration", 124, 4, false, 1.0, 0.0, 15.0, "")};
 
 inline constexpr SignalDef kMassA[] = {
     crc("MPA_CRC"), counter("MPA_Counter"),
@@ -304,6 +306,7 @@ template <> struct MessageTraits<FswStatus> {
     f(m.cycle);
     f(m.overruns);
     f(m.faults);
+    f(m.calibration);
   }
 };
 template <> struct MessageTraits<MassPropsA> {

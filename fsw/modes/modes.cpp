@@ -19,6 +19,7 @@ ModeEvents update(ModeState& s, const ModeConfig& cfg, const ModeInputs& in) {
   ModeEvents ev;
   if (in.command == Command::kDisarm) {
     ev.disarmed = s.mode != Mode::kStandby;
+    ev.calibration_stopped = s.mode == Mode::kCalibrate;
     s.engage_requested = false;
     enter(s, Mode::kStandby);
     return ev;
@@ -30,6 +31,20 @@ ModeEvents update(ModeState& s, const ModeConfig& cfg, const ModeInputs& in) {
         s.engage_requested = false;
         ev.engaged = true;
         enter(s, in.untrustworthy ? Mode::kSafe : Mode::kActive);
+      } else if (in.calibrate && in.capture_ready && !in.untrustworthy) {
+        ev.calibration_started = true;
+        enter(s, Mode::kCalibrate);
+      }
+      break;
+    case Mode::kCalibrate:
+      // The drill (or the ground) does not wait: engage as from standby (MOD-41).
+      if (in.extraction_started || in.command == Command::kArm) {
+        ev.calibration_stopped = !in.calibration_done;
+        ev.engaged = true;
+        enter(s, in.untrustworthy ? Mode::kSafe : Mode::kActive);
+      } else if (in.untrustworthy || in.calibration_done) {
+        ev.calibration_stopped = !in.calibration_done;
+        enter(s, Mode::kStandby);
       }
       break;
     case Mode::kActive:

@@ -2,6 +2,7 @@
 // Configuration of the flight task: the on-board prior (what the FSW believes about the body
 // before extraction), rates, limits and thresholds. Read once at start-up from a
 // `key = value` file by parse_config (fsw/task/config_parser.hpp); keys in docs/fsw.md.
+#include "fsw/calibration/calibration.hpp"
 #include "fsw/common/linalg.hpp"
 #include "fsw/estimator/config.hpp"
 #include "fsw/massprops/config.hpp"
@@ -29,6 +30,7 @@ struct FswConfig {
   modes::ActuatorConfig actuator{};
   modes::ModeConfig modes{};
   estimator::Config estimator{};
+  calibration::Config calibration{};  ///< the calibration manoeuvre (off by default)
 };
 
 }  // namespace spinhold::task

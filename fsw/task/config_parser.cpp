@@ -8,7 +8,7 @@
 namespace spinhold::task {
 namespace {
 
-enum class Kind : std::uint8_t { kReal, kInt, kVec3, kMat3 };
+enum class Kind : std::uint8_t { kReal, kInt, kBool, kVec3, kMat3 };
 
 struct Entry {
   const char* key;
@@ -105,11 +105,19 @@ bool parse_value(Kind kind, void* target, Text value, const char*& why) {
                       : "expected exactly 9 numbers (3x3 matrix, row-major)";
     return false;
   }
-  if (kind == Kind::kInt) {
+  if (kind == Kind::kInt || kind == Kind::kBool) {
     int v = 0;
     if (!parse_int(tok[0], v)) {
       why = "not an integer";
       return false;
+    }
+    if (kind == Kind::kBool) {
+      if (v != 0 && v != 1) {
+        why = "must be 0 (off) or 1 (on)";
+        return false;
+      }
+      *static_cast<bool*>(target) = v == 1;
+      return true;
     }
     *static_cast<int*>(target) = v;
     return true;
@@ -165,6 +173,14 @@ void build_table(Table& t, FswConfig& c) {
   t.add("estimator.spin_test_sigmas", Kind::kReal, &e.spin_test_sigmas, false);
   t.add("estimator.gyro_bias_walk_radps_per_sqrts", Kind::kReal,
         &e.gyro_bias_walk_radps_per_sqrts, false);
+  calibration::Config& k = c.calibration;
+  t.add("calibration.enabled", Kind::kBool, &k.enabled, false);
+  t.add("calibration.torque_Nm", Kind::kReal, &k.torque_Nm, false);
+  t.add("calibration.excursion_fraction", Kind::kReal, &k.excursion_fraction, false);
+  t.add("calibration.quiet_s", Kind::kReal, &k.quiet_s, false);
+  t.add("calibration.settle_s", Kind::kReal, &k.settle_s, false);
+  t.add("calibration.residual_sigmas", Kind::kReal, &k.residual_sigmas, false);
+  t.add("calibration.bias_prior_sigma_radps", Kind::kReal, &k.bias_prior_sigma_radps, false);
   massprops::Config& p = c.prior;
   t.add("lander.mass_kg", Kind::kReal, &p.lander.mass_kg, true);
   t.add("lander.center_m", Kind::kVec3, &p.lander.center_m, true);
@@ -221,6 +237,7 @@ bool check_range(ConfigError& err, const Table& t, const char* key, bool ok, con
 bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
   const auto& l = c.limits;
   const auto& e = c.estimator;
+  const auto& k = c.calibration;
   const bool torque_ok = l.torque_limit_Nm.minCoeff() > 0.0 && l.torque_limit_Nm.maxCoeff() <= 1e4;
   const double transit_cycles = c.prior.transfer.transit_time_s / c.sample_time_s;
   return check_range(err, t, "sample_time_s", c.sample_time_s > 0.0 && c.sample_time_s <= 10.0,
@@ -283,6 +300,23 @@ bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
                      e.gyro_bias_walk_radps_per_sqrts >= 0.0 &&
                          e.gyro_bias_walk_radps_per_sqrts < 1e-3,
                      "must be in [0, 1e-3)") &&
+         check_range(err, t, "calibration.torque_Nm",
+                     !k.enabled || (k.torque_Nm > 0.0 && k.torque_Nm <= l.torque_limit_Nm.minCoeff()),
+                     "must be in (0, the smallest limits.torque_limit_Nm]") &&
+         check_range(err, t, "calibration.excursion_fraction",
+                     !k.enabled || (k.excursion_fraction > 0.0 && k.excursion_fraction <= 0.1),
+                     "must be in (0, 0.1]") &&
+         check_range(err, t, "calibration.quiet_s",
+                     !k.enabled || (k.quiet_s >= calibration::kMinWindowSamples * c.sample_time_s &&
+                                    k.quiet_s <= calibration::kMaxWindowCycles * c.sample_time_s),
+                     "must be 10 to 6000 sample periods") &&
+         check_range(err, t, "calibration.settle_s",
+                     !k.enabled || (k.settle_s >= 0.0 && k.settle_s <= 60.0), "must be in [0, 60] s") &&
+         check_range(err, t, "calibration.residual_sigmas", !k.enabled || k.residual_sigmas > 0.0,
+                     "must be > 0") &&
+         check_range(err, t, "calibration.bias_prior_sigma_radps",
+                     !k.enabled || (k.bias_prior_sigma_radps > 0.0 && k.bias_prior_sigma_radps < 1e-3),
+                     "must be in (0, 1e-3)") &&
          check_range(err, t, "transfer.transit_time_s",
                      c.prior.transfer.transit_time_s >= 0.0 &&
                          transit_cycles <= static_cast<double>(estimator::kMaxHistory - 2),

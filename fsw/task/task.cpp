@@ -97,11 +97,40 @@ std::uint8_t clamp_axes(Vec3& v, const Vec3& limit) {
 
 bool engaged(modes::Mode m) { return m == modes::Mode::kActive || m == modes::Mode::kSafe; }
 
-// The inertia every reference is built or re-based with: the estimated I_G0, projected so
-// that a standby spin identified steady stays a principal axis of it (REF-13).
-Mat3 reference_inertia(const State& s) {
-  return reference::identified_inertia(s.capture.ident, s.estimator.initial_inertia_kgm2());
+// I_G0: identified by the calibration when it succeeded, else the estimator's (the prior
+// with the density correction) (TSK-31).
+Mat3 initial_inertia(const State& s) {
+  return calibration::identified(s.calibration) ? s.calibration.result.inertia_kgm2
+                                                : s.estimator.initial_inertia_kgm2();
 }
+
+// I_G(t) = identified I_G0 + the modelled change since the start of the extraction: the
+// density prior stays what the drill column is learned against (TSK-31).
+Mat3 body_inertia(const State& s, const massprops::MassProperties& mp) {
+  if (!calibration::identified(s.calibration)) return mp.inertia_G_kgm2;
+  return mp.inertia_G_kgm2 + (s.calibration.result.inertia_kgm2 - s.estimator.initial_inertia_kgm2());
+}
+
+// The inertia every reference is built or re-based with: I_G0, projected so that a standby
+// spin identified steady stays a principal axis of it (REF-13).
+Mat3 reference_inertia(const State& s) {
+  return reference::identified_inertia(s.capture.ident, initial_inertia(s));
+}
+
+// The calibration's gyro bias across the spin, once identified (TSK-32).
+Vec3 bias_correction(const State& s) {
+  return calibration::identified(s.calibration) ? s.calibration.result.bias_radps : Vec3::Zero();
+}
+
+// From now on the rates are corrected by the identified bias: so are the capture's, taken
+// before, so that the reference starts consistent with the rates it is compared with.
+void rebias_capture(State& s) {
+  const Vec3 db = bias_correction(s);
+  s.capture.model.momentum_Nms -= s.capture.model.inertia_kgm2 * db;
+  if (s.capture.samples.count > 0) s.capture.samples.first_radps -= db;
+}
+
+bool calibrate_mode(modes::Mode m) { return m == modes::Mode::kCalibrate; }
 
 }  // namespace
 
@@ -111,6 +140,9 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   s.initialised = false;
   s.design = nullptr;
   estimator::capture_reset(s.capture);
+  s.capture_frozen = false;
+  s.calibration = calibration::Calibration{};
+  s.calibration_t0_s = 0.0;
   s.reference = reference::TorqueFree{};
   s.reference_revision = 0;
   s.controller = hinf::reset();
@@ -135,6 +167,7 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   }
   if (!estimator::valid(config.estimator) || !modes::valid(config.faults) ||
       !modes::valid(config.modes) || !modes::valid(config.actuator) ||
+      !calibration::valid(config.calibration, config.sample_time_s, config.limits.torque_limit_Nm) ||
       !(config.sample_time_s > 0.0) ||
       !(config.prior.transfer.transit_time_s / config.sample_time_s <= estimator::kMaxHistory - 2)) {
     r.status = InitStatus::kBadTuning;
@@ -205,7 +238,7 @@ Outputs step(State& s, const Inputs& in) {
         m.rate_radps.cwiseAbs().maxCoeff() < c.limits.rate_max_radps) {
       rate_usable = true;
       obs.rate_valid = in.rate.fresh;
-      rate = m.rate_radps - c.estimator.gyro_bias_radps;
+      rate = m.rate_radps - c.estimator.gyro_bias_radps - bias_correction(s);
     } else {
       obs.rate_range_error = true;
     }
@@ -258,12 +291,16 @@ Outputs step(State& s, const Inputs& in) {
   const std::uint32_t faults = modes::update(s.faults, c.faults, obs);
 
   // ---- Spin capture (standby only: no torque acts) ---------------------------------------
+  // From the calibration's start the capture only propagates the spin it saw: the manoeuvre
+  // returns the body there, and the reference starts from it (TSK-30).
   const modes::Mode before = s.mode.mode;
-  if (before == modes::Mode::kStandby &&
-      !estimator::capture_update(s.capture, s.estimator.initial_inertia_kgm2(),
-                                 rate_usable ? &rate : nullptr, in.rate.fresh,
-                                 c.estimator.capture_gain, elapsed_s))
+  const bool measure = rate_usable && !s.capture_frozen;
+  if ((before == modes::Mode::kStandby || calibrate_mode(before)) &&
+      !estimator::capture_update(s.capture, initial_inertia(s), measure ? &rate : nullptr,
+                                 measure && in.rate.fresh, c.estimator.capture_gain, elapsed_s)) {
     estimator::capture_reset(s.capture);
+    s.capture_frozen = false;
+  }
 
   // ---- Modes -----------------------------------------------------------------------------
   modes::ModeInputs mi;
@@ -276,21 +313,45 @@ Outputs step(State& s, const Inputs& in) {
   mi.capture_ready = s.capture.cycles >= static_cast<std::uint32_t>(c.estimator.capture_cycles) ||
                      (s.warm_started && s.capture.cycles >= 1);
   mi.command = command;
+  // Once per start, before the extraction, and not after a warm start (TSK-29).
+  mi.calibrate = c.calibration.enabled && s.calibration.outcome == calibration::Outcome::kOff &&
+                 !s.warm_started && !mi.extraction_started;
+  mi.calibration_done = s.calibration.outcome != calibration::Outcome::kOff &&
+                        !calibration::running(s.calibration);
   const modes::ModeEvents ev = modes::update(s.mode, c.modes, mi);
+
+  // ---- Calibration manoeuvre (TSK-29) -----------------------------------------------------
+  if (ev.calibration_started) {
+    s.capture_frozen = true;
+    s.calibration_t0_s = s.rx.time_s;
+    (void)calibration::start(s.calibration, c.calibration, s.estimator.initial_inertia_kgm2(),
+                             estimator::captured_rate_radps(s.capture), c.estimator.gyro_bias_walk_radps_per_sqrts,
+                             c.sample_time_s);  // false: outcome kUnphysical, no torque
+  }
+  if (ev.calibration_stopped)
+    calibration::abort(s.calibration, ev.engaged ? calibration::Outcome::kDrillMoved
+                                                 : calibration::Outcome::kInterrupted);
+  Vec3 pulse = Vec3::Zero();
+  if (calibrate_mode(s.mode.mode) && calibration::running(s.calibration)) {
+    const bool sample = rate_usable && in.rate.fresh;
+    pulse = calibration::step(s.calibration, sample ? &rate : nullptr,
+                              s.rx.time_s - in.rate.age_s - s.calibration_t0_s);
+    if (calibration::identified(s.calibration)) rebias_capture(s);
+  }
 
   if (ev.disarmed) {
     estimator::capture_reset(s.capture);
+    s.capture_frozen = false;
     s.reference = reference::TorqueFree{};
     s.controller = hinf::reset();
     s.torque_fb_Nm.setZero();
   }
   if (ev.engaged) {
     s.warm_started = false;
-    estimator::capture_identify(s.capture, s.estimator.initial_inertia_kgm2(),
+    estimator::capture_identify(s.capture, initial_inertia(s),
                                 c.estimator.spin_test_sigmas,
                                 c.estimator.gyro_bias_walk_radps_per_sqrts);
-    s.reference = reference::make_reference(reference_inertia(s),
-                                            estimator::captured_rate_radps(s.capture));
+    s.reference = reference::make_reference(reference_inertia(s), estimator::captured_rate_radps(s.capture));
     s.reference_revision = s.estimator.correction_revision();
     s.controller = hinf::reset();
     s.torque_fb_Nm.setZero();
@@ -323,7 +384,7 @@ Outputs step(State& s, const Inputs& in) {
     } else {
       rate_ref = reference::rate_radps(s.reference);
       const massprops::MassProperties& mp = s.estimator.properties();
-      ff = feedforward::torque_Nm(mp.inertia_G_kgm2, mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
+      ff = feedforward::torque_Nm(body_inertia(s, mp), mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
                                   mp.h_rel_rate_Nm, rate_ref,
                                   reference::acceleration_radps2(s.reference));
       const Vec3& limit = c.limits.torque_limit_Nm;
@@ -358,11 +419,15 @@ Outputs step(State& s, const Inputs& in) {
     saturated = 0;
     invalid = true;
   }
-  if (s.mode.mode != modes::Mode::kActive) torque.setZero();
+  if (calibrate_mode(s.mode.mode) && !invalid) {
+    torque = pulse;  // within the limit (calibration::valid)
+    saturated = clamp_axes(torque, c.limits.torque_limit_Nm);
+  }
+  if (s.mode.mode != modes::Mode::kActive && !calibrate_mode(s.mode.mode)) torque.setZero();
   // ---- Actuator monitor: active cycles with a rate, the command just made (MOD-30) ------
   if (s.mode.mode == modes::Mode::kActive && rate_usable && !invalid) {
     const massprops::MassProperties& mp = s.estimator.properties();
-    const modes::BodyState body{mp.inertia_G_kgm2, mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
+    const modes::BodyState body{body_inertia(s, mp), mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
                                 mp.h_rel_rate_Nm};
     modes::actuator_update(s.actuator, c.actuator, body, rate, torque, elapsed_s);
   } else {
@@ -378,6 +443,7 @@ Outputs step(State& s, const Inputs& in) {
   out.faults_active = faults;
   out.faults_latched = s.faults.latched;
   out.overruns = s.overruns;
+  out.calibration = s.calibration.outcome;
   Telemetry& t = out.telemetry;
   const massprops::MassProperties& p = s.estimator.properties();
   t.rate_meas_radps = rate;
@@ -386,7 +452,7 @@ Outputs step(State& s, const Inputs& in) {
   t.torque_fb_Nm = s.torque_fb_Nm;
   t.mass_kg = p.mass_kg;
   t.barycenter_m = p.barycenter_m;
-  t.inertia_G_kgm2 = p.inertia_G_kgm2;
+  t.inertia_G_kgm2 = body_inertia(s, p);
   t.density_scale = s.estimator.crossed_density_scale();
   t.innovation_kg = s.estimator.innovation_kg();
   t.stored_fraction = s.estimator.stored_fraction();
@@ -428,6 +494,7 @@ int transmit_telemetry(State& s, const Outputs& out, can::CanFrame* tx) {
   st.mode = mode_of(out);
   st.overruns = out.overruns;
   st.faults = (out.faults_active & 0xFFFFu) | ((out.faults_latched & 0xFFFFu) << 16);
+  st.calibration = static_cast<std::uint8_t>(out.calibration);
   count_encoded(s, can::encode_protected(st, s.tx.status, tx[n]), n);
   can::MassPropsEstimate e;
   e.cycle = out.cycle;

@@ -18,6 +18,7 @@
 #include <array>
 #include <cstdint>
 
+#include "fsw/calibration/calibration.hpp"
 #include "fsw/can/dictionary.hpp"
 #include "fsw/estimator/capture.hpp"
 #include "fsw/estimator/estimator.hpp"
@@ -81,6 +82,7 @@ struct Outputs {
   std::uint32_t faults_active{0};
   std::uint32_t faults_latched{0};
   std::uint32_t overruns{0};           ///< cycles with skipped releases, since start
+  calibration::Outcome calibration{calibration::Outcome::kOff};
   Telemetry telemetry{};
 };
 
@@ -104,6 +106,10 @@ struct State {
   bool initialised{false};
   estimator::Estimator estimator{};
   estimator::SpinCapture capture{};
+  bool capture_frozen{false};  ///< the calibration has moved the spin: the capture only
+                               ///< propagates what it saw before (TSK-30)
+  calibration::Calibration calibration{};
+  double calibration_t0_s{0.0};  ///< FSW time of the manoeuvre's start
   reference::TorqueFree reference{};
   std::uint32_t reference_revision{0};  ///< estimator correction the reference was built on
   hinf::State controller{};

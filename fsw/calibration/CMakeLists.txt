@@ -1,0 +1,1 @@
+spinhold_fsw_library(spinhold_fsw_calibration SOURCES calibration.cpp DEPENDS spinhold_fsw_common)
