@@ -48,7 +48,8 @@ inline constexpr int kMinWindowSamples = 10;     ///< fewer in any window: kNoDa
 using Theta = Eigen::Matrix<double, 6, 1>;
 using Unknowns = Eigen::Matrix<double, kUnknowns, 1>;
 using Covariance = Eigen::Matrix<double, kUnknowns, kUnknowns>;
-using Mat36 = Eigen::Matrix<double, 3, 6>;
+// Unaligned: kept in the task state, which must not become over-aligned.
+using Mat36 = Eigen::Matrix<double, 3, 6, Eigen::DontAlign>;
 
 struct Config {
   bool enabled{false};

@@ -17,7 +17,7 @@ struct Entry {
   bool required;
 };
 
-constexpr int kMaxEntries = 64;
+constexpr int kMaxEntries = 96;
 constexpr int kBoxFields = 3;
 
 struct Table {

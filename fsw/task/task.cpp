@@ -98,14 +98,14 @@ std::uint8_t clamp_axes(Vec3& v, const Vec3& limit) {
 bool engaged(modes::Mode m) { return m == modes::Mode::kActive || m == modes::Mode::kSafe; }
 
 // I_G0: identified by the calibration when it succeeded, else the estimator's (the prior
-// with the density correction) (TSK-31).
+// with the density correction) (TSK-42).
 Mat3 initial_inertia(const State& s) {
   return calibration::identified(s.calibration) ? s.calibration.result.inertia_kgm2
                                                 : s.estimator.initial_inertia_kgm2();
 }
 
 // I_G(t) = identified I_G0 + the modelled change since the start of the extraction: the
-// density prior stays what the drill column is learned against (TSK-31).
+// density prior stays what the drill column is learned against (TSK-42).
 Mat3 body_inertia(const State& s, const massprops::MassProperties& mp) {
   if (!calibration::identified(s.calibration)) return mp.inertia_G_kgm2;
   return mp.inertia_G_kgm2 + (s.calibration.result.inertia_kgm2 - s.estimator.initial_inertia_kgm2());
@@ -117,7 +117,7 @@ Mat3 reference_inertia(const State& s) {
   return reference::identified_inertia(s.capture.ident, initial_inertia(s));
 }
 
-// The calibration's gyro bias across the spin, once identified (TSK-32).
+// The calibration's gyro bias across the spin, once identified (TSK-43).
 Vec3 bias_correction(const State& s) {
   return calibration::identified(s.calibration) ? s.calibration.result.bias_radps : Vec3::Zero();
 }
@@ -292,7 +292,7 @@ Outputs step(State& s, const Inputs& in) {
 
   // ---- Spin capture (standby only: no torque acts) ---------------------------------------
   // From the calibration's start the capture only propagates the spin it saw: the manoeuvre
-  // returns the body there, and the reference starts from it (TSK-30).
+  // returns the body there, and the reference starts from it (TSK-41).
   const modes::Mode before = s.mode.mode;
   const bool measure = rate_usable && !s.capture_frozen;
   if ((before == modes::Mode::kStandby || calibrate_mode(before)) &&
@@ -313,14 +313,14 @@ Outputs step(State& s, const Inputs& in) {
   mi.capture_ready = s.capture.cycles >= static_cast<std::uint32_t>(c.estimator.capture_cycles) ||
                      (s.warm_started && s.capture.cycles >= 1);
   mi.command = command;
-  // Once per start, before the extraction, and not after a warm start (TSK-29).
+  // Once per start, before the extraction, and not after a warm start (TSK-40).
   mi.calibrate = c.calibration.enabled && s.calibration.outcome == calibration::Outcome::kOff &&
                  !s.warm_started && !mi.extraction_started;
   mi.calibration_done = s.calibration.outcome != calibration::Outcome::kOff &&
                         !calibration::running(s.calibration);
   const modes::ModeEvents ev = modes::update(s.mode, c.modes, mi);
 
-  // ---- Calibration manoeuvre (TSK-29) -----------------------------------------------------
+  // ---- Calibration manoeuvre (TSK-40) -----------------------------------------------------
   if (ev.calibration_started) {
     s.capture_frozen = true;
     s.calibration_t0_s = s.rx.time_s;
@@ -333,8 +333,8 @@ Outputs step(State& s, const Inputs& in) {
                                                  : calibration::Outcome::kInterrupted);
   Vec3 pulse = Vec3::Zero();
   if (calibrate_mode(s.mode.mode) && calibration::running(s.calibration)) {
-    const bool sample = rate_usable && in.rate.fresh;
-    pulse = calibration::step(s.calibration, sample ? &rate : nullptr,
+    const bool new_rate = rate_usable && in.rate.fresh;
+    pulse = calibration::step(s.calibration, new_rate ? &rate : nullptr,
                               s.rx.time_s - in.rate.age_s - s.calibration_t0_s);
     if (calibration::identified(s.calibration)) rebias_capture(s);
   }

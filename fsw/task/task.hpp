@@ -107,7 +107,7 @@ struct State {
   estimator::Estimator estimator{};
   estimator::SpinCapture capture{};
   bool capture_frozen{false};  ///< the calibration has moved the spin: the capture only
-                               ///< propagates what it saw before (TSK-30)
+                               ///< propagates what it saw before (TSK-41)
   calibration::Calibration calibration{};
   double calibration_t0_s{0.0};  ///< FSW time of the manoeuvre's start
   reference::TorqueFree reference{};

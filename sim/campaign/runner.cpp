@@ -54,7 +54,10 @@ class Audit final : public simulator::CycleObserver {
     faults |= v.fault_bits;
     if (!c.allFinite()) ++nonfinite;
     else if ((c.cwiseAbs().array() > limit_.array()).any()) ++out_of_limit;
-    if (v.mode != static_cast<int>(can::FswMode::kActive) && !c.isZero(0.0)) ++outside_active;
+    // The calibration manoeuvre's pulses are commanded torque too (docs/sdd/calibration.md).
+    const bool commanding = v.mode == static_cast<int>(can::FswMode::kActive) ||
+                            v.mode == static_cast<int>(can::FswMode::kCalibrate);
+    if (!commanding && !c.isZero(0.0)) ++outside_active;
   }
   double limited_s{0.0}, safe_s{0.0};
   std::uint32_t faults{0};

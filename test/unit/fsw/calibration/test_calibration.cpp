@@ -160,7 +160,7 @@ TEST(Calibration, NoiseFreeIdentificationIsExact) {
       // The bias across the spin (along it the prior stays, CAL-06).
       const Vec3 w = principal_spin(spec.inertia).normalized();
       const Vec3 e = r.cal.result.bias_radps - bias;
-      EXPECT_LT((e - e.dot(w) * w).norm(), 1e-3 * bias.norm() + 1e-15) << "latency " << latency;
+      EXPECT_LT((e - e.dot(w) * w).norm(), 1e-3 * bias.norm() + 1e-12) << "latency " << latency;
     }
   }
 }

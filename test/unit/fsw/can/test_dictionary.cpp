@@ -253,6 +253,12 @@ TEST(Dictionary, StatusTickCommandAtLimits) {  // CAN-04
   EXPECT_EQ(rs.mode, FswMode::kActive);
   EXPECT_EQ(rs.overruns, s.overruns);
   EXPECT_EQ(rs.faults, s.faults);
+  // The calibration field (bits 124..127) and the CALIBRATE mode at their limits.
+  FswStatus c{1u, FswMode::kCalibrate, 0u, 0u, 15u};
+  const FswStatus rc = round_trip(c);
+  EXPECT_EQ(rc.mode, FswMode::kCalibrate);
+  EXPECT_EQ(rc.calibration, 15u);
+  EXPECT_EQ(rc.faults, 0u);
   EXPECT_EQ(round_trip(LockstepTick{0xFFFFFFFFu}).step, 0xFFFFFFFFu);
   EXPECT_EQ(round_trip(LockstepTick{0}).step, 0u);
   const GroundCommand g = round_trip(GroundCommand{GroundCommandCode::kResetFaults, 42});
@@ -306,7 +312,7 @@ TEST(Dictionary, EncodeReportsTheOffendingSignal) {  // CAN-05
   t.saturated_axes = 8;
   EXPECT_EQ(encode(t, f).error, CodecError::kOutOfRange);
   t = TorqueCommand{};
-  t.mode = static_cast<FswMode>(3);
+  t.mode = static_cast<FswMode>(4);
   EXPECT_EQ(encode(t, f).error, CodecError::kOutOfRange);
   DrillTelemetry d;
   d.stored_mass_kg = -0.01;
@@ -329,7 +335,7 @@ TEST(Dictionary, DecodeReportsFrameAndSignalErrors) {  // CAN-06
   g.flags |= kFlagExtended;
   EXPECT_EQ(decode(g, t).error, CodecError::kWrongId);
   g = f;
-  g.data[1] = 0x30;  // mode 3: not a defined mode
+  g.data[1] = 0x40;  // mode 4: not a defined mode
   CodecResult e = decode(g, t);
   EXPECT_EQ(e.error, CodecError::kOutOfRange);
   EXPECT_STREQ(def_of<TorqueCommand>().signals[e.signal].name, "TRQ_Mode");

@@ -90,6 +90,62 @@ TEST(Modes, DisarmFromAnyMode) {
   EXPECT_EQ(s.transitions, 2u);
 }
 
+// MOD-40: with a calibration wanted, a ready capture goes to CALIBRATE (not while faulty),
+// and the end of the calibration returns to STANDBY; an engage request then engages.
+TEST(Modes, CalibrateBetweenCaptureAndActive) {
+  ModeState s;
+  ModeInputs in;
+  in.calibrate = true;
+  EXPECT_FALSE(update(s, ModeConfig{}, in).calibration_started);  // capture not ready
+  EXPECT_EQ(s.mode, Mode::kStandby);
+  in.capture_ready = true;
+  in.untrustworthy = true;
+  EXPECT_FALSE(update(s, ModeConfig{}, in).calibration_started);  // faulty: wait
+  in.untrustworthy = false;
+  EXPECT_TRUE(update(s, ModeConfig{}, in).calibration_started);
+  EXPECT_EQ(s.mode, Mode::kCalibrate);
+  EXPECT_FALSE(update(s, ModeConfig{}, in).calibration_started);  // once
+  EXPECT_EQ(s.mode, Mode::kCalibrate);
+  in.calibrate = false;
+  in.calibration_done = true;
+  const ModeEvents ev = update(s, ModeConfig{}, in);
+  EXPECT_FALSE(ev.calibration_stopped);
+  EXPECT_EQ(s.mode, Mode::kStandby);
+  in.extraction_started = true;
+  EXPECT_TRUE(update(s, ModeConfig{}, in).engaged);
+  EXPECT_EQ(s.mode, Mode::kActive);
+}
+
+// MOD-41: extraction start or ARM during CALIBRATE engages at once (the calibration is
+// stopped); MOD-42: an untrustworthy fault returns to STANDBY, never SAFE; DISARM stops it.
+TEST(Modes, CalibrationIsStoppedByDrillFaultOrDisarm) {
+  ModeInputs cal;
+  cal.calibrate = true;
+  cal.capture_ready = true;
+  for (int how = 0; how < 4; ++how) {
+    ModeState s;
+    update(s, ModeConfig{}, cal);
+    ASSERT_EQ(s.mode, Mode::kCalibrate);
+    ModeInputs in = cal;
+    if (how == 0) in.extraction_started = true;
+    if (how == 1) in.command = Command::kArm;
+    if (how == 2) in.untrustworthy = true;
+    if (how == 3) in.command = Command::kDisarm;
+    const ModeEvents ev = update(s, ModeConfig{}, in);
+    EXPECT_TRUE(ev.calibration_stopped) << how;
+    EXPECT_EQ(ev.engaged, how < 2) << how;
+    EXPECT_EQ(s.mode, how < 2 ? Mode::kActive : Mode::kStandby) << how;
+  }
+  // Drill start while faulty engages into SAFE, as from standby (MOD-04).
+  ModeState s;
+  update(s, ModeConfig{}, cal);
+  ModeInputs in = cal;
+  in.extraction_started = true;
+  in.untrustworthy = true;
+  EXPECT_TRUE(update(s, ModeConfig{}, in).engaged);
+  EXPECT_EQ(s.mode, Mode::kSafe);
+}
+
 TEST(Modes, ConfigValidation) {
   ModeConfig c;
   EXPECT_TRUE(valid(c));

@@ -40,6 +40,10 @@ TEST(ConfigParser, ParsesReferenceConfig) {
   EXPECT_EQ(c.limits.torque_limit_Nm, Vec3(1000.0, 1000.0, 1000.0));
   EXPECT_EQ(c.estimator.stored_fraction0, 0.1);
   EXPECT_EQ(c.modes.recovery_cycles, 5);  // default
+  EXPECT_TRUE(c.calibration.enabled);
+  EXPECT_EQ(c.calibration.torque_Nm, 100.0);
+  EXPECT_EQ(c.calibration.quiet_s, 30.0);
+  EXPECT_EQ(c.calibration.bias_prior_sigma_radps, 1e-7);  // default
 }
 
 struct BadCase {
@@ -73,6 +77,9 @@ TEST(ConfigParser, RejectsBadInputWithLineAndKey) {
        "limits.torque_limit_Nm", "(0, 1e4]"},
       {"period", "sample_time_s = 0.1", "sample_time_s = 0", -1, "sample_time_s", "(0, 10]"},
       {"actuator window", "", "actuator.window_cycles = 5\n", last_line + 1, "actuator.window_cycles", "[10, 10000]"},
+      {"calibration switch", "calibration.enabled = 1", "calibration.enabled = 2", -1, "calibration.enabled", "0 (off) or 1 (on)"},
+      {"calibration torque", "calibration.torque_Nm = 100", "calibration.torque_Nm = 1500", -1, "calibration.torque_Nm", "torque_limit_Nm"},
+      {"calibration window", "calibration.quiet_s = 30", "calibration.quiet_s = 0.5", -1, "calibration.quiet_s", "10 to 6000"},
       {"actuator tolerance", "", "actuator.gain_tolerance = 1.0\n", last_line + 1, "actuator.gain_tolerance", "(0, 1)"},
       {"actuator floor", "", "actuator.floor_Nms = 0\n", last_line + 1, "actuator.floor_Nms", "> 0"},
       {"rate max age", "", "faults.rate_max_age_s = 0\n", last_line + 1, "faults.rate_max_age_s", "(0, 60]"},
