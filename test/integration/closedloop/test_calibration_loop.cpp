@@ -31,7 +31,7 @@ TEST(TaskCalibration, IdentifiesTheBodyTheDensityPriorCannotSee) {
   EXPECT_EQ(loop.last().mode, modes::Mode::kStandby);
   EXPECT_TRUE(loop.last().torque_Nm.isZero());
   const calibration::Result& r = s.calibration.result;
-  // Each element within 4 sigma of its own covariance; far closer than the prior.
+  // Each element within 4 sigma of its own covariance; closer than the prior.
   const calibration::Theta err = calibration::theta_of(r.inertia_kgm2) - calibration::theta_of(i_true);
   for (int i = 0; i < 6; ++i)
     EXPECT_LE(std::abs(err(i)), 4.0 * std::sqrt(r.covariance(i, i))) << "element " << i;
@@ -41,7 +41,8 @@ TEST(TaskCalibration, IdentifiesTheBodyTheDensityPriorCannotSee) {
               "chi2 %.1f (dof %d), noise %.2e rad/s\n",
               id_err, std::sqrt(r.covariance(0, 0)) / i_true(0, 0), prior_err, r.chi2, r.dof,
               r.noise_sigma_radps);
-  EXPECT_LT(id_err, 0.1 * prior_err);
+  // R2 x 0.7 moves I_G0 by 1.7 %; the identification's 1 sigma is ~0.6 % per moment here.
+  EXPECT_LT(id_err, 0.5 * prior_err);
   // The spin went back where it was: the excursion is gone before the drill starts.
   EXPECT_LT(loop.rel_error_now(), 0.1 * cfg.calibration.excursion_fraction);
   // The extraction: the reference follows the true torque-free motion.

@@ -129,7 +129,8 @@ class Recorder final : public sim::FswLink {
 // 20 s of the reference (after its 15 s of standby), 10 Hz sensors and FSW: frame j of a
 // sensor is the one of cycle j, scenario time j * 0.1 - 15.
 Recorder record(const std::string& events) {
-  const auto s = with_events(events);
+  auto s = with_events(events);
+  s.sim.params.standby_s = 15.0;  // this test's time base (reference.toml has 250 s)
   Recorder rec;
   sim::RunOptions opt;
   opt.duration_s = 5.0;

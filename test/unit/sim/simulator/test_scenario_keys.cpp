@@ -43,7 +43,7 @@ TEST(SimScenarioKeys, ReferenceScenarioSections) {
   const auto& p = s.sim.params;
   EXPECT_EQ(p.plant, simulator::PlantVariant::kFull);
   EXPECT_EQ(p.seed, 1u);
-  EXPECT_EQ(p.standby_s, 15.0);
+  EXPECT_EQ(p.standby_s, 250.0);  // the capture and the calibration manoeuvre
   EXPECT_EQ(s.sim.fsw_config, "sim/fsw-config/reference.cfg");
   EXPECT_EQ(p.gyro.noise_sigma_radps, 2e-8);
   EXPECT_EQ(p.gyro.quantum_radps, 1e-9);
