@@ -108,7 +108,8 @@ Mat3 initial_inertia(const State& s) {
 // density prior stays what the drill column is learned against (TSK-42).
 Mat3 body_inertia(const State& s, const massprops::MassProperties& mp) {
   if (!calibration::identified(s.calibration)) return mp.inertia_G_kgm2;
-  return mp.inertia_G_kgm2 + (s.calibration.result.inertia_kgm2 - s.estimator.initial_inertia_kgm2());
+  return mp.inertia_G_kgm2 +
+         (s.calibration.result.inertia_kgm2 - s.estimator.initial_inertia_kgm2());
 }
 
 // The inertia every reference is built or re-based with: I_G0, projected so that a standby
@@ -324,9 +325,10 @@ Outputs step(State& s, const Inputs& in) {
   if (ev.calibration_started) {
     s.capture_frozen = true;
     s.calibration_t0_s = s.rx.time_s;
+    // false: outcome kUnphysical, no torque, back to standby next cycle.
     (void)calibration::start(s.calibration, c.calibration, s.estimator.initial_inertia_kgm2(),
-                             estimator::captured_rate_radps(s.capture), c.estimator.gyro_bias_walk_radps_per_sqrts,
-                             c.sample_time_s);  // false: outcome kUnphysical, no torque
+                             estimator::captured_rate_radps(s.capture),
+                             c.estimator.gyro_bias_walk_radps_per_sqrts, c.sample_time_s);
   }
   if (ev.calibration_stopped)
     calibration::abort(s.calibration, ev.engaged ? calibration::Outcome::kDrillMoved
@@ -351,7 +353,8 @@ Outputs step(State& s, const Inputs& in) {
     estimator::capture_identify(s.capture, initial_inertia(s),
                                 c.estimator.spin_test_sigmas,
                                 c.estimator.gyro_bias_walk_radps_per_sqrts);
-    s.reference = reference::make_reference(reference_inertia(s), estimator::captured_rate_radps(s.capture));
+    s.reference = reference::make_reference(reference_inertia(s),
+                                            estimator::captured_rate_radps(s.capture));
     s.reference_revision = s.estimator.correction_revision();
     s.controller = hinf::reset();
     s.torque_fb_Nm.setZero();

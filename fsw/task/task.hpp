@@ -78,6 +78,7 @@ struct Outputs {
   std::uint32_t cycle{0};
   modes::Mode mode{modes::Mode::kStandby};
   Vec3 torque_Nm{Vec3::Zero()};        ///< command: finite, |axis| <= limit, zero unless active
+                                       ///< or calibrating (the manoeuvre's pulses)
   std::uint8_t saturated_axes{0};
   std::uint32_t faults_active{0};
   std::uint32_t faults_latched{0};

@@ -28,6 +28,7 @@ cp::Campaign short_campaign() {
   return cp::parse_campaign(
       "[campaign]\nname = \"short\"\nseed = 99\nruns = 6\nduration_s = 60\n"
       "scenario = \"../scenarios/reference.toml\"\n"
+      "[patch.scenario.sim]\nstandby_s = 15.0\n"  // the run is shorter than the calibration
       "[[dispersion]]\nscenario = \"body.box[0].density_kgpm3\"\napply = \"scale\"\n"
       "dist = \"uniform\"\nmin = 0.7\nmax = 1.3\n"
       "[[dispersion]]\nscenario = \"sensors.gyro.bias_radps\"\ndist = \"normal\"\n"

@@ -75,7 +75,7 @@ TEST(CliHardening, SensorRateAndStandbyOutOfRangeNameTheKey) {
   expect_exit2(run_spinhold(sim_args("", rate)),
                {rate + ":", "sensors.gyro.rate_hz: must be in [1, 20] Hz"});
   t = slurp(kReference);
-  const std::string standby = temp_file("standby.toml", t.replace(t.find("standby_s = 15.0"), 16, "standby_s = 1e300"));
+  const std::string standby = temp_file("standby.toml", t.replace(t.find("standby_s = 250.0"), 17, "standby_s = 1e300"));
   expect_exit2(run_spinhold("massprops " + standby), {standby + ":", "sim.standby_s: "});
 }
 

@@ -16,7 +16,11 @@ TEST(ClosedLoop, ReferenceScenarioMeetsTrackingTarget) {
   const task::FswConfig cfg = reference_fsw_config();
   ClosedLoop loop(LoopOptions{}, cfg, hinf::generated::kReference);
   loop.run_until(0.0);
-  EXPECT_EQ(loop.last().mode, modes::Mode::kStandby);
+  // Not engaged before the drill starts (the 15 s standby ends in the calibration's first
+  // quiet window: no pulse yet).
+  EXPECT_TRUE(loop.last().mode == modes::Mode::kStandby ||
+              loop.last().mode == modes::Mode::kCalibrate);
+  EXPECT_TRUE(loop.last().torque_Nm.isZero());
   loop.run_until(1500.0);
   std::printf("peak |w - w_ref|/|w0| = %.3e, peak |torque axis| = %.1f N m, mode %d, faults %x\n",
               loop.peak_rel_error(), loop.peak_torque_Nm(), static_cast<int>(loop.last().mode),

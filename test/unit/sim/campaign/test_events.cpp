@@ -296,7 +296,8 @@ TEST(SensorRates, LoadCellsOwnRateHoldTheirReadingBetweenSamples) {
   const auto at = text.find(section);
   ASSERT_NE(at, std::string::npos);
   text.insert(at + section.size(), "load_cell_rate_hz = 2.0\n");
-  const auto s = scenario::parse_scenario(text, kReference);
+  auto s = scenario::parse_scenario(text, kReference);
+  s.sim.params.standby_s = 15.0;  // the time base of record()
   ASSERT_EQ(s.sim.params.drill.load_cell_rate_hz, 2.0);
   Recorder rec;
   sim::RunOptions opt;
