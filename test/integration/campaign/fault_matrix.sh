@@ -44,6 +44,9 @@ scenario = \"$src/sim/scenarios/reference.toml\"
 fsw_config = \"$src/sim/fsw-config/reference.cfg\"
 duration_s = 60.0
 
+[patch.scenario.sim]
+standby_s = 15.0
+
 [[case]]
 name = \"none\"
 expect = \"tolerate\"
