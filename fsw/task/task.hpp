@@ -18,6 +18,7 @@
 #include <array>
 #include <cstdint>
 
+#include "fsw/calibration/calibration.hpp"
 #include "fsw/can/dictionary.hpp"
 #include "fsw/checkpoint/checkpoint.hpp"
 #include "fsw/estimator/capture.hpp"
@@ -78,11 +79,13 @@ struct Outputs {
   std::uint32_t cycle{0};
   modes::Mode mode{modes::Mode::kStandby};
   Vec3 torque_Nm{Vec3::Zero()};        ///< command: finite, |axis| <= limit, zero unless active
+                                       ///< or calibrating (the manoeuvre's pulses)
   std::uint8_t saturated_axes{0};
   std::uint32_t faults_active{0};
   std::uint32_t faults_latched{0};
   std::uint32_t overruns{0};           ///< cycles with skipped releases, since start
   checkpoint::Status checkpoint{checkpoint::Status::kNone};  ///< the start-up checkpoint's fate
+  calibration::Outcome calibration{calibration::Outcome::kOff};
   Telemetry telemetry{};
 };
 
@@ -106,6 +109,10 @@ struct State {
   bool initialised{false};
   estimator::Estimator estimator{};
   estimator::SpinCapture capture{};
+  bool capture_frozen{false};  ///< the calibration has moved the spin: the capture only
+                               ///< propagates what it saw before (TSK-41)
+  calibration::Calibration calibration{};
+  double calibration_t0_s{0.0};  ///< FSW time of the manoeuvre's start
   reference::TorqueFree reference{};
   std::uint32_t reference_revision{0};  ///< estimator correction the reference was built on
   hinf::State controller{};
