@@ -13,8 +13,8 @@ namespace {
 // Issue 15's case: R2 at 0.7 of the prior's density. The load cells see it only as the drill
 // crosses R2; I_G0 (moments and principal axes) differs from the prior's from the start.
 TEST(TaskCalibration, IdentifiesTheBodyTheDensityPriorCannotSee) {
-  const task::FswConfig cfg = reference_fsw_config();
-  ASSERT_TRUE(cfg.calibration.enabled);
+  task::FswConfig cfg = reference_fsw_config();
+  cfg.calibration.enabled = true;  // reference.cfg keeps it off (its scenario's 15 s standby)
   LoopOptions opt;
   opt.truth.body.boxes[1].density_kgpm3 *= 0.7;
   opt.start_s = -250.0;
@@ -61,7 +61,8 @@ TEST(TaskCalibration, IdentifiesTheBodyTheDensityPriorCannotSee) {
 // (DRILL_MOVED), the task engages at once on the prior, and the reference, started from the
 // spin captured before the pulse, brings the body back; never SAFE.
 TEST(TaskCalibration, DrillDuringCalibrationEngagesOnThePrior) {
-  const task::FswConfig cfg = reference_fsw_config();
+  task::FswConfig cfg = reference_fsw_config();
+  cfg.calibration.enabled = true;
   LoopOptions opt;
   opt.start_s = -60.0;  // capture to -50 s, W0 to -20 s, +x pulse, then the plateau W1
   ClosedLoop loop(opt, cfg, hinf::generated::kReference);

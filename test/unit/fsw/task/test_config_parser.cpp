@@ -40,7 +40,7 @@ TEST(ConfigParser, ParsesReferenceConfig) {
   EXPECT_EQ(c.limits.torque_limit_Nm, Vec3(1000.0, 1000.0, 1000.0));
   EXPECT_EQ(c.estimator.stored_fraction0, 0.1);
   EXPECT_EQ(c.modes.recovery_cycles, 5);  // default
-  EXPECT_TRUE(c.calibration.enabled);
+  EXPECT_FALSE(c.calibration.enabled);  // off in reference.cfg (robust.toml switches it on)
   EXPECT_EQ(c.calibration.torque_Nm, 100.0);
   EXPECT_EQ(c.calibration.quiet_s, 30.0);
   EXPECT_EQ(c.calibration.bias_prior_sigma_radps, 1e-7);  // default
