@@ -77,6 +77,8 @@ struct FswStatus {
   FswMode mode{FswMode::kStandby};
   std::uint32_t overruns{0};  ///< deadline overruns since start
   std::uint32_t faults{0};    ///< fault bits (meaning defined by the flight task, docs/icd.md)
+  std::uint8_t actuator_axes{0};    ///< bit 0 x, bit 1 y, bit 2 z: isolated by the actuator FDI
+  std::uint8_t actuator_action{0};  ///< 0 none, 1 reconfigured, 2 safe (modes::ActuatorAction)
 };
 
 /// FSW -> ground: the estimate, sent as two frames (MassPropsA, MassPropsB) carrying the
@@ -189,7 +191,9 @@ inline constexpr SignalDef kTorque[] = {
 inline constexpr SignalDef kStatus[] = {
     crc("STAT_CRC"), counter("STAT_Counter"),
     data("STAT_Mode", 12, 4, false, 1.0, 0.0, 2.0, ""),
-    u32("STAT_Cycle", 16), u32("STAT_Overruns", 48), u32("STAT_Faults", 80)};
+    u32("STAT_Cycle", 16), u32("STAT_Overruns", 48), u32("STAT_Faults", 80),
+    data("STAT_ActuatorAxes", 112, 3, false, 1.0, 0.0, 7.0, ""),
+    data("STAT_ActuatorAction", 115, 2, false, 1.0, 0.0, 2.0, "")};
 
 inline constexpr SignalDef kMassA[] = {
     crc("MPA_CRC"), counter("MPA_Counter"),
@@ -304,6 +308,8 @@ template <> struct MessageTraits<FswStatus> {
     f(m.cycle);
     f(m.overruns);
     f(m.faults);
+    f(m.actuator_axes);
+    f(m.actuator_action);
   }
 };
 template <> struct MessageTraits<MassPropsA> {

@@ -147,9 +147,12 @@ void build_table(Table& t, FswConfig& c) {
   t.add("faults.rate_max_age_s", Kind::kReal, &c.faults.rate_max_age_s, false);
   t.add("faults.drill_max_age_s", Kind::kReal, &c.faults.drill_max_age_s, false);
   t.add("modes.recovery_cycles", Kind::kInt, &c.modes.recovery_cycles, false);
-  t.add("actuator.window_cycles", Kind::kInt, &c.actuator.window_cycles, false);
+  t.add("actuator.gyro_noise_radps", Kind::kReal, &c.actuator.gyro_noise_radps, false);
+  t.add("actuator.filter_cycles", Kind::kInt, &c.actuator.filter_cycles, false);
+  t.add("actuator.threshold_sigmas", Kind::kReal, &c.actuator.threshold_sigmas, false);
   t.add("actuator.gain_tolerance", Kind::kReal, &c.actuator.gain_tolerance, false);
-  t.add("actuator.floor_Nms", Kind::kReal, &c.actuator.floor_Nms, false);
+  t.add("actuator.floor_Nm", Kind::kReal, &c.actuator.floor_Nm, false);
+  t.add("actuator.usable_gain_min", Kind::kReal, &c.actuator.usable_gain_min, false);
   estimator::Config& e = c.estimator;
   t.add("estimator.density_common_sigma", Kind::kReal, &e.density_common_sigma, false);
   t.add("estimator.density_zone_sigma", Kind::kReal, &e.density_zone_sigma, false);
@@ -221,6 +224,7 @@ bool check_range(ConfigError& err, const Table& t, const char* key, bool ok, con
 bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
   const auto& l = c.limits;
   const auto& e = c.estimator;
+  const auto& a = c.actuator;
   const bool torque_ok = l.torque_limit_Nm.minCoeff() > 0.0 && l.torque_limit_Nm.maxCoeff() <= 1e4;
   const double transit_cycles = c.prior.transfer.transit_time_s / c.sample_time_s;
   return check_range(err, t, "sample_time_s", c.sample_time_s > 0.0 && c.sample_time_s <= 10.0,
@@ -247,13 +251,19 @@ bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
                      "fault cycle counts must be in [1, 1000]") &&
          check_range(err, t, "modes.recovery_cycles", modes::valid(c.modes),
                      "must be in [1, 10]") &&
-         check_range(err, t, "actuator.window_cycles",
-                     c.actuator.window_cycles >= 10 && c.actuator.window_cycles <= 10000,
-                     "must be in [10, 10000]") &&
+         check_range(err, t, "actuator.gyro_noise_radps",
+                     a.gyro_noise_radps > 0.0 && a.gyro_noise_radps < 1e-3,
+                     "must be in (0, 1e-3) rad/s") &&
+         check_range(err, t, "actuator.filter_cycles",
+                     a.filter_cycles >= 1 && a.filter_cycles <= 100, "must be in [1, 100]") &&
+         check_range(err, t, "actuator.threshold_sigmas",
+                     a.threshold_sigmas >= 3.0 && a.threshold_sigmas <= 100.0,
+                     "must be in [3, 100]") &&
          check_range(err, t, "actuator.gain_tolerance",
-                     c.actuator.gain_tolerance > 0.0 && c.actuator.gain_tolerance < 1.0,
-                     "must be in (0, 1)") &&
-         check_range(err, t, "actuator.floor_Nms", c.actuator.floor_Nms > 0.0, "must be > 0") &&
+                     a.gain_tolerance >= 0.0 && a.gain_tolerance < 1.0, "must be in [0, 1)") &&
+         check_range(err, t, "actuator.floor_Nm", a.floor_Nm >= 0.0, "must be >= 0") &&
+         check_range(err, t, "actuator.usable_gain_min",
+                     a.usable_gain_min > 0.0 && a.usable_gain_min < 1.0, "must be in (0, 1)") &&
          check_range(err, t, "estimator.density_common_sigma", e.density_common_sigma >= 0.0,
                      "must be >= 0") &&
          check_range(err, t, "estimator.density_zone_sigma", e.density_zone_sigma > 0.0,

@@ -254,7 +254,7 @@ Outputs step(State& s, const Inputs& in) {
     s.actuator = modes::ActuatorMonitor{};  // the ground has dealt with the actuators
     s.estimator.release_load_cells();  // used again from the next cycle's update
   }
-  obs.actuator_fault = s.actuator.faulty_axes != 0;
+  obs.actuator_fault = s.actuator.isolated_axes != 0;
   const std::uint32_t faults = modes::update(s.faults, c.faults, obs);
 
   // ---- Spin capture (standby only: no torque acts) ---------------------------------------
@@ -267,7 +267,8 @@ Outputs step(State& s, const Inputs& in) {
 
   // ---- Modes -----------------------------------------------------------------------------
   modes::ModeInputs mi;
-  mi.untrustworthy = (faults & modes::kUntrustworthyMask) != 0;
+  mi.untrustworthy =
+      (faults & modes::kUntrustworthyMask) != 0 || modes::actuator_unusable(s.actuator);
   mi.extraction_started =
       drill_usable && (in.drill.msg.state == can::DrillState::kExtracting ||
                           s.estimator.lift_m() > c.limits.extraction_start_m);
@@ -348,7 +349,8 @@ Outputs step(State& s, const Inputs& in) {
         s.torque_fb_Nm = s.torque_fb_Nm.cwiseMin(fb_limit).cwiseMax(-fb_limit);  // hold
       }
       if (active) {
-        torque = ff + s.torque_fb_Nm;
+        // An axis isolated as degraded gets its command scaled by its estimated gain (MOD-35).
+        torque = modes::actuator_command(s.actuator, ff + s.torque_fb_Nm);
         saturated = static_cast<std::uint8_t>(saturated | clamp_axes(torque, limit));
       }
     }
@@ -359,12 +361,14 @@ Outputs step(State& s, const Inputs& in) {
     invalid = true;
   }
   if (s.mode.mode != modes::Mode::kActive) torque.setZero();
-  // ---- Actuator monitor: active cycles with a rate, the command just made (MOD-30) ------
-  if (s.mode.mode == modes::Mode::kActive && rate_usable && !invalid) {
+  // ---- Actuator FDI: active cycles, the command just sent; a cycle without a usable rate
+  // is bridged by the next residual (MOD-33) ------------------------------------------------
+  if (s.mode.mode == modes::Mode::kActive && !invalid) {
     const massprops::MassProperties& mp = s.estimator.properties();
     const modes::BodyState body{mp.inertia_G_kgm2, mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
                                 mp.h_rel_rate_Nm};
-    modes::actuator_update(s.actuator, c.actuator, body, rate, torque, elapsed_s);
+    modes::actuator_update(s.actuator, c.actuator, body, rate_usable ? &rate : nullptr, torque,
+                           elapsed_s);
   } else {
     modes::actuator_reset(s.actuator);
   }
@@ -428,6 +432,8 @@ int transmit_telemetry(State& s, const Outputs& out, can::CanFrame* tx) {
   st.mode = mode_of(out);
   st.overruns = out.overruns;
   st.faults = (out.faults_active & 0xFFFFu) | ((out.faults_latched & 0xFFFFu) << 16);
+  st.actuator_axes = s.actuator.isolated_axes;
+  st.actuator_action = static_cast<std::uint8_t>(s.actuator.action);
   count_encoded(s, can::encode_protected(st, s.tx.status, tx[n]), n);
   can::MassPropsEstimate e;
   e.cycle = out.cycle;

@@ -31,11 +31,11 @@ Verdict judge(const CaseCriteria& criteria, const RunResult& r) {
   const auto& m = r.metrics;
   const double detect = m[kCyclesToDetect];
   const double peak = m[kPeakErrorRel];
-  const bool detected = detect >= 0.0 && detect <= kDetectWithinCycles;
+  const bool detected = detect >= 0.0 && detect <= criteria.detect_within_cycles;
   const bool tolerated = peak <= kToleratePeakRel;  // false for NaN
   const std::string detect_text =
       detect < 0.0 ? "not detected" : "detected after " + num(detect) + " cycles";
-  const std::string detect_need = " (need <= " + std::to_string(kDetectWithinCycles) + ")";
+  const std::string detect_need = " (need <= " + std::to_string(criteria.detect_within_cycles) + ")";
   const std::string peak_text = "peak error " + num(peak) + " (need <= " + num(kToleratePeakRel) + ")";
   switch (criteria.expect) {
     case Expect::kDetect:

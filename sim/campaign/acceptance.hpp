@@ -10,8 +10,8 @@
 
 namespace spinhold::campaign {
 
-/// The criteria (issue 16 item 6), the same for every case.
-inline constexpr int kDetectWithinCycles = 3;       ///< fault start -> first new bit or SAFE
+/// The criteria (issue 16 item 6), the same for every case but the detection budget.
+inline constexpr int kDetectWithinCycles = 3;       ///< fault start -> first new bit or SAFE (default)
 inline constexpr double kToleratePeakRel = 5e-3;    ///< peak |omega - omega_ref| / |omega0|
 inline constexpr int kRecoverWithinCycles = 10;     ///< fault end -> ACTIVE
 
@@ -19,6 +19,7 @@ inline constexpr int kRecoverWithinCycles = 10;     ///< fault end -> ACTIVE
 struct CaseCriteria {
   Expect expect{Expect::kEither};
   bool recovers{true};
+  int detect_within_cycles{kDetectWithinCycles};  ///< the case's stated detection time
 };
 
 struct Verdict {
@@ -27,7 +28,7 @@ struct Verdict {
 };
 
 /// Judges one case's run:
-///  - detection: 0 <= cycles_to_detect <= kDetectWithinCycles; tolerance: peak_error_rel <=
+///  - detection: 0 <= cycles_to_detect <= detect_within_cycles; tolerance: peak_error_rel <=
 ///    kToleratePeakRel; `expect` says which of them is needed (either: one of the two);
 ///  - recovery, when `recovers` and the fault ends within the run (cycles_to_recover not NaN):
 ///    0 <= cycles_to_recover <= kRecoverWithinCycles;

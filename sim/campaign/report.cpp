@@ -15,7 +15,10 @@ namespace spinhold::campaign {
 namespace {
 nlohmann::json criteria_json(const std::vector<CaseCriteria>& v) {
   nlohmann::json a = nlohmann::json::array();
-  for (const auto& c : v) a.push_back({{"expect", expect_name(c.expect)}, {"recovers", c.recovers}});
+  for (const auto& c : v)
+    a.push_back({{"expect", expect_name(c.expect)},
+                 {"recovers", c.recovers},
+                 {"detect_within_cycles", c.detect_within_cycles}});
   return a;
 }
 }  // namespace
@@ -24,7 +27,7 @@ CampaignInfo info_of(const Campaign& c) {
   CampaignInfo i{c.file, c.name, c.seed, c.runs, c.stable_peak_rel, drawn_columns(c), {}, {}};
   for (const auto& fc : c.cases) {
     i.cases.push_back(fc.name);
-    i.criteria.push_back({fc.expect, fc.recovers});
+    i.criteria.push_back({fc.expect, fc.recovers, fc.detect_within_cycles});
   }
   return i;
 }
@@ -50,7 +53,8 @@ CampaignInfo info_from_json(const nlohmann::json& j) {
     i.criteria.push_back({e == "detect"     ? Expect::kDetect
                           : e == "tolerate" ? Expect::kTolerate
                                             : Expect::kEither,
-                          c.at("recovers").get<bool>()});
+                          c.at("recovers").get<bool>(),
+                          c.value("detect_within_cycles", kDetectWithinCycles)});
   }
   return i;
 }
@@ -192,6 +196,7 @@ nlohmann::json summarise(const CampaignInfo& info, const std::vector<RunResult>&
       nlohmann::json row = {{"case", name}, {"run", r.index}, {"ok", r.ok},
                             {"expect", expect_name(criteria.expect)},
                             {"recovers", criteria.recovers},
+                            {"detect_within_cycles", criteria.detect_within_cycles},
                             {"verdict", v.pass ? "pass" : "fail"}};
       if (!v.pass) row["why"] = v.why;
       if (!r.ok) row["error"] = r.error;

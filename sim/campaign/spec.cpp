@@ -450,6 +450,10 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& source_na
         t.fail("expect", "must be \"detect\", \"tolerate\" or \"either\" (got \"" + *e + "\")");
     }
     if (i < case_recovers.size()) fc.recovers = case_recovers[i];
+    if (auto v = t.number_or("detect_within_cycles", 3.0))
+      if (t.check(*v >= 0.0 && *v <= 1e6 && std::floor(*v) == *v, "detect_within_cycles",
+                  "must be a whole number of cycles in [0, 1e6] (got " + format_number(*v) + ")"))
+        fc.detect_within_cycles = static_cast<int>(*v);
     if (const auto* raw = (*case_arr)[i].as_table()) {
       if (const auto* p = raw->get_as<toml::table>("scenario")) {
         (void)t.table("scenario");

@@ -61,6 +61,10 @@ struct FaultCase {
   /// False for a fault that stands until a ground reset by design (an actuator fault): its
   /// recovery is not judged.
   bool recovers{true};
+  /// The detection budget [cycles] (`detect_within_cycles`, default 3): a case whose fault
+  /// cannot be seen within 3 cycles at the gyro's noise and the FDI's allowance states the
+  /// detection time derived in docs/sdd/modes.md (MOD-34).
+  int detect_within_cycles{3};
 };
 
 struct Campaign {

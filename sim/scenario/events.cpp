@@ -21,6 +21,7 @@ constexpr KindName kKinds[] = {
     {"load_cell_step", EventKind::kLoadCellStep},
     {"thruster_degraded", EventKind::kThrusterDegraded},
     {"thruster_stuck", EventKind::kThrusterStuck},
+    {"thruster_misaligned", EventKind::kThrusterMisaligned},
     {"fsw_restart", EventKind::kFswRestart},
 };
 
@@ -91,6 +92,10 @@ void read_events(TableReader& root, const simulator::GyroParams& gyro,
               e.value = *v;
           break;
         case EventKind::kThrusterStuck: read_axis(t, e); break;
+        case EventKind::kThrusterMisaligned:
+          read_axis(t, e);
+          if (auto v = t.number("value", Range{0.5, 0.0, "rad"})) e.value = *v;
+          break;
       }
     }
     t.finish();

@@ -24,6 +24,7 @@ struct SensorEffects {
 struct ThrusterEffects {
   Vec3 gain{Vec3::Ones()};      ///< per thrust axis
   std::uint8_t stuck_axes{0};   ///< bit i: axis i holds its torque
+  Vec3 tilt_rad{Vec3::Zero()};  ///< axis i's torque turned by this towards axis i+1 (mod 3)
 };
 
 class EventSchedule {
@@ -62,6 +63,7 @@ class EventSchedule {
         if (e.kind == EventKind::kThrusterDegraded) th.gain[i] *= e.value;
         if (e.kind == EventKind::kThrusterStuck)
           th.stuck_axes = static_cast<std::uint8_t>(th.stuck_axes | (1u << i));
+        if (e.kind == EventKind::kThrusterMisaligned) th.tilt_rad[i] += e.value;
       }
     }
     return th;

@@ -83,6 +83,7 @@ enum class EventKind {
   kLoadCellStep,      ///< value kg added to the stored-mass reading
   kThrusterDegraded,  ///< axis gain x value (0: dead)
   kThrusterStuck,     ///< axis holds the torque it applied in the cycle before start_s
+  kThrusterMisaligned,  ///< axis's torque tilted by value rad towards the next axis (x->y->z->x)
   kFswRestart,        ///< in process only: task re-initialised at start_s, silent until end_s
 };
 
@@ -91,7 +92,7 @@ struct Event {
   double start_s{0.0};
   double end_s{1e300};  ///< default: to the end of the run
   int axis{0};          ///< thruster events: 0, 1, 2 = x, y, z
-  double value{0.0};    ///< saturation limit (rad/s), step (kg) or gain factor
+  double value{0.0};    ///< saturation limit (rad/s), step (kg), gain factor or tilt (rad)
   bool active(double t_s) const { return t_s >= start_s && t_s < end_s; }
 };
 

@@ -21,7 +21,12 @@ Vec3 Thrusters::step(const Vec3& command_Nm, const ThrusterEffects& fx) {
   for (int i = 0; i < 3; ++i)
     if ((fx.stuck_axes >> i & 1u) != 0) axis[i] = before[i];
   last_axis_Nm_ = axis;
-  return gain_ * axis;
+  Vec3 out = Vec3::Zero();
+  for (int i = 0; i < 3; ++i) {
+    out[i] += std::cos(fx.tilt_rad[i]) * axis[i];
+    out[(i + 1) % 3] += std::sin(fx.tilt_rad[i]) * axis[i];
+  }
+  return gain_ * out;
 }
 
 }  // namespace spinhold::simulator

@@ -21,7 +21,8 @@ class Thrusters {
   Vec3 step(const Vec3& command_Nm);
   /// As step(), with the thruster events of this cycle (SIM-18): each thrust axis's output
   /// (after the limit) times fx.gain; a stuck axis repeats the output it had in the cycle
-  /// before it stuck. The limit flag is the command's, as in step().
+  /// before it stuck; a misaligned axis i gives its output along cos(t) e_i + sin(t) e_i+1
+  /// (t = fx.tilt_rad[i], indices mod 3). The limit flag is the command's, as in step().
   Vec3 step(const Vec3& command_Nm, const ThrusterEffects& fx);
   /// True when the command applied this cycle was limited on some axis.
   bool saturated() const { return saturated_; }

@@ -452,20 +452,21 @@ TEST(TaskFaults, WarmRestartKeepsTheExtraction) {
   EXPECT_LT(loop.rel_error_now(), 2e-3);
 }
 
-// TSK-28: actuator faults (MOD-30). A thruster axis at 10 % of its gain, or all at 0.1 %, is
-// found by the actuator monitor within two windows and reported (kFaultActuator, latched and
-// standing until the ground resets the faults); the nominal extraction never raises it.
+// TSK-28, MOD-31: actuator faults in the closed loop. A thruster axis at 10 % of its gain is
+// isolated and reconfigured (the loop stays ACTIVE, the axis's gain estimated within the
+// allowance), all at 0.1 % take the task to SAFE; both stand (bit 14, STAT_ActuatorAxes) until
+// the ground resets the faults; the nominal extraction never raises bit 14.
 TEST(TaskFaults, DegradedThrusterIsDetected) {
   {
     ClosedLoop loop(LoopOptions{}, reference_fsw_config(), hinf::generated::kReference);
     loop.run_until(1210.0);
     EXPECT_EQ(loop.last().faults_latched & modes::kFaultActuator, 0u);
-    std::printf("nominal: %u actuator windows judged, none faulty\n", loop.fsw().actuator.windows);
-    EXPECT_GT(loop.fsw().actuator.windows, 20u);
+    std::printf("nominal: %u actuator residuals judged, none alarmed\n", loop.fsw().actuator.residuals);
+    EXPECT_GT(loop.fsw().actuator.residuals, 10000u);
   }
-  const Vec3 one_axis_weak = [] {
+  int axis = 0;
+  const Vec3 one_axis_weak = [&axis] {
     ClosedLoop probe = active_loop();
-    int axis = 0;
     probe.last().telemetry.torque_ff_Nm.cwiseAbs().maxCoeff(&axis);
     Vec3 g = Vec3::Ones();
     g(axis) = 0.1;
@@ -474,22 +475,31 @@ TEST(TaskFaults, DegradedThrusterIsDetected) {
   for (const Vec3& gain : {one_axis_weak, Vec3(Vec3::Constant(0.001))}) {
     ClosedLoop loop = active_loop();
     loop.set_thruster_gain(gain);
-    const int window = loop.fsw().config.actuator.window_cycles;
     int detected_after = 0;
-    for (int i = 1; i <= 2 * window + 1 && detected_after == 0; ++i) {
+    for (int i = 1; i <= 1000 && detected_after == 0; ++i) {
       loop.cycle();
       if ((loop.last().faults_active & modes::kFaultActuator) != 0u) detected_after = i;
     }
-    std::printf("thruster gain %.3f %.3f %.3f: actuator fault after %d cycles\n", gain.x(),
-                gain.y(), gain.z(), detected_after);
-    EXPECT_GE(detected_after, 1) << gain.transpose();
-    EXPECT_LE(detected_after, 2 * window + 1);
-    loop.run_until(loop.t_s() + 5.0);
+    std::printf("thruster gain %.3f %.3f %.3f: actuator fault after %d cycles, gains %.3f %.3f %.3f\n",
+                gain.x(), gain.y(), gain.z(), detected_after, loop.fsw().actuator.gain.x(),
+                loop.fsw().actuator.gain.y(), loop.fsw().actuator.gain.z());
+    ASSERT_GE(detected_after, 1) << gain.transpose();
+    loop.run_until(loop.t_s() + 30.0);
     EXPECT_NE(loop.last().faults_active & modes::kFaultActuator, 0u);  // stands until reset
+    if (gain.minCoeff() > 0.05) {
+      EXPECT_EQ(loop.fsw().actuator.action, modes::ActuatorAction::kReconfigured);
+      EXPECT_EQ(loop.fsw().actuator.isolated_axes, 1u << axis);
+      EXPECT_NEAR(loop.fsw().actuator.gain(axis), 0.1, 0.4 * 0.1);
+      EXPECT_EQ(loop.last().mode, Mode::kActive);
+    } else {
+      EXPECT_EQ(loop.fsw().actuator.action, modes::ActuatorAction::kSafe);
+      EXPECT_EQ(loop.last().mode, Mode::kSafe);
+    }
     GroundSender send;
     loop.cycle(send(can::GroundCommandCode::kNone));
     loop.cycle(send(can::GroundCommandCode::kResetFaults));
     EXPECT_EQ(loop.last().faults_latched & modes::kFaultActuator, 0u);
+    EXPECT_EQ(loop.fsw().actuator.isolated_axes, 0u);
   }
 }
 
