@@ -18,7 +18,7 @@ mkdir -p "$work"
 # failing cases"; issue 16 stays open on them). The test asserts exactly this set: a new
 # failure fails it, and so does a listed case that starts passing (update the list and the
 # document together).
-known_failing="thrusters-all-at-0.1pc thruster-x-stuck"
+known_failing=""
 
 if [ "$mode" = matrix ]; then
   "$spinhold" campaign "$src/sim/campaigns/faults.toml" --jobs 2 --no-plots --out "$work/faults"
