@@ -90,7 +90,8 @@ bool valid(const ActuatorConfig& c) {
   return c.gyro_noise_radps > 0.0 && c.gyro_noise_radps < 1e-3 && c.filter_cycles >= 1 &&
          c.filter_cycles <= 100 && c.threshold_sigmas >= 3.0 && c.threshold_sigmas <= 100.0 &&
          c.gain_tolerance >= 0.0 && c.gain_tolerance < 1.0 && c.floor_Nm >= 0.0 &&
-         std::isfinite(c.floor_Nm) && c.usable_gain_min > 0.0 && c.usable_gain_min < 1.0;
+         std::isfinite(c.floor_Nm) && c.usable_gain_min > 0.0 && c.usable_gain_min < 1.0 &&
+         c.settle_cycles >= 0 && c.settle_cycles <= 10000;
 }
 
 Vec3 actuator_threshold_Nms(const ActuatorConfig& c, const Mat3& inertia_kgm2) {
@@ -103,6 +104,7 @@ void actuator_reset(ActuatorMonitor& m) {
   forget_anchor(m);
   m.have_previous = false;
   m.previous_expected_Nm.setZero();
+  m.settled_cycles = 0;
   for (int i = 0; i < 3; ++i) clear_axis(m, i);
 }
 
@@ -132,7 +134,8 @@ void actuator_update(ActuatorMonitor& m, const ActuatorConfig& cfg, const BodySt
     actuator_reset(m);
     return;
   }
-  if (m.have_anchor && m.since_anchor_cycles > 0) {
+  if (m.settled_cycles < cfg.settle_cycles) ++m.settled_cycles;
+  else if (m.have_anchor && m.since_anchor_cycles > 0) {
     const Mat3 inertia_mid = 0.5 * (b.inertia_kgm2 + m.anchor_inertia_kgm2);
     const Vec3 e = inertia_mid * (w - m.anchor_rate_radps) +
                    0.5 * m.since_anchor_s * (terms_Nm + m.anchor_terms_Nm) - m.expected_Nms;

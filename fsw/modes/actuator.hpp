@@ -38,6 +38,9 @@ struct ActuatorConfig {
   double gain_tolerance{0.4};      ///< drift allowance per |tau| (model, scale, misalignment), [0, 1)
   double floor_Nm{60.0};           ///< drift allowance always given [N m], >= 0
   double usable_gain_min{0.05};     ///< lowest axis gain reconfigured rather than SAFE, (0, 1)
+  /// ACTIVE cycles after (re-)entering ACTIVE before residuals are judged: the estimate's
+  /// catch-up after an outage is not an actuator fault [cycles], in [0, 10000]
+  int settle_cycles{150};
 };
 
 /// True if the configuration is usable.
@@ -88,6 +91,7 @@ struct ActuatorMonitor {
   std::uint8_t isolated_axes{0};    ///< bit i: axis i alarmed
   ActuatorAction action{ActuatorAction::kNone};
   std::uint32_t residuals{0};       ///< residuals judged (saturating)
+  int settled_cycles{0};            ///< monitored cycles since the last reset (to settle_cycles)
 };
 
 /// Forgets the anchor and the detector's sums (after a cycle that cannot be monitored: not

@@ -153,6 +153,7 @@ void build_table(Table& t, FswConfig& c) {
   t.add("actuator.gain_tolerance", Kind::kReal, &c.actuator.gain_tolerance, false);
   t.add("actuator.floor_Nm", Kind::kReal, &c.actuator.floor_Nm, false);
   t.add("actuator.usable_gain_min", Kind::kReal, &c.actuator.usable_gain_min, false);
+  t.add("actuator.settle_cycles", Kind::kInt, &c.actuator.settle_cycles, false);
   estimator::Config& e = c.estimator;
   t.add("estimator.density_common_sigma", Kind::kReal, &e.density_common_sigma, false);
   t.add("estimator.density_zone_sigma", Kind::kReal, &e.density_zone_sigma, false);
@@ -264,6 +265,8 @@ bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
          check_range(err, t, "actuator.floor_Nm", a.floor_Nm >= 0.0, "must be >= 0") &&
          check_range(err, t, "actuator.usable_gain_min",
                      a.usable_gain_min > 0.0 && a.usable_gain_min < 1.0, "must be in (0, 1)") &&
+         check_range(err, t, "actuator.settle_cycles",
+                     a.settle_cycles >= 0 && a.settle_cycles <= 10000, "must be in [0, 10000]") &&
          check_range(err, t, "estimator.density_common_sigma", e.density_common_sigma >= 0.0,
                      "must be >= 0") &&
          check_range(err, t, "estimator.density_zone_sigma", e.density_zone_sigma > 0.0,

@@ -35,7 +35,7 @@ struct Body {
 // The closed loop's stand-in: a command, thrusters with a per-axis gain (after `fault_at`
 // cycles), a gyro with noise; the monitor judges every cycle.
 struct Rig {
-  ActuatorConfig cfg;
+  ActuatorConfig cfg{.settle_cycles = 0};  // judged from the second cycle
   ActuatorMonitor m;
   Body body;
   std::mt19937_64 rng{20261220};
@@ -243,6 +243,13 @@ TEST(Actuator, GapsResetAndValidation) {
   EXPECT_LT(gap.m.filtered_Nms.norm(), 1e-5);
   EXPECT_GT(gap.m.residuals, 250u);
 
+  Rig settling;  // the first settle_cycles after a reset are not judged
+  settling.cfg.settle_cycles = 150;
+  for (int k = 0; k < 150; ++k) settling.cycle(wavy_command(k));
+  EXPECT_EQ(settling.m.residuals, 0u);
+  settling.cycle(wavy_command(150));
+  EXPECT_EQ(settling.m.residuals, 1u);
+
   Rig r;
   r.fault_at = 10;
   r.fault_gain = Vec3(0.25, 1.0, 1.0);
@@ -268,7 +275,8 @@ TEST(Actuator, GapsResetAndValidation) {
                    +[](ActuatorConfig& x) { x.threshold_sigmas = 2.0; },
                    +[](ActuatorConfig& x) { x.gain_tolerance = 1.0; },
                    +[](ActuatorConfig& x) { x.floor_Nm = -1.0; },
-                   +[](ActuatorConfig& x) { x.usable_gain_min = 1.0; }}) {
+                   +[](ActuatorConfig& x) { x.usable_gain_min = 1.0; },
+                   +[](ActuatorConfig& x) { x.settle_cycles = -1; }}) {
     c = ActuatorConfig{};
     bad(c);
     EXPECT_FALSE(valid(c));
