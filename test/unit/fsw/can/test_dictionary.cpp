@@ -253,6 +253,10 @@ TEST(Dictionary, StatusTickCommandAtLimits) {  // CAN-04
   EXPECT_EQ(rs.mode, FswMode::kActive);
   EXPECT_EQ(rs.overruns, s.overruns);
   EXPECT_EQ(rs.faults, s.faults);
+  FswStatus fdi{1, FswMode::kSafe, 0, 0, 7, 2};  // the actuator FDI's field at its limits
+  const FswStatus rf = round_trip(fdi);
+  EXPECT_EQ(rf.actuator_axes, 7u);
+  EXPECT_EQ(rf.actuator_action, 2u);
   EXPECT_EQ(round_trip(LockstepTick{0xFFFFFFFFu}).step, 0xFFFFFFFFu);
   EXPECT_EQ(round_trip(LockstepTick{0}).step, 0u);
   const GroundCommand g = round_trip(GroundCommand{GroundCommandCode::kResetFaults, 42});

@@ -211,6 +211,22 @@ TEST(Events, ThrusterDegradedScalesAndStuckHoldsTheAxisOutput) {  // SIM-18
   EXPECT_TRUE(t.saturated());  // the command's y was limited
   EXPECT_EQ(t.step(Vec3(-1.0, 0.0, 0.0), fx), Vec3(0.4, 0.0, 0.0));
   EXPECT_EQ(t.step(Vec3(-1.0, 0.0, 0.0)), Vec3(-1.0, 0.0, 0.0));  // released
+  // Misaligned: x's torque turns by 0.1 rad towards y, z's towards x.
+  const auto s = with_events(
+      "\n[[event]]\nkind = \"thruster_misaligned\"\naxis = 0\nvalue = 0.1\nstart_s = 1.0\n");
+  ASSERT_EQ(s.sim.params.events.size(), 1u);
+  const sim::ThrusterEffects m = sim::EventSchedule(s.sim.params.events).thrusters_at(1.0);
+  EXPECT_EQ(m.tilt_rad, Vec3(0.1, 0.0, 0.0));
+  fx = {};
+  fx.tilt_rad = Vec3(0.1, 0.0, -0.2);
+  const Vec3 out = t.step(Vec3(2.0, 3.0, 4.0), fx);
+  EXPECT_NEAR(out.x(), 2.0 * std::cos(0.1) + 4.0 * std::sin(-0.2), 1e-12);
+  EXPECT_NEAR(out.y(), 2.0 * std::sin(0.1) + 3.0, 1e-12);
+  EXPECT_NEAR(out.z(), 4.0 * std::cos(-0.2), 1e-12);
+  EXPECT_NEAR(out.norm(), Vec3(2.0, 3.0, 4.0).norm(), 1e-6);  // a turn of each axis, not a gain
+  EXPECT_NE(error_of("\n[[event]]\nkind = \"thruster_misaligned\"\nvalue = 0.7\nstart_s = 1.0\n")
+                .find("event[0].value"),
+            std::string::npos);
 }
 
 TEST(Events, FswRestartNeedsTheTaskInProcess) {  // SIM-18
@@ -282,6 +298,18 @@ TEST(Acceptance, CasesStateExpectAndRecovers) {  // CMP-18
   m = error("[[case]]\nname = \"a\"\n[[case]]\nname = \"b\"\nrecovers = 1\n");
   EXPECT_NE(m.find("x.toml:9:"), std::string::npos) << m;
   EXPECT_NE(m.find("case[1].recovers"), std::string::npos) << m;
+  // A stated detection time replaces the 3 cycles for that case alone.
+  const auto d = campaign::parse_campaign(
+      head + "[[case]]\nname = \"a\"\ndetect_within_cycles = 76\n[[case]]\nname = \"b\"\n", "x.toml");
+  EXPECT_EQ(d.cases[0].detect_within_cycles, 76);
+  EXPECT_EQ(d.cases[1].detect_within_cycles, 3);
+  const campaign::CaseCriteria stated{campaign::Expect::kDetect, false, 76};
+  EXPECT_TRUE(campaign::judge(stated, result(76, 1.0, 0)).pass);
+  const auto late = campaign::judge(stated, result(77, 1.0, 0));
+  EXPECT_FALSE(late.pass);
+  EXPECT_NE(late.why.find("need <= 76"), std::string::npos) << late.why;
+  m = error("[[case]]\nname = \"a\"\ndetect_within_cycles = 2.5\n");
+  EXPECT_NE(m.find("case[0].detect_within_cycles"), std::string::npos) << m;
 }
 
 }  // namespace
