@@ -40,6 +40,20 @@ void isolate(ActuatorMonitor& m, const ActuatorConfig& cfg, int i, double run_re
   clear_axis(m, i);
 }
 
+// One side of the CUSUM, G = max(0, G + x - nu); the run's sums of f and c restart with it.
+void cusum_side(double& g, double& run_f, double& run_c, double x, double nu, double f,
+                double fc) {
+  g += x - nu;
+  if (g <= 0.0) {
+    g = 0.0;
+    run_f = 0.0;
+    run_c = 0.0;
+  } else {
+    run_f += f;
+    run_c += fc;
+  }
+}
+
 // One residual e [N m s] over an interval with drift allowance nu [N m s] and expected
 // impulse c [N m s] (MOD-33).
 void judge(ActuatorMonitor& m, const ActuatorConfig& cfg, const Vec3& e, double nu,
@@ -51,24 +65,10 @@ void judge(ActuatorMonitor& m, const ActuatorConfig& cfg, const Vec3& e, double 
   for (int i = 0; i < 3; ++i) {
     const double f = m.filtered_Nms(i);
     const double fc = m.filtered_expected_Nms(i);
-    m.cusum_high_Nms(i) += f - nu;
-    if (m.cusum_high_Nms(i) <= 0.0) {
-      m.cusum_high_Nms(i) = 0.0;
-      m.run_high_residual_Nms(i) = 0.0;
-      m.run_high_expected_Nms(i) = 0.0;
-    } else {
-      m.run_high_residual_Nms(i) += f;
-      m.run_high_expected_Nms(i) += fc;
-    }
-    m.cusum_low_Nms(i) += -f - nu;
-    if (m.cusum_low_Nms(i) <= 0.0) {
-      m.cusum_low_Nms(i) = 0.0;
-      m.run_low_residual_Nms(i) = 0.0;
-      m.run_low_expected_Nms(i) = 0.0;
-    } else {
-      m.run_low_residual_Nms(i) += f;
-      m.run_low_expected_Nms(i) += fc;
-    }
+    cusum_side(m.cusum_high_Nms(i), m.run_high_residual_Nms(i), m.run_high_expected_Nms(i), f,
+               nu, f, fc);
+    cusum_side(m.cusum_low_Nms(i), m.run_low_residual_Nms(i), m.run_low_expected_Nms(i), -f,
+               nu, f, fc);
     if (m.cusum_high_Nms(i) > threshold_Nms(i))
       isolate(m, cfg, i, m.run_high_residual_Nms(i), m.run_high_expected_Nms(i), threshold_Nms(i));
     else if (m.cusum_low_Nms(i) > threshold_Nms(i))

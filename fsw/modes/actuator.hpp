@@ -21,9 +21,10 @@
 // A loss of D N m on an axis is found after about h / ((D - nu/dt) dt) + (filter_cycles - 1)
 // cycles (MOD-34). Isolation (MOD-35): the alarmed axis's gain relative to the expected one
 // is estimated over the CUSUM's run (since it last left zero), g_rel = 1 + sum f / sum c with
-// c the low-passed expected impulse; when usable_gain_min <= g_rel < 1 and the run commanded at
-// least h of impulse, the axis is reconfigured (its command scaled by 1 / g); otherwise, or when
-// a reconfigured axis alarms again, the actuators are unusable and the task goes SAFE.
+// c the low-passed expected impulse; when the new gain g' = g g_rel is in [usable_gain_min, 1]
+// and the run expected at least h of impulse, the axis is reconfigured (its command divided
+// by g'); otherwise the actuators are unusable and the task goes SAFE. Residuals are judged
+// from settle_cycles after a reset on.
 // Requirements MOD-3x in docs/sdd/modes.md.
 #include <cstdint>
 
