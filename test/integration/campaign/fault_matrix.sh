@@ -27,7 +27,7 @@ if [ "$mode" = matrix ]; then
   # The verdict is the last but one column (the last, "why", is quoted and may hold commas).
   failing=$(sed -n '2,$p' "$work/faults/cases.csv" | sed 's/,"[^"]*"$//' |
             awk -F, '$NF == "fail" { print $1 }' | sort | tr '\n' ' ')
-  want=$(printf '%s\n' $known_failing | sort | tr '\n' ' ')
+  want=$(printf '%s\n' $known_failing | sed '/^$/d' | sort | tr '\n' ' ')
   [ "$failing" = "$want" ] || fail "failing cases are [$failing], docs/fault-matrix.md lists [$want]"
   if [ -n "$known_failing" ]; then
     [ $rc -eq 1 ] || fail "spinhold campaign exited $rc with failing cases (want 1)"

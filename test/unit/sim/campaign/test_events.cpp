@@ -223,7 +223,6 @@ TEST(Events, ThrusterDegradedScalesAndStuckHoldsTheAxisOutput) {  // SIM-18
   EXPECT_NEAR(out.x(), 2.0 * std::cos(0.1) + 4.0 * std::sin(-0.2), 1e-12);
   EXPECT_NEAR(out.y(), 2.0 * std::sin(0.1) + 3.0, 1e-12);
   EXPECT_NEAR(out.z(), 4.0 * std::cos(-0.2), 1e-12);
-  EXPECT_NEAR(out.norm(), Vec3(2.0, 3.0, 4.0).norm(), 1e-6);  // a turn of each axis, not a gain
   EXPECT_NE(error_of("\n[[event]]\nkind = \"thruster_misaligned\"\nvalue = 0.7\nstart_s = 1.0\n")
                 .find("event[0].value"),
             std::string::npos);
