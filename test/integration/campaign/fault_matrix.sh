@@ -18,7 +18,7 @@ mkdir -p "$work"
 # failing cases"; issue 16 stays open on them). The test asserts exactly this set: a new
 # failure fails it, and so does a listed case that starts passing (update the list and the
 # document together).
-known_failing="thrusters-all-at-0.1pc thruster-x-stuck"
+known_failing=""
 
 if [ "$mode" = matrix ]; then
   "$spinhold" campaign "$src/sim/campaigns/faults.toml" --jobs 2 --no-plots --out "$work/faults"
@@ -27,7 +27,7 @@ if [ "$mode" = matrix ]; then
   # The verdict is the last but one column (the last, "why", is quoted and may hold commas).
   failing=$(sed -n '2,$p' "$work/faults/cases.csv" | sed 's/,"[^"]*"$//' |
             awk -F, '$NF == "fail" { print $1 }' | sort | tr '\n' ' ')
-  want=$(printf '%s\n' $known_failing | sort | tr '\n' ' ')
+  want=$(printf '%s\n' $known_failing | sed '/^$/d' | sort | tr '\n' ' ')
   [ "$failing" = "$want" ] || fail "failing cases are [$failing], docs/fault-matrix.md lists [$want]"
   if [ -n "$known_failing" ]; then
     [ $rc -eq 1 ] || fail "spinhold campaign exited $rc with failing cases (want 1)"

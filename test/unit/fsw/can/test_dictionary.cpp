@@ -253,8 +253,15 @@ TEST(Dictionary, StatusTickCommandAtLimits) {  // CAN-04
   EXPECT_EQ(rs.mode, FswMode::kActive);
   EXPECT_EQ(rs.overruns, s.overruns);
   EXPECT_EQ(rs.faults, s.faults);
+  FswStatus fdi{1, FswMode::kSafe, 0, 0, 7, 2};  // the actuator FDI's field at its limits
+  const FswStatus rf = round_trip(fdi);
+  EXPECT_EQ(rf.actuator_axes, 7u);
+  EXPECT_EQ(rf.actuator_action, 2u);
   // The calibration field (bits 124..127) and the CALIBRATE mode at their limits.
-  FswStatus c{1u, FswMode::kCalibrate, 0u, 0u, 15u};
+  FswStatus c{};
+  c.cycle = 1u;
+  c.mode = FswMode::kCalibrate;
+  c.calibration = 15u;
   const FswStatus rc = round_trip(c);
   EXPECT_EQ(rc.mode, FswMode::kCalibrate);
   EXPECT_EQ(rc.calibration, 15u);
