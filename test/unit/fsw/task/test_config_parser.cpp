@@ -82,7 +82,7 @@ TEST(ConfigParser, RejectsBadInputWithLineAndKey) {
       {"actuator tolerance", "", "actuator.gain_tolerance = 1.0\n", last_line + 1, "actuator.gain_tolerance", "[0, 1)"},
       {"actuator floor", "", "actuator.floor_Nm = -1\n", last_line + 1, "actuator.floor_Nm", ">= 0"},
       {"actuator gain min", "", "actuator.usable_gain_min = 0\n", last_line + 1, "actuator.usable_gain_min", "(0, 1)"},
-      {"calibration switch", "calibration.enabled = 1", "calibration.enabled = 2", -1, "calibration.enabled", "0 (off) or 1 (on)"},
+      {"calibration switch", "calibration.enabled = 0", "calibration.enabled = 2", -1, "calibration.enabled", "0 (off) or 1 (on)"},
       {"calibration torque", "calibration.torque_Nm = 100", "calibration.torque_Nm = 1500", -1, "calibration.torque_Nm", "torque_limit_Nm"},
       {"calibration window", "calibration.quiet_s = 30", "calibration.quiet_s = 0.5", -1, "calibration.quiet_s", "10 to 6000"},
       {"rate max age", "", "faults.rate_max_age_s = 0\n", last_line + 1, "faults.rate_max_age_s", "(0, 60]"},

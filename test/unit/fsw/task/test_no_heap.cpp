@@ -17,6 +17,12 @@ std::atomic<long> g_allocations{0};
 }
 
 // Every allocation path of the process is counted: operator new (all forms) and malloc.
+// These replacements pair new with malloc and delete with free on purpose; GCC's
+// -Wmismatched-new-delete takes the inlined pair for a mismatch (it depends on what gets
+// inlined, hence on the size of task::State), so it is off in this file.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t n) {
   ++g_allocations;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
