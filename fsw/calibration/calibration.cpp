@@ -71,7 +71,7 @@ Theta theta_of(const Mat3& i) {
 }
 
 bool valid(const Config& c, double dt_s, const Vec3& limit) {
-  if (!c.enabled) return true;  // nothing of it is used
+  // Checked whether enabled or not: a bad value is bad input either way.
   const bool finite = std::isfinite(c.torque_Nm) && std::isfinite(c.excursion_fraction) &&
                       std::isfinite(c.quiet_s) && std::isfinite(c.settle_s) &&
                       std::isfinite(c.residual_sigmas) && std::isfinite(c.bias_prior_sigma_radps);

@@ -61,7 +61,8 @@ struct Config {
   double bias_prior_sigma_radps{1e-7};///< 1-sigma of the ground-calibrated bias, > 0
 };
 
-/// True if the configuration is usable at cycle period dt_s with this actuator limit.
+/// True if the configuration is usable at cycle period dt_s with this actuator limit (checked
+/// whether the calibration is enabled or not).
 bool valid(const Config& cfg, double dt_s, const Vec3& torque_limit_Nm);
 
 /// The calibration's state and outcome, as reported in STAT_Calibration (4 bits, docs/icd.md).

@@ -314,21 +314,21 @@ bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
                          e.gyro_bias_walk_radps_per_sqrts < 1e-3,
                      "must be in [0, 1e-3)") &&
          check_range(err, t, "calibration.torque_Nm",
-                     !k.enabled || (k.torque_Nm > 0.0 && k.torque_Nm <= l.torque_limit_Nm.minCoeff()),
+                     k.torque_Nm > 0.0 && k.torque_Nm <= l.torque_limit_Nm.minCoeff(),
                      "must be in (0, the smallest limits.torque_limit_Nm]") &&
          check_range(err, t, "calibration.excursion_fraction",
-                     !k.enabled || (k.excursion_fraction > 0.0 && k.excursion_fraction <= 0.1),
+                     k.excursion_fraction > 0.0 && k.excursion_fraction <= 0.1,
                      "must be in (0, 0.1]") &&
          check_range(err, t, "calibration.quiet_s",
-                     !k.enabled || (k.quiet_s >= calibration::kMinWindowSamples * c.sample_time_s &&
-                                    k.quiet_s <= calibration::kMaxWindowCycles * c.sample_time_s),
+                     k.quiet_s >= calibration::kMinWindowSamples * c.sample_time_s &&
+                         k.quiet_s <= calibration::kMaxWindowCycles * c.sample_time_s,
                      "must be 10 to 6000 sample periods") &&
          check_range(err, t, "calibration.settle_s",
-                     !k.enabled || (k.settle_s >= 0.0 && k.settle_s <= 60.0), "must be in [0, 60] s") &&
-         check_range(err, t, "calibration.residual_sigmas", !k.enabled || k.residual_sigmas > 0.0,
+                     k.settle_s >= 0.0 && k.settle_s <= 60.0, "must be in [0, 60] s") &&
+         check_range(err, t, "calibration.residual_sigmas", k.residual_sigmas > 0.0,
                      "must be > 0") &&
          check_range(err, t, "calibration.bias_prior_sigma_radps",
-                     !k.enabled || (k.bias_prior_sigma_radps > 0.0 && k.bias_prior_sigma_radps < 1e-3),
+                     k.bias_prior_sigma_radps > 0.0 && k.bias_prior_sigma_radps < 1e-3,
                      "must be in (0, 1e-3)") &&
          check_range(err, t, "transfer.transit_time_s",
                      c.prior.transfer.transit_time_s >= 0.0 &&

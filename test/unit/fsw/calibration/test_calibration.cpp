@@ -286,8 +286,9 @@ TEST(Calibration, ConfigurationRanges) {
   const Vec3 limit{1000.0, 1000.0, 1000.0};
   EXPECT_TRUE(valid(c, kDt, limit));
   Config off;
-  off.torque_Nm = -1.0;  // disabled: not used, not checked
-  EXPECT_TRUE(valid(off, kDt, limit));
+  EXPECT_TRUE(valid(off, kDt, limit));  // disabled, the defaults
+  off.torque_Nm = -1.0;                 // disabled, yet a bad value is refused
+  EXPECT_FALSE(valid(off, kDt, limit));
   c.torque_Nm = 1001.0;
   EXPECT_FALSE(valid(c, kDt, limit));
   c = default_config();
