@@ -180,11 +180,6 @@ std::vector<GoalMiss> goal_misses(const Goals& g, const std::vector<std::string>
   return out;
 }
 
-std::string likely_cause(const RunResult& r, const std::vector<std::string>& drawn,
-                         const std::vector<RunResult>& results) {
-  return cause_of(r, drawn, results, peak_sensitivity(drawn, results));
-}
-
 std::string fault_bit_names(unsigned bits) {
   static const char* const kNames[16] = {
       "rate stale",        "drill stale",          "rate E2E",          "drill E2E",

@@ -24,7 +24,12 @@ struct GoalCheck {
 };
 std::vector<GoalCheck> check_goals(const Goals& g, const std::vector<RunResult>& results);
 
-/// A run that misses a goal: which ones, and the one-line cause (likely_cause()).
+/// A run that misses a goal: which ones, and one line on why. The cause comes from the run's
+/// own figures first: did not run, bad commands, SAFE (with the fault bits it raised), time at
+/// the torque limit; else the drawn parameters most extreme in the direction that raises the
+/// campaign's peak error (Spearman over all the runs), with their percentile among the runs.
+/// A statistical pointer, not a proof: the reproduce command re-runs the run alone for the
+/// time series.
 struct GoalMiss {
   int run{0};
   std::vector<std::string> missed;  ///< [goals] keys; a p99 goal is missed by a run above it
@@ -34,14 +39,6 @@ struct GoalMiss {
 /// The runs that miss a goal, in run order. `drawn` names the drawn columns of the results.
 std::vector<GoalMiss> goal_misses(const Goals& g, const std::vector<std::string>& drawn,
                                   const std::vector<RunResult>& results);
-
-/// One line on why run `r` went wrong, from its own figures first: did not run, bad commands,
-/// SAFE (with the fault bits it raised), time at the torque limit; else the drawn parameters
-/// most extreme in the direction that raises the campaign's peak error (Spearman over
-/// `results`), with their percentile among the runs. A statistical pointer, not a proof: the
-/// reproduce command re-runs the run alone for the time series.
-std::string likely_cause(const RunResult& r, const std::vector<std::string>& drawn,
-                         const std::vector<RunResult>& results);
 
 /// The names of the FSW's active fault bits set in `bits` (docs/fsw.md "Faults"), e.g.
 /// "sensor data old (15), actuator (14)".
