@@ -3,6 +3,7 @@
 // Bad input or an infeasible design is an InputError (exit status 2, message naming the
 // problem); the header is written only after every check of the design has passed.
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -20,15 +21,20 @@ void register_synth(CLI::App& app) {
   sub->add_option("design", *design, "design file (TOML, docs/sdd/synth.md)")->required();
   sub->add_option("--out", *out, "output directory (report.json, report.md, plots, header)")
       ->required();
-  sub->callback([design, out]() {
-    synth::Plotter plots = synth::start_plots();  // gnuplot starts up while the design runs
+  auto format = std::make_shared<synth::PlotFormat>(synth::PlotFormat::kSvg);
+  sub->add_option("--plot-format", *format, "file format of the five singular-value plots: svg or png")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, synth::PlotFormat>{{"svg", synth::PlotFormat::kSvg},
+                                                                                    {"png", synth::PlotFormat::kPng}}))
+      ->default_str("svg");
+  sub->callback([design, out, format]() {
+    synth::Plotter plots = synth::start_plots(*format);  // gnuplot starts up while the design runs
     synth::SynthResult r;
     try {
       r = synth::synthesize(synth::parse_design_file(*design));
     } catch (const synth::SynthError& e) {
       throw InputError(e.what());
     }
-    synth::write_outputs(r, *out, plots);
+    synth::write_outputs(r, *out, plots, *format);
     std::cout << "synth: " << r.spec.name << ": discrete gamma_min = " << r.disc.gamma_min
               << ", epsilon_max = " << r.disc.eps_max << ", ||N||inf = " << r.disc.n_norm.norm
               << "; wrote " << *out << "\n";

@@ -216,13 +216,12 @@ void write_block(std::ostream& f, char kind, std::size_t index, const std::vecto
   f << "EOD\n";
 }
 
-// The settings every plot of the run shares (sent when gnuplot starts).
-const char* const kPlotPreamble =
-    "set terminal pngcairo size 900,560 noenhanced font ',10'\n"
+// The settings every plot of the run shares (sent when gnuplot starts), after the terminal.
+const char* const kPlotSettings =
     "set logscale x\nset grid\nset key outside right\n"
     "set xlabel 'frequency [rad/s]'\nset ylabel 'singular values [dB]'\nset format x '1e%T'\n"
     // s1..s3 in three distinct colours; continuous wide and translucent, discrete thin and
-    // dashed (dashtype renders in pngcairo) on top, so both stay visible where they coincide.
+    // dashed (dashtype renders in svg and pngcairo) on top, so both stay visible where they coincide.
     "set linetype 1 lc rgb '#0072b2'\nset linetype 2 lc rgb '#d55e00'\n"
     "set linetype 3 lc rgb '#009e73'\n"
     "set linetype 4 lc rgb '#990072b2'\nset linetype 5 lc rgb '#99d55e00'\n"
@@ -230,7 +229,7 @@ const char* const kPlotPreamble =
 
 // One singular-value plot as gnuplot commands: continuous (solid) and discrete (dashed)
 // curves on their grids, data inline.
-std::string sv_plot(const std::filesystem::path& dir, std::size_t index, const std::string& stem,
+std::string sv_plot(const std::filesystem::path& dir, const char* ext, std::size_t index, const std::string& stem,
                     const std::string& title, const std::vector<double>& wc,
                     const std::vector<Eigen::Vector3d>& sv_c, const std::vector<double>& wd,
                     const std::vector<Eigen::Vector3d>& sv_d) {
@@ -239,7 +238,7 @@ std::string sv_plot(const std::filesystem::path& dir, std::size_t index, const s
   write_block(f, 'd', index, wd, sv_d);
   const double w_lo = std::min(wc.front(), wd.front());
   const double w_hi = std::max(wc.back(), wd.back());
-  f << "set output '" << (dir / (stem + ".png")).string() << "'\n"
+  f << "set output '" << (dir / (stem + "." + ext)).string() << "'\n"
     << "set title '" << title << "'\n"
     << "set xrange [" << w_lo << ":" << w_hi << "]\n"
     << "plot";
@@ -397,14 +396,20 @@ nlohmann::json report_json(const SynthResult& r) {
   return j;
 }
 
-Plotter start_plots() { return Plotter(kPlotPreamble); }
+const char* extension(const PlotFormat format) { return format == PlotFormat::kPng ? "png" : "svg"; }
 
-void write_outputs(const SynthResult& r, const std::string& dir_s) {
-  Plotter plotter = start_plots();
-  write_outputs(r, dir_s, plotter);
+Plotter start_plots(const PlotFormat format) {
+  const char* terminal = format == PlotFormat::kPng ? "set terminal pngcairo size 900,560 noenhanced font ',10'\n"
+                                                    : "set terminal svg size 900,560 noenhanced font ',10' background rgb 'white'\n";
+  return Plotter(std::string(terminal) + kPlotSettings);
 }
 
-void write_outputs(const SynthResult& r, const std::string& dir_s, Plotter& plotter) {
+void write_outputs(const SynthResult& r, const std::string& dir_s, const PlotFormat format) {
+  Plotter plotter = start_plots(format);
+  write_outputs(r, dir_s, plotter, format);
+}
+
+void write_outputs(const SynthResult& r, const std::string& dir_s, Plotter& plotter, const PlotFormat format) {
   namespace fs = std::filesystem;
   const fs::path dir(dir_s);
   fs::create_directories(dir);
@@ -421,11 +426,12 @@ void write_outputs(const SynthResult& r, const std::string& dir_s, Plotter& plot
     });
     const PlotCurves& c = cd_curves[0];
     const PlotCurves& d = cd_curves[1];
-    plotter.send(sv_plot(dir, 0, "sv_plant", "plant G (torque to rate error)", wc, c.g, wd, d.g));
-    plotter.send(sv_plot(dir, 1, "sv_shaped", "shaped plant Gs = W2 G W1", wc, c.gs, wd, d.gs));
-    plotter.send(sv_plot(dir, 2, "sv_loop", "loop gain -G K (output)", wc, c.l, wd, d.l));
-    plotter.send(sv_plot(dir, 3, "sv_sensitivity", "output sensitivity S", wc, c.s, wd, d.s));
-    plotter.send(sv_plot(dir, 4, "sv_complementary", "complementary sensitivity T", wc, c.t, wd, d.t));
+    const char* ext = extension(format);
+    plotter.send(sv_plot(dir, ext, 0, "sv_plant", "plant G (torque to rate error)", wc, c.g, wd, d.g));
+    plotter.send(sv_plot(dir, ext, 1, "sv_shaped", "shaped plant Gs = W2 G W1", wc, c.gs, wd, d.gs));
+    plotter.send(sv_plot(dir, ext, 2, "sv_loop", "loop gain -G K (output)", wc, c.l, wd, d.l));
+    plotter.send(sv_plot(dir, ext, 3, "sv_sensitivity", "output sensitivity S", wc, c.s, wd, d.s));
+    plotter.send(sv_plot(dir, ext, 4, "sv_complementary", "complementary sensitivity T", wc, c.t, wd, d.t));
   }
 
   const nlohmann::json j = report_json(r);
@@ -505,9 +511,12 @@ void write_outputs(const SynthResult& r, const std::string& dir_s, Plotter& plot
      << "| discrete poles vs observer ∪ state-feedback poles | " << fmt(d["poles_partition_distance"], 3) << " |\n"
      << "| inertia dispersions ±20 % (seed 20261212): stable | " << j["robustness"]["stable"] << " / "
      << j["robustness"]["samples"] << " (worst |z| " << fmt(j["robustness"]["worst_spectral_radius"], 9) << ") |\n\n"
-     << "## Plots\n\n"
-     << "![G](sv_plant.png)\n![Gs](sv_shaped.png)\n![L](sv_loop.png)\n![S](sv_sensitivity.png)\n"
-     << "![T](sv_complementary.png)\n";
+     << "## Plots\n\n";
+  const std::array<std::array<const char*, 2>, 5> plots{{{"G", "sv_plant"}, {"Gs", "sv_shaped"}, {"L", "sv_loop"},
+                                                          {"S", "sv_sensitivity"}, {"T", "sv_complementary"}}};
+  for (const auto& [label, stem] : plots) {
+    md << "![" << label << "](" << stem << "." << extension(format) << ")\n";
+  }
   std::ofstream(dir / "report.md") << md.str();
   plotter.finish(dir.string());
 }

@@ -39,14 +39,22 @@ MarginReport margins(const StateSpace& g, const StateSpace& k, unsigned threads 
 
 /// JSON report (machines).
 nlohmann::json report_json(const SynthResult& r);
+/// The plots' file format. SVG (the default): vector curves of a few hundred points, exact at
+/// any zoom and about a sixth of PNG's cost to draw (PNG's deflate is most of gnuplot's time);
+/// PNG through cairo for viewers without SVG.
+enum class PlotFormat { kSvg, kPng };
+/// "svg" or "png": the file extension and the --plot-format value.
+const char* extension(PlotFormat format);
+
 /// Starts the run's gnuplot process with the settings of the synthesis plots; call it before
 /// synthesize() so that gnuplot's start-up overlaps the synthesis.
-Plotter start_plots();
-/// Writes <dir>/report.json, <dir>/report.md, the PNG plots (through `plotter`, fed first so
-/// that gnuplot draws while the report is computed) and the header; waits for gnuplot. Throws
-/// on I/O error or when gnuplot fails.
-void write_outputs(const SynthResult& r, const std::string& dir, Plotter& plotter);
+Plotter start_plots(PlotFormat format = PlotFormat::kSvg);
+/// Writes <dir>/report.json, <dir>/report.md, the plots sv_*.<extension(format)> (through
+/// `plotter`, started with the same format, fed first so that gnuplot draws while the report is
+/// computed) and the header; waits for gnuplot. Throws on I/O error or when gnuplot fails.
+void write_outputs(const SynthResult& r, const std::string& dir, Plotter& plotter,
+                   PlotFormat format = PlotFormat::kSvg);
 /// The same with a gnuplot process of its own.
-void write_outputs(const SynthResult& r, const std::string& dir);
+void write_outputs(const SynthResult& r, const std::string& dir, PlotFormat format = PlotFormat::kSvg);
 
 }  // namespace spinhold::synth

@@ -81,11 +81,35 @@ TEST(SynthCli, ReferenceDesignReproducesCommittedHeader) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(slurp(d / "reference_controller.hpp"),
             slurp(fs::path(SPINHOLD_SOURCE_DIR) / "fsw/hinf/generated/reference_controller.hpp"));
-  for (const char* f : {"report.json", "report.md", "sv_plant.png", "sv_shaped.png", "sv_loop.png",
-                        "sv_sensitivity.png", "sv_complementary.png"}) {
+  for (const char* f : {"report.json", "report.md", "sv_plant.svg", "sv_shaped.svg", "sv_loop.svg",
+                        "sv_sensitivity.svg", "sv_complementary.svg"}) {
     EXPECT_GT(fs::file_size(d / f), 100u) << f;
   }
+  const std::string svg = slurp(d / "sv_loop.svg");  // a whole SVG document: gnuplot finished it
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
   EXPECT_NE(slurp(d / "report.json").find("\"epsilon_max\""), std::string::npos);
+  fs::remove_all(d);
+}
+
+// SYN-20: --plot-format png draws the same five plots as PNG files (and names them in report.md);
+// any other format is bad input.
+TEST(SynthCli, PlotFormatPng) {
+  const fs::path d = tmpdir("png");
+  const std::string design = std::string(SPINHOLD_SOURCE_DIR) + "/sim/design/reference.toml";
+  const RunResult r = run("synth " + design + " --plot-format png --out " + d.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* stem : {"sv_plant", "sv_shaped", "sv_loop", "sv_sensitivity", "sv_complementary"}) {
+    const std::string png = slurp(d / (std::string(stem) + ".png"));
+    ASSERT_GT(png.size(), 100u) << stem;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << stem;
+    EXPECT_FALSE(fs::exists(d / (std::string(stem) + ".svg"))) << stem;
+    EXPECT_NE(slurp(d / "report.md").find(std::string(stem) + ".png"), std::string::npos) << stem;
+  }
+  const RunResult bad = run("synth " + design + " --plot-format jpeg --out " + (d / "bad").string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--plot-format"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(d / "bad"));
   fs::remove_all(d);
 }
 
