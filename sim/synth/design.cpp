@@ -3,6 +3,7 @@
 // flight data (6) and the check that the flight data reproduce the design loop (7).
 // Formulas: /work/shared/reference/hinf-loop-shaping.md §2 (continuous), §3 (discrete).
 #include "sim/synth/design.hpp"
+#include "sim/synth/parallel.hpp"
 
 #include <cmath>
 #include <complex>
@@ -524,9 +525,16 @@ SynthResult synthesize(const DesignSpec& spec) {
   r.weights = make_weights(spec, r.plant);                                       // step 2
   StateSpace gs = shaped_plant(r.plant, r.weights);                              // step 3
   r.balance = slicot::balance(gs.a, gs.b, gs.c);
-  r.cont = design_continuous(gs, spec.gamma_factor);                             // step 4
-  const StateSpace gsd6 = discrete_shaped_plant(spec, r.plant, gs, r.balance, r.weights);  // step 5
-  r.disc = design_discrete(spec.computation_delay ? append_input_delay(gsd6) : gsd6, spec.gamma_factor);
+  // Steps 4 and 5, the continuous and the discrete design, are independent: one per core.
+  const StateSpace gsd6 = discrete_shaped_plant(spec, r.plant, gs, r.balance, r.weights);
+  parallel_for(2, [&](const std::size_t i) {
+    if (i == 0) {
+      r.cont = design_continuous(gs, spec.gamma_factor);                         // step 4
+    } else {
+      r.disc = design_discrete(spec.computation_delay ? append_input_delay(gsd6) : gsd6,
+                               spec.gamma_factor);                               // step 5
+    }
+  });
   // Physical continuous controller δω → τ: W1 · Ks · W2.
   r.k_cont = series(series(static_gain(spec.w2, 0.0), r.cont.ks), r.weights.w1);
   r.runtime = make_runtime(spec, held_torque_weight(r.plant, r.balance, gsd6, spec.sample_time_s),

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -203,13 +204,16 @@ std::string fmt(double v, int prec = 7) {
 void write_block(std::ostream& f, char kind, std::size_t index, const std::vector<double>& ws,
                  const std::vector<Eigen::Vector3d>& sv) {
   f << "$" << kind << index << " << EOD\n";
-  char buf[32];
+  // std::to_chars writes what %.9g would, without printf's locale and format parsing.
+  auto put = [&f](const double v) {
+    char buf[32];
+    f.write(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9).ptr - buf);
+  };
   for (std::size_t i = 0; i < ws.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%.9g", ws[i]);
-    f << buf;
+    put(ws[i]);
     for (Index j = 0; j < sv[i].size(); ++j) {
-      std::snprintf(buf, sizeof buf, " %.9g", db(std::max(sv[i](j), 1e-300)));
-      f << buf;
+      f << ' ';
+      put(db(std::max(sv[i](j), 1e-300)));
     }
     f << "\n";
   }
