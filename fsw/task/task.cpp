@@ -163,13 +163,6 @@ Vec3 bias_correction(const State& s) {
   return calibration::identified(s.calibration) ? s.calibration.result.bias_radps : Vec3::Zero();
 }
 
-// From now on the rates are corrected by the identified bias: so are the capture's, taken
-// before, so that the reference starts consistent with the rates it is compared with.
-void rebias_capture(State& s) {
-  const Vec3 db = bias_correction(s);
-  s.capture.model.momentum_Nms -= s.capture.model.inertia_kgm2 * db;
-  if (s.capture.samples.count > 0) s.capture.samples.first_radps -= db;
-}
 
 bool calibrate_mode(modes::Mode m) { return m == modes::Mode::kCalibrate; }
 
@@ -430,9 +423,10 @@ Outputs step(State& s, const Inputs& in) {
       drill_usable && (in.drill.msg.state == can::DrillState::kExtracting ||
                           s.estimator.lift_m() > c.limits.extraction_start_m);
   // After a warm start the body is already being drilled: waiting for a full capture would
-  // leave it uncontrolled, so the present rate starts the reference.
+  // leave it uncontrolled, so the present rate starts the reference. Likewise after the
+  // calibration: its capture starts again then, and the drill need not wait for it.
   mi.capture_ready = s.capture.cycles >= static_cast<std::uint32_t>(c.estimator.capture_cycles) ||
-                     (s.warm_started && s.capture.cycles >= 1);
+                     ((s.warm_started || calibration::identified(s.calibration)) && s.capture.cycles >= 1);
   mi.command = command;
   // Once per start, before the extraction, and not after a warm start (TSK-40).
   mi.calibrate = c.calibration.enabled && s.calibration.outcome == calibration::Outcome::kOff &&
@@ -458,7 +452,14 @@ Outputs step(State& s, const Inputs& in) {
     const bool new_rate = rate_usable && in.rate.fresh;
     pulse = calibration::step(s.calibration, new_rate ? &rate : nullptr,
                               s.rx.time_s - in.rate.age_s - s.calibration_t0_s);
-    if (calibration::identified(s.calibration)) rebias_capture(s);
+    // The body is identified and torque-free again: capture its spin afresh, with the
+    // identified inertia and the bias-corrected rates, over the rest of the standby. The spin
+    // the capture propagated through the manoeuvre used the prior inertia, which a nutating
+    // spin does not forgive (TSK-41).
+    if (calibration::identified(s.calibration)) {
+      estimator::capture_reset(s.capture);
+      s.capture_frozen = false;
+    }
   }
 
   if (ev.disarmed) {

@@ -55,6 +55,7 @@ struct LoopOptions {
   double gyro_sigma_radps{2e-8};
   double load_cell_sigma_kg{1.0};
   std::uint64_t seed{12345};
+  double nutation_rad{0.0};      // spin tilted this far from the principal axis (toward the intermediate one)
 };
 
 /// Per-cycle hook: may edit the frames about to be received and the bus-off / missed flags.
@@ -77,6 +78,11 @@ class ClosedLoop {
     dt_ = cfg.sample_time_s;
     const massprops::MassProperties mp0 = model_.initial();
     omega0_ = principal_spin(mp0.inertia_G_kgm2, massprops::thesis_spin_radps().norm());
+    if (opt.nutation_rad != 0.0) {
+      const Vec3 across = Eigen::SelfAdjointEigenSolver<Mat3>(mp0.inertia_G_kgm2).eigenvectors().col(1);
+      omega0_ = omega0_.norm() * (std::cos(opt.nutation_rad) * omega0_.normalized() +
+                                  std::sin(opt.nutation_rad) * across);
+    }
     plant::PlantOptions po;
     po.variant = plant::Variant::kFull;
     po.max_step_s = dt_;

@@ -57,6 +57,29 @@ TEST(TaskCalibration, IdentifiesTheBodyTheDensityPriorCannotSee) {
             1e-9 * i_true.norm());
 }
 
+// TSK-41/TSK-42: a nutating spin (0.05 rad off the principal axis of a body whose R2 the prior
+// has wrong): after the manoeuvre the capture starts again with the identified inertia, the
+// standby test calls the spin nutating against it, and the reference follows the true
+// torque-free nutation. (Capturing through the manoeuvre with the prior's inertia started the
+// reference 2.9e-3 of |w0| off, growing to 5.5e-3 over the extraction: campaign run 48.)
+TEST(TaskCalibration, NutatingSpinIsFollowedWithTheIdentifiedInertia) {
+  task::FswConfig cfg = reference_fsw_config();
+  cfg.calibration.enabled = true;
+  LoopOptions opt;
+  opt.truth.body.boxes[1].density_kgpm3 *= 0.7;
+  opt.start_s = -250.0;
+  opt.nutation_rad = 0.05;
+  ClosedLoop loop(opt, cfg, hinf::generated::kReference);
+  loop.run_until(-1.0);
+  ASSERT_EQ(loop.fsw().calibration.outcome, calibration::Outcome::kIdentified);
+  loop.run_until(1200.0);
+  EXPECT_EQ(loop.last().mode, modes::Mode::kActive);
+  EXPECT_EQ(loop.fsw().capture.ident.verdict, reference::SpinVerdict::kNutating);
+  std::printf("nutating 0.05 rad: peak |w - w_ref,true|/|w0| over the extraction %.3e\n",
+              loop.peak_rel_error());
+  EXPECT_LE(loop.peak_rel_error(), 1e-3);
+}
+
 // MOD-41/TSK-40: the drill starts while the first pulse is held: the calibration stops
 // (DRILL_MOVED), the task engages at once on the prior, and the reference, started from the
 // spin captured before the pulse, brings the body back; never SAFE.
