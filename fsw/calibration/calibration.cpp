@@ -8,7 +8,7 @@ namespace {
 
 using Mat66 = Eigen::Matrix<double, kPulses, kPulses>;
 using Mat77 = Eigen::Matrix<double, kWindows, kWindows>;
-using Mat38 = Eigen::Matrix<double, 3, kUnknowns>;
+using Mat1818 = Eigen::Matrix<double, kEquations, kEquations>;
 
 // Segments in order: window 0, pulse 0, settle 0, window 1, ..., settle 5, window 6.
 constexpr int kSegments = 3 * kPulses + 1;
@@ -74,12 +74,16 @@ bool valid(const Config& c, double dt_s, const Vec3& limit) {
   // Checked whether enabled or not: a bad value is bad input either way.
   const bool finite = std::isfinite(c.torque_Nm) && std::isfinite(c.excursion_fraction) &&
                       std::isfinite(c.quiet_s) && std::isfinite(c.settle_s) &&
-                      std::isfinite(c.residual_sigmas) && std::isfinite(c.bias_prior_sigma_radps);
+                      std::isfinite(c.residual_sigmas) && std::isfinite(c.bias_prior_sigma_radps) &&
+                      std::isfinite(c.thruster_scale_sigma) &&
+                      std::isfinite(c.thruster_misalignment_sigma_rad);
   return finite && dt_s > 0.0 && c.torque_Nm > 0.0 && c.torque_Nm <= limit.minCoeff() &&
          c.excursion_fraction > 0.0 && c.excursion_fraction <= 0.1 &&
          c.quiet_s >= kMinWindowSamples * dt_s && c.quiet_s <= kMaxWindowCycles * dt_s &&
          c.settle_s >= 0.0 && c.settle_s <= 60.0 && c.residual_sigmas > 0.0 &&
-         c.bias_prior_sigma_radps > 0.0 && c.bias_prior_sigma_radps < 1e-3;
+         c.bias_prior_sigma_radps > 0.0 && c.bias_prior_sigma_radps < 1e-3 &&
+         c.thruster_scale_sigma >= 0.0 && c.thruster_scale_sigma <= 0.5 &&
+         c.thruster_misalignment_sigma_rad >= 0.0 && c.thruster_misalignment_sigma_rad <= 0.2;
 }
 
 bool start(Calibration& c, const Config& cfg, const Mat3& prior, const Vec3& rate,
@@ -216,10 +220,7 @@ Outcome solve(Calibration& c) {
     diff(k, k + 1) = 1.0;
   }
   const Mat66 sigma_d = diff * cov_means * diff.transpose();
-  const Eigen::LDLT<Mat66> sigma_ldlt(sigma_d);
-  if (sigma_ldlt.info() != Eigen::Success) return Outcome::kUnphysical;
-  const Mat66 s_inv = sigma_ldlt.solve(Mat66::Identity());
-  if (!s_inv.allFinite()) return Outcome::kUnphysical;
+  if (!sigma_d.allFinite()) return Outcome::kUnphysical;
 
   // ---- Equations (CAL-03) -----------------------------------------------------------------
   std::array<Vec3, kPulses> dy{}, dcum{}, impulse{};
@@ -233,7 +234,26 @@ Outcome solve(Calibration& c) {
     dt[a] = t_mean[b] - t_mean[a];
     impulse[a] = pulse_torque_Nm(c, k) * (static_cast<double>(c.pulse_cycles[a]) * c.dt_s);
   }
+  // ---- Covariance of the thrusters' impulses (CAL-12) ------------------------------------
+  // The thrusters apply R(delta) (1 + S) J of the commanded J: a per-axis scale error s_i
+  // (sigma_s each, common to the axis's +/- pair) and one small rotation delta of the thrust
+  // frame (sigma_m per component, common to all pulses). The impulse error s_i J + delta x J
+  // has Cov(dJ_k, dJ_l) = sigma_s^2 J_k J_l^T [same axis] + sigma_m^2 [J_k]x [J_l]x^T.
+  const double ss2 = c.cfg.thruster_scale_sigma * c.cfg.thruster_scale_sigma;
+  const double sm2 = c.cfg.thruster_misalignment_sigma_rad * c.cfg.thruster_misalignment_sigma_rad;
+  Mat1818 cov_impulse;
+  for (int k = 0; k < kPulses; ++k)
+    for (int l = 0; l < kPulses; ++l) {
+      const Vec3& jk = impulse[static_cast<std::size_t>(k)];
+      const Vec3& jl = impulse[static_cast<std::size_t>(l)];
+      const double same_axis = k / 2 == l / 2 ? 1.0 : 0.0;
+      cov_impulse.block<3, 3>(3 * k, 3 * l) =
+          same_axis * ss2 * jk * jl.transpose() + sm2 * skew(jk) * skew(jl).transpose();
+    }
+
   // ---- Gauss-Newton on (theta, b) (CAL-04) ------------------------------------------------
+  // The 18 residuals r_k = H_k x - J_k stacked, weighted by the inverse of their covariance
+  // C = Sigma (x) I I^T (the gyro's, through I) + the impulses'.
   const double prior_w = 1.0 / (c.cfg.bias_prior_sigma_radps * c.cfg.bias_prior_sigma_radps);
   Unknowns x = Unknowns::Zero();
   x.head<6>() = theta_of(c.prior_inertia_kgm2);
@@ -247,10 +267,8 @@ Outcome solve(Calibration& c) {
     const Mat3 inertia = inertia_of(theta);
     const Eigen::LDLT<Mat3> i_ldlt(inertia);
     if (i_ldlt.info() != Eigen::Success || !i_ldlt.isPositive()) return Outcome::kUnphysical;
-    const Mat3 i_inv = i_ldlt.solve(Mat3::Identity());
-    const Mat3 q = i_inv * i_inv;  // weight of a residual I dy: (I I^T)^-1
-    std::array<Mat38, kPulses> h{};
-    std::array<Vec3, kPulses> r{};
+    Eigen::Matrix<double, kEquations, kUnknowns> h;
+    Eigen::Matrix<double, kEquations, 1> r;
     const Mat36 m_b = inertia_times(bias);
     const Mat3 skew_b = skew(bias);
     for (int k = 0; k < kPulses; ++k) {
@@ -259,21 +277,21 @@ Outcome solve(Calibration& c) {
                        skew_b * inertia_times(dcum[a]) + dt[a] * (skew_b * m_b);
       const Mat3 d_bias = -skew(dcum[a]) * inertia + skew(inertia * dcum[a]) +
                           dt[a] * (skew_b * inertia - skew(inertia * bias));
-      h[a].leftCols<6>() = kk;
-      h[a].rightCols<3>() = d_bias;
-      r[a] = kk * theta - impulse[a];
+      h.block<3, 6>(3 * k, 0) = kk;
+      h.block<3, 3>(3 * k, 6) = d_bias;
+      r.segment<3>(3 * k) = kk * theta - impulse[a];
     }
-    normal.setZero();
-    grad.setZero();
-    chi2 = prior_w * bias.squaredNorm();
+    Mat1818 cov = cov_impulse;
+    const Mat3 ii = inertia * inertia;
     for (int k = 0; k < kPulses; ++k)
-      for (int l = 0; l < kPulses; ++l) {
-        const auto a = static_cast<std::size_t>(k), b = static_cast<std::size_t>(l);
-        const Eigen::Matrix<double, kUnknowns, 3> hq = s_inv(k, l) * h[a].transpose() * q;
-        normal += hq * h[b];
-        grad += hq * r[b];
-        chi2 += s_inv(k, l) * r[a].dot(q * r[b]);
-      }
+      for (int l = 0; l < kPulses; ++l) cov.block<3, 3>(3 * k, 3 * l) += sigma_d(k, l) * ii;
+    const Eigen::LDLT<Mat1818> c_ldlt(cov);
+    if (c_ldlt.info() != Eigen::Success || !c_ldlt.isPositive()) return Outcome::kUnphysical;
+    const Eigen::Matrix<double, kEquations, kUnknowns> wh = c_ldlt.solve(h);
+    const Eigen::Matrix<double, kEquations, 1> wr = c_ldlt.solve(r);
+    normal = h.transpose() * wh;
+    grad = h.transpose() * wr;
+    chi2 = prior_w * bias.squaredNorm() + r.dot(wr);
     normal.bottomRightCorner<3, 3>() += prior_w * Mat3::Identity();
     grad.tail<3>() += prior_w * bias;
     if (it == kIterations) break;

@@ -59,6 +59,8 @@ struct Config {
   double settle_s{1.0};               ///< zero torque after each pulse, outside any window
   double residual_sigmas{5.0};        ///< residual test: chi2 <= dof + this sqrt(2 dof)
   double bias_prior_sigma_radps{1e-7};///< 1-sigma of the ground-calibrated bias, > 0
+  double thruster_scale_sigma{0.03};  ///< 1-sigma per-axis thruster scale error, [0, 0.5]
+  double thruster_misalignment_sigma_rad{0.007};  ///< 1-sigma per component, [0, 0.2]
 };
 
 /// True if the configuration is usable at cycle period dt_s with this actuator limit (checked

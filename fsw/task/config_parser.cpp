@@ -185,6 +185,9 @@ void build_table(Table& t, FswConfig& c) {
   t.add("calibration.settle_s", Kind::kReal, &k.settle_s, false);
   t.add("calibration.residual_sigmas", Kind::kReal, &k.residual_sigmas, false);
   t.add("calibration.bias_prior_sigma_radps", Kind::kReal, &k.bias_prior_sigma_radps, false);
+  t.add("calibration.thruster_scale_sigma", Kind::kReal, &k.thruster_scale_sigma, false);
+  t.add("calibration.thruster_misalignment_sigma_rad", Kind::kReal,
+        &k.thruster_misalignment_sigma_rad, false);
   massprops::Config& p = c.prior;
   t.add("lander.mass_kg", Kind::kReal, &p.lander.mass_kg, true);
   t.add("lander.center_m", Kind::kVec3, &p.lander.center_m, true);
@@ -330,6 +333,13 @@ bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
          check_range(err, t, "calibration.bias_prior_sigma_radps",
                      k.bias_prior_sigma_radps > 0.0 && k.bias_prior_sigma_radps < 1e-3,
                      "must be in (0, 1e-3)") &&
+         check_range(err, t, "calibration.thruster_scale_sigma",
+                     k.thruster_scale_sigma >= 0.0 && k.thruster_scale_sigma <= 0.5,
+                     "must be in [0, 0.5]") &&
+         check_range(err, t, "calibration.thruster_misalignment_sigma_rad",
+                     k.thruster_misalignment_sigma_rad >= 0.0 &&
+                         k.thruster_misalignment_sigma_rad <= 0.2,
+                     "must be in [0, 0.2] rad") &&
          check_range(err, t, "transfer.transit_time_s",
                      c.prior.transfer.transit_time_s >= 0.0 &&
                          transit_cycles <= static_cast<double>(estimator::kMaxHistory - 2),

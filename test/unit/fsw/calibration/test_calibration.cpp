@@ -74,11 +74,15 @@ struct RunSpec {
   double loss_p{0.0};
   unsigned seed{1};
   double spin_scale{1.0};
+  Mat3 thrusters{Mat3::Identity()};  // applied torque = thrusters * commanded
 };
 
+// The test's thrusters are exact unless a RunSpec says otherwise: so is the fit's model of them.
 Config default_config() {
   Config c;
   c.enabled = true;
+  c.thruster_scale_sigma = 0.0;
+  c.thruster_misalignment_sigma_rad = 0.0;
   return c;
 }
 
@@ -106,7 +110,7 @@ Manoeuvre run(const RunSpec& spec) {
     queue.push_back(cmd);
     const Vec3 applied = queue.front();
     queue.pop_front();
-    truth.advance(applied, kDt);
+    truth.advance(spec.thrusters * applied, kDt);
     walk += spec.walk * std::sqrt(kDt) * Vec3{n(g), n(g), n(g)};
     r.peak_excursion_radps = std::max(r.peak_excursion_radps, (truth.omega - r.omega_start).norm());
     ++r.cycles;
@@ -237,6 +241,52 @@ TEST(Calibration, MomentSigmaMatchesTheFisherInformation) {
   }
   // The noise estimate from the windows' scatter.
   EXPECT_NEAR(r.cal.result.noise_sigma_radps / 2e-8, 1.0, 0.05);
+}
+
+// CAL-12: thrusters with a scale error per axis and a misaligned frame drawn from the
+// configured tolerance (the campaign's: 3 %, 7 mrad): the estimate (of G^-1 I) is inside its
+// covariance and chi2 is consistent; the same fit told the thrusters are exact rejects a third
+// of these runs as a residual (72 of 200 at 2e-8 rad/s of gyro noise).
+TEST(Calibration, ThrusterToleranceIsInTheCovariance) {
+  constexpr int kSeeds = 200;
+  double mahal_sum = 0.0, chi2_sum = 0.0;
+  int identified = 0, rejected_if_exact = 0;
+  for (int s = 0; s < kSeeds; ++s) {
+    RunSpec spec;
+    spec.cfg = default_config();
+    spec.cfg.thruster_scale_sigma = 0.03;
+    spec.cfg.thruster_misalignment_sigma_rad = 0.007;
+    spec.noise_radps = 2e-8;
+    spec.seed = 500u + static_cast<unsigned>(s);
+    std::mt19937_64 g(spec.seed + 4242u);
+    std::normal_distribution<double> n(0.0, 1.0);
+    const Vec3 scale{1.0 + 0.03 * n(g), 1.0 + 0.03 * n(g), 1.0 + 0.03 * n(g)};
+    const Vec3 rot = 0.007 * Vec3{n(g), n(g), n(g)};
+    spec.thrusters = Eigen::AngleAxisd(rot.norm(), rot.normalized()).toRotationMatrix() *
+                     scale.asDiagonal();
+    const Manoeuvre r = run(spec);
+    if (r.cal.outcome != Outcome::kIdentified) continue;
+    ++identified;
+    const Result& res = r.cal.result;
+    // The thrusters' error is in the covariance: the estimate is of I itself.
+    Unknowns err;
+    err.head<6>() = theta_of(res.inertia_kgm2) - theta_of(spec.inertia);
+    err.tail<3>() = res.bias_radps;
+    mahal_sum += err.dot(res.covariance.ldlt().solve(err));
+    chi2_sum += res.chi2;
+    RunSpec exact = spec;
+    exact.cfg.thruster_scale_sigma = 0.0;
+    exact.cfg.thruster_misalignment_sigma_rad = 0.0;
+    if (run(exact).cal.outcome == Outcome::kResidual) ++rejected_if_exact;
+  }
+  std::printf("identified %d of %d; mean Mahalanobis^2 %.2f (%d expected), mean chi2 %.2f (dof "
+              "%d); told exact thrusters: %d residual\n",
+              identified, kSeeds, mahal_sum / identified, kUnknowns, chi2_sum / identified,
+              Result{}.dof, rejected_if_exact);
+  EXPECT_GE(identified, kSeeds * 99 / 100);
+  EXPECT_LT(mahal_sum / identified, kUnknowns * 1.3);
+  EXPECT_LT(chi2_sum / identified, Result{}.dof * 1.3);
+  EXPECT_GT(rejected_if_exact, identified / 4);
 }
 
 // CAL-10: a window short of samples is kNoData; a lossy gyro (10 %) still identifies.
