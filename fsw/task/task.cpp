@@ -428,14 +428,14 @@ Outputs step(State& s, const Inputs& in) {
   mi.capture_ready = s.capture.cycles >= static_cast<std::uint32_t>(c.estimator.capture_cycles) ||
                      ((s.warm_started || calibration::identified(s.calibration)) && s.capture.cycles >= 1);
   mi.command = command;
-  // Once per start, before the extraction, and not after a warm start (TSK-40).
+  // Once per start, before the extraction, and not after a warm start (TSK-44).
   mi.calibrate = c.calibration.enabled && s.calibration.outcome == calibration::Outcome::kOff &&
                  !s.warm_started && !mi.extraction_started;
   mi.calibration_done = s.calibration.outcome != calibration::Outcome::kOff &&
                         !calibration::running(s.calibration);
   const modes::ModeEvents ev = modes::update(s.mode, c.modes, mi);
 
-  // ---- Calibration manoeuvre (TSK-40) -----------------------------------------------------
+  // ---- Calibration manoeuvre (TSK-44) -----------------------------------------------------
   if (ev.calibration_started) {
     s.capture_frozen = true;
     s.calibration_t0_s = s.rx.time_s;

@@ -1,4 +1,4 @@
-// The calibration manoeuvre in the closed loop (TSK-40..43 in docs/sdd/task.md,
+// The calibration manoeuvre in the closed loop (TSK-41..44 in docs/sdd/task.md,
 // docs/sdd/calibration.md): flight task + FULL truth plant, the prior of reference.cfg.
 #include <gtest/gtest.h>
 
@@ -80,7 +80,7 @@ TEST(TaskCalibration, NutatingSpinIsFollowedWithTheIdentifiedInertia) {
   EXPECT_LE(loop.peak_rel_error(), 1e-3);
 }
 
-// MOD-41/TSK-40: the drill starts while the first pulse is held: the calibration stops
+// MOD-41/TSK-44: the drill starts while the first pulse is held: the calibration stops
 // (DRILL_MOVED), the task engages at once on the prior, and the reference, started from the
 // spin captured before the pulse, brings the body back; never SAFE.
 TEST(TaskCalibration, DrillDuringCalibrationEngagesOnThePrior) {
