@@ -88,6 +88,11 @@ class Estimator {
   double core_bottom_z_m() const { return core_z_m_; }
   double stored_kg() const { return stored_kg_; }
   double discarded_kg() const { return discarded_kg_; }
+  /// The core bottom's rate [m/s] and acceleration [m/s^2] at the last update, and the
+  /// on-board mass model with the density correction (for the anticipation planner).
+  double core_bottom_rate_mps() const { return rate_mps_; }
+  double core_bottom_accel_mps2() const { return accel_mps2_; }
+  const massprops::Model& model() const { return model_; }
 
   bool initialised() const { return model_.initialised(); }
   /// The current estimate. The reference stays valid, but refers to the estimate of this

@@ -1,1 +1,2 @@
-spinhold_fsw_library(spinhold_fsw_feedforward SOURCES feedforward.cpp DEPENDS spinhold_fsw_common)
+spinhold_fsw_library(spinhold_fsw_feedforward SOURCES feedforward.cpp anticipation.cpp
+  DEPENDS spinhold_fsw_common spinhold_fsw_massprops)

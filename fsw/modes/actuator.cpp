@@ -108,6 +108,8 @@ void actuator_reset(ActuatorMonitor& m) {
   for (int i = 0; i < 3; ++i) clear_axis(m, i);
 }
 
+void actuator_restart_anchor(ActuatorMonitor& m) { forget_anchor(m); }
+
 void actuator_update(ActuatorMonitor& m, const ActuatorConfig& cfg, const BodyState& b,
                      const Vec3* rate_radps, const Vec3& sent_Nm, const double dt_s) {
   // The impulse the previous cycle's command should have given, at the gains it was sent with.

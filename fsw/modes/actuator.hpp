@@ -99,6 +99,11 @@ struct ActuatorMonitor {
 /// active, or an invalid command), not the verdict.
 void actuator_reset(ActuatorMonitor& m);
 
+/// Forgets the anchor only (not the detector's sums, the settling nor the verdict): the next
+/// residual starts at the next usable rate. For the cycles around a planned jump of h, whose
+/// instant in the truth the model knows only to within a cycle or two (FF-14).
+void actuator_restart_anchor(ActuatorMonitor& m);
+
 /// One active cycle: the body as estimated, the measured rate (nullptr: none usable this
 /// cycle; the residual then spans the gap), and the command sent this cycle (already scaled,
 /// acting until the next cycle). Updates the detector and, on an alarm, the verdict.

@@ -5,6 +5,7 @@
 #include "fsw/calibration/calibration.hpp"
 #include "fsw/common/linalg.hpp"
 #include "fsw/estimator/config.hpp"
+#include "fsw/feedforward/anticipation.hpp"
 #include "fsw/massprops/config.hpp"
 #include "fsw/modes/actuator.hpp"
 #include "fsw/modes/faults.hpp"
@@ -31,6 +32,7 @@ struct FswConfig {
   modes::ModeConfig modes{};
   estimator::Config estimator{};
   calibration::Config calibration{};  ///< the calibration manoeuvre (off by default)
+  feedforward::AnticipationConfig anticipation{};  ///< zero-transit jump plan (anticipation.*)
 };
 
 }  // namespace spinhold::task

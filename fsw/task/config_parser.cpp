@@ -185,6 +185,10 @@ void build_table(Table& t, FswConfig& c) {
   t.add("calibration.settle_s", Kind::kReal, &k.settle_s, false);
   t.add("calibration.residual_sigmas", Kind::kReal, &k.residual_sigmas, false);
   t.add("calibration.bias_prior_sigma_radps", Kind::kReal, &k.bias_prior_sigma_radps, false);
+  feedforward::AnticipationConfig& n = c.anticipation;
+  t.add("anticipation.torque_fraction", Kind::kReal, &n.torque_fraction, false);
+  t.add("anticipation.min_ramp_s", Kind::kReal, &n.min_ramp_s, false);
+  t.add("anticipation.jump_window_s", Kind::kReal, &n.jump_window_s, false);
   massprops::Config& p = c.prior;
   t.add("lander.mass_kg", Kind::kReal, &p.lander.mass_kg, true);
   t.add("lander.center_m", Kind::kVec3, &p.lander.center_m, true);
@@ -243,6 +247,7 @@ bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
   const auto& e = c.estimator;
   const auto& k = c.calibration;
   const auto& a = c.actuator;
+  const auto& n = c.anticipation;
   const bool torque_ok = l.torque_limit_Nm.minCoeff() > 0.0 && l.torque_limit_Nm.maxCoeff() <= 1e4;
   const double transit_cycles = c.prior.transfer.transit_time_s / c.sample_time_s;
   return check_range(err, t, "sample_time_s", c.sample_time_s > 0.0 && c.sample_time_s <= 10.0,
@@ -330,6 +335,12 @@ bool validate(const FswConfig& c, const Table& t, ConfigError& err) {
          check_range(err, t, "calibration.bias_prior_sigma_radps",
                      k.bias_prior_sigma_radps > 0.0 && k.bias_prior_sigma_radps < 1e-3,
                      "must be in (0, 1e-3)") &&
+         check_range(err, t, "anticipation.torque_fraction",
+                     n.torque_fraction > 0.0 && n.torque_fraction <= 1.0, "must be in (0, 1]") &&
+         check_range(err, t, "anticipation.min_ramp_s",
+                     n.min_ramp_s >= 0.1 && n.min_ramp_s <= 600.0, "must be in [0.1, 600] s") &&
+         check_range(err, t, "anticipation.jump_window_s",
+                     n.jump_window_s >= 0.0 && n.jump_window_s <= 10.0, "must be in [0, 10] s") &&
          check_range(err, t, "transfer.transit_time_s",
                      c.prior.transfer.transit_time_s >= 0.0 &&
                          transit_cycles <= static_cast<double>(estimator::kMaxHistory - 2),

@@ -173,6 +173,21 @@ void rebias_capture(State& s) {
 
 bool calibrate_mode(modes::Mode m) { return m == modes::Mode::kCalibrate; }
 
+// The planned reference offset through a jump of h (zero transit only, FF-10).
+feedforward::Offset anticipation_offset(State& s, double dt_s) {
+  const massprops::MassProperties& mp = s.estimator.properties();
+  feedforward::MouthState m;
+  m.core_bottom_z_m = s.estimator.core_bottom_z_m();
+  m.core_bottom_rate_mps = s.estimator.core_bottom_rate_mps();
+  m.core_bottom_accel_mps2 = s.estimator.core_bottom_accel_mps2();
+  m.stored_fraction = s.estimator.stored_fraction();
+  m.barycenter_m = mp.barycenter_m;
+  m.inertia_kgm2 = body_inertia(s, mp);
+  m.inertia_rate_kgm2ps = mp.inertia_G_rate_kgm2ps;
+  return feedforward::plan(s.anticipation, s.estimator.model(), m, s.config.anticipation,
+                           s.config.limits.torque_limit_Nm, dt_s);
+}
+
 }  // namespace
 
 std::uint32_t fingerprint(const FswConfig& c, const hinf::Design& d) {
@@ -262,6 +277,7 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   s.calibration_t0_s = 0.0;
   s.reference = reference::TorqueFree{};
   s.reference_revision = 0;
+  s.anticipation = feedforward::Anticipation{};
   s.controller = hinf::reset();
   s.torque_fb_Nm.setZero();
   s.faults = modes::FaultState{};
@@ -285,6 +301,7 @@ InitResult init(State& s, const FswConfig& config, const hinf::Design& design) {
   }
   if (!estimator::valid(config.estimator) || !modes::valid(config.faults) ||
       !modes::valid(config.modes) || !modes::valid(config.actuator) ||
+      !feedforward::valid(config.anticipation) ||
       !calibration::valid(config.calibration, config.sample_time_s, config.limits.torque_limit_Nm) ||
       !(config.sample_time_s > 0.0) ||
       !(config.prior.transfer.transit_time_s / config.sample_time_s <= estimator::kMaxHistory - 2)) {
@@ -461,6 +478,12 @@ Outputs step(State& s, const Inputs& in) {
     if (calibration::identified(s.calibration)) rebias_capture(s);
   }
 
+  // With zero transit the plan spreads each jump of h over its ramps (FF-10); with transit
+  // h is continuous and nothing is planned.
+  const bool anticipate = c.prior.transfer.transit_time_s == 0.0;
+  const feedforward::Offset plan = anticipate ? anticipation_offset(s, elapsed_s)
+                                              : feedforward::Offset{};
+
   if (ev.disarmed) {
     estimator::capture_reset(s.capture);
     s.capture_frozen = false;
@@ -492,7 +515,7 @@ Outputs step(State& s, const Inputs& in) {
   // A reference lost to a stall too long to propagate over starts afresh from the body's
   // present rate, the best knowledge of where its torque-free motion is (TSK-23).
   if (engaged(s.mode.mode) && !s.reference.valid && rate_usable) {
-    s.reference = reference::make_reference(reference_inertia(s), rate);
+    s.reference = reference::make_reference(reference_inertia(s), rate - plan.rate_radps);
     s.reference_revision = s.estimator.correction_revision();
   }
   // A better density estimate gives a better initial inertia: re-base the reference on it,
@@ -514,10 +537,14 @@ Outputs step(State& s, const Inputs& in) {
       invalid = true;
     } else {
       rate_ref = reference::rate_radps(s.reference);
+      Vec3 accel_ref = reference::acceleration_radps2(s.reference);
+      if (anticipate) {
+        rate_ref += plan.rate_radps;
+        accel_ref += plan.accel_radps2;
+      }
       const massprops::MassProperties& mp = s.estimator.properties();
       ff = feedforward::torque_Nm(body_inertia(s, mp), mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
-                                  mp.h_rel_rate_Nm, rate_ref,
-                                  reference::acceleration_radps2(s.reference));
+                                  mp.h_rel_rate_Nm, rate_ref, accel_ref);
       const Vec3& limit = c.limits.torque_limit_Nm;
       // Room left for feedback so that ff + fb stays within the actuator limit.
       const Vec3 fb_limit = (limit - ff.cwiseAbs()).cwiseMax(0.0);
@@ -562,6 +589,9 @@ Outputs step(State& s, const Inputs& in) {
     const massprops::MassProperties& mp = s.estimator.properties();
     const modes::BodyState body{body_inertia(s, mp), mp.inertia_G_rate_kgm2ps, mp.h_rel_Nms,
                                 mp.h_rel_rate_Nm};
+    // The truth's jump of h may fall a cycle either side of the model's: no residual spans
+    // the planned jump's window (FF-14).
+    if (plan.near_jump) modes::actuator_restart_anchor(s.actuator);
     modes::actuator_update(s.actuator, c.actuator, body, rate_usable ? &rate : nullptr, torque,
                            elapsed_s);
   } else {

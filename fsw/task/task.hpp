@@ -115,6 +115,7 @@ struct State {
   double calibration_t0_s{0.0};  ///< FSW time of the manoeuvre's start
   reference::TorqueFree reference{};
   std::uint32_t reference_revision{0};  ///< estimator correction the reference was built on
+  feedforward::Anticipation anticipation{};  ///< zero-transit jump plan (FF-10..FF-14)
   hinf::State controller{};
   Vec3 torque_fb_Nm{Vec3::Zero()};      ///< last feedback torque (held over a missing sample)
   modes::FaultState faults{};
