@@ -1,2 +1,5 @@
 spinhold_gtest(test_fsw_feedforward LABELS unit SOURCES test_feedforward.cpp
   LIBS spinhold_fsw_feedforward spinhold_fsw_reference)
+spinhold_gtest(test_fsw_anticipation LABELS unit SOURCES test_anticipation.cpp
+  LIBS spinhold_fsw_feedforward spinhold_fsw_task_config)
+target_compile_definitions(test_fsw_anticipation PRIVATE SPINHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
