@@ -66,6 +66,15 @@ TEST(ZeroTransit, PeakWithinTwelveTenthsOfTheAnticipationFloor) {
   // From rest there is no start-up jump (the flow starts at zero); a start at speed would
   // add one no plan can anticipate (the FSW does not know when the drill starts).
   EXPECT_LT(truth_jump(model, prof, 0.0).dh_Nms.norm(), 1e-9 * worst.dh_Nms.norm());
+  // The thesis's scaled start, v0 = 1e-2 (120/T) m/s, a0 = 1.5e-4 (120/T)^2 m/s^2: its
+  // start-up jump's floor is all of |I^-1 dh0|/|w0| (reported in docs/robustness.md).
+  mp::ProfileParams moving = s.profile;
+  const double k = 120.0 / moving.duration_s;
+  moving.start_rate_mps = 1e-2 * k;
+  moving.start_accel_mps2 = 1.5e-4 * k * k;
+  mp::Profiles moving_prof;
+  ASSERT_TRUE(moving_prof.init(model, moving).ok());
+  const TruthJump start = truth_jump(model, moving_prof, 0.0);
 
   const auto cfg = sim::load_fsw_config(s.sim.fsw_config);
   sim::InprocLink link(cfg, st::reference_design());
@@ -83,6 +92,9 @@ TEST(ZeroTransit, PeakWithinTwelveTenthsOfTheAnticipationFloor) {
               summary["angular_impulse_Nms"]["applied"].get<double>(),
               summary["angular_impulse_Nms"]["ideal_feedforward"].get<double>(),
               summary["peak_applied_torque_Nm"].get<double>());
+  std::printf("VALIDATION zero_transit start from v0 = %.3g m/s: |dh0| = %.4g N m s, "
+              "|I^-1 dh0|/|w0| = %.4g (not anticipated: the drill's start is not known)\n",
+              moving.start_rate_mps, start.dh_Nms.norm(), start.spin_jump_radps / w0);
   EXPECT_LE(peak, 1.2 * floor);
   EXPECT_LE(summary["peak_applied_torque_Nm"].get<double>(), 1000.0);
   bool active = false;
