@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "fsw/feedforward/anticipation.hpp"
 #include "sim/profiles/profiles.hpp"
 #include "sim/simulator/simulator.hpp"
 #include "test/integration/sim/loop_fixture.hpp"
@@ -92,6 +93,12 @@ TEST(ZeroTransit, PeakWithinTwelveTenthsOfTheAnticipationFloor) {
               summary["angular_impulse_Nms"]["applied"].get<double>(),
               summary["angular_impulse_Nms"]["ideal_feedforward"].get<double>(),
               summary["peak_applied_torque_Nm"].get<double>());
+  std::printf("VALIDATION zero_transit dh = (%.4g, %.4g, %.4g) N m s: ramp %.3g s at "
+              "anticipation.torque_fraction %.2f\n",
+              worst.dh_Nms.x(), worst.dh_Nms.y(), worst.dh_Nms.z(),
+              spinhold::feedforward::ramp_s(cfg.anticipation, worst.dh_Nms,
+                                            cfg.limits.torque_limit_Nm),
+              cfg.anticipation.torque_fraction);
   std::printf("VALIDATION zero_transit start from v0 = %.3g m/s: |dh0| = %.4g N m s, "
               "|I^-1 dh0|/|w0| = %.4g (not anticipated: the drill's start is not known)\n",
               moving.start_rate_mps, start.dh_Nms.norm(), start.spin_jump_radps / w0);
