@@ -77,7 +77,9 @@ Jump next_jump(const massprops::Model& model, const MouthState& s, const Anticip
 
 /// One cycle of the plan after the estimator's update: detects a jump the model has just
 /// made (the mouth's segment changed), and returns the offset of the jump passed plus that of
-/// the next one. Zero with tau > 0 (h is continuous there). A state with a non-finite or
+/// the next one. The first call recomputes a ramp back still under way from the state (the
+/// face above the mouth, the time since it passed at the present rate): a restart needs no
+/// stored plan. Zero with tau > 0 (h is continuous there). A state with a non-finite or
 /// singular inertia gives a zero offset. dt_s: time since the previous call.
 Offset plan(Anticipation& a, const massprops::Model& model, const MouthState& s,
             const AnticipationConfig& cfg, const Vec3& torque_limit_Nm, double dt_s);

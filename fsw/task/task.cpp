@@ -503,9 +503,11 @@ Outputs step(State& s, const Inputs& in) {
         s.capture.ident.mean_rate_radps(i) =
             s.checkpoint.spin_mean_rate_radps[static_cast<std::size_t>(i)];
     }
+    // After a warm start the body follows the plan already: the reference is without it.
+    const Vec3 planned = s.warm_started ? plan.rate_radps : Vec3::Zero();
     s.warm_started = false;
     s.reference = reference::make_reference(reference_inertia(s),
-                                            estimator::captured_rate_radps(s.capture));
+                                            estimator::captured_rate_radps(s.capture) - planned);
     s.reference_revision = s.estimator.correction_revision();
     s.controller = hinf::reset();
     s.torque_fb_Nm.setZero();

@@ -55,6 +55,7 @@ constexpr double kRate = 0.0184;  // the reference profile's core rate at the in
 struct Cycle {
   Offset off;
   Vec3 h_jumps_Nms;  // the model's jump of h so far (what the estimator's h carries)
+  MouthState state;
 };
 
 // The core at a constant rate from 60 s before the face to 60 s after it.
@@ -69,7 +70,7 @@ std::vector<Cycle> run(const Fixture& fx, Anticipation& a) {
     if (seg >= 0 && now < seg) h += jump_of_h_Nms(fx.model, seg, now, s);
     seg = now;
     out.push_back({plan(a, fx.model, s, fx.cfg.anticipation, fx.cfg.limits.torque_limit_Nm, kDt),
-                   h});
+                   h, s});
   }
   return out;
 }
@@ -156,6 +157,26 @@ TEST(Anticipation, PlanGivesTheJumpsImpulseAndHalfItsSpinChange) {
   EXPECT_TRUE(cycles.front().off.momentum_Nms.isZero(0.0));
   EXPECT_TRUE(cycles.back().off.momentum_Nms.isZero(0.0));
   EXPECT_EQ(a.passed_ramp_s, 0.0);
+}
+
+// FF-16: a plan started afresh at any cycle (a restart) gives the offset of the plan that ran
+// through: before the face it is recomputed every cycle anyway, after it the ramp back is
+// recomputed from the face above the mouth and the present rate.
+TEST(Anticipation, RestartRecomputesThePlanFromTheState) {
+  const Fixture fx(0.0);
+  Anticipation a;
+  const std::vector<Cycle> cycles = run(fx, a);
+  const double scale = 0.5 * cycles.back().h_jumps_Nms.norm();
+  double worst = 0.0;
+  for (const Cycle& c : cycles) {
+    Anticipation fresh;
+    const Offset o = plan(fresh, fx.model, c.state, fx.cfg.anticipation,
+                          fx.cfg.limits.torque_limit_Nm, kDt);
+    worst = std::max(worst, (o.momentum_Nms - c.off.momentum_Nms).norm() / scale);
+    EXPECT_LE((o.accel_radps2 - c.off.accel_radps2).norm(), 1e-9 * c.off.accel_radps2.norm() + 1e-30);
+  }
+  std::printf("VALIDATION anticipation restart: offset differs by %.2e of dh/2\n", worst);
+  EXPECT_LE(worst, 1e-9);
 }
 
 // FF-13: with a transit time h is continuous: nothing is planned, nothing is ahead.
