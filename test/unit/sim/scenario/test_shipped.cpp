@@ -27,7 +27,7 @@ TEST(ShippedScenarios, AllLoad) {
       ADD_FAILURE() << err.what();
     }
   }
-  EXPECT_EQ(count, 17);  // reference + 16 thesis cases
+  EXPECT_EQ(count, 18);  // reference, zero-transit + 16 thesis cases
 }
 
 void expect_same_config(const massprops::Config& a, const massprops::Config& b, const std::string& f) {
@@ -62,6 +62,18 @@ TEST(ShippedScenarios, ReferenceIsTheReferenceCase) {
   EXPECT_EQ(s.profile.alpha_end, p.alpha_end);
   EXPECT_EQ(s.run.duration_s, 1200.0);
   EXPECT_NEAR(s.spin.omega0_radps.norm(), massprops::thesis_spin_radps().norm(), 1e-18);
+}
+
+// FF-15: the zero-transit file is the reference case with the thesis's instantaneous transfer.
+TEST(ShippedScenarios, ZeroTransitIsTheReferenceCaseWithoutTransit) {
+  const Scenario s = load_scenario(SPINHOLD_SOURCE_DIR "/sim/scenarios/zero-transit.toml");
+  const Scenario r = load_scenario(SPINHOLD_SOURCE_DIR "/sim/scenarios/reference.toml");
+  expect_same_config(s.config, massprops::reference_config(1.5, -22.0, 0.0), s.file);
+  EXPECT_EQ(s.profile.duration_s, r.profile.duration_s);
+  EXPECT_EQ(s.profile.start_rate_mps, r.profile.start_rate_mps);
+  EXPECT_EQ(s.profile.start_accel_mps2, r.profile.start_accel_mps2);
+  EXPECT_EQ(s.run.duration_s, r.run.duration_s);
+  EXPECT_EQ(s.spin.omega0_radps, r.spin.omega0_radps);
 }
 
 TEST(ShippedScenarios, ThesisMatrixComplete) {
