@@ -1,4 +1,4 @@
-// The calibration manoeuvre in the closed loop (TSK-41..44 in docs/sdd/task.md,
+// The calibration manoeuvre in the closed loop (TSK-41..45 in docs/sdd/task.md,
 // docs/sdd/calibration.md): flight task + FULL truth plant, the prior of reference.cfg.
 #include <gtest/gtest.h>
 
@@ -15,6 +15,8 @@ namespace {
 TEST(TaskCalibration, IdentifiesTheBodyTheDensityPriorCannotSee) {
   task::FswConfig cfg = reference_fsw_config();
   cfg.calibration.enabled = true;  // reference.cfg keeps it off (its scenario's 15 s standby)
+  cfg.calibration.thruster_scale_sigma = 0.0;  // the harness's thrusters are exact (CAL-12)
+  cfg.calibration.thruster_misalignment_sigma_rad = 0.0;
   LoopOptions opt;
   opt.truth.body.boxes[1].density_kgpm3 *= 0.7;
   opt.start_s = -250.0;
@@ -80,7 +82,7 @@ TEST(TaskCalibration, NutatingSpinIsFollowedWithTheIdentifiedInertia) {
   EXPECT_LE(loop.peak_rel_error(), 1e-3);
 }
 
-// MOD-41/TSK-44: the drill starts while the first pulse is held: the calibration stops
+// MOD-41/TSK-45: the drill starts while the first pulse is held: the calibration stops
 // (DRILL_MOVED), the task engages at once on the prior, and the reference, started from the
 // spin captured before the pulse, brings the body back; never SAFE.
 TEST(TaskCalibration, DrillDuringCalibrationEngagesOnThePrior) {
