@@ -28,7 +28,8 @@ bool all_finite(const std::array<double, K>& a) {
 }
 
 // The padding beyond `order` is zero (checked by check_design), so the full fixed-size
-// products equal the order-sized ones of docs/sdd/hinf.md, "What a step computes".
+// products equal the order-sized ones of docs/sdd/hinf.md, "What a step computes", and the
+// observer's states beyond the order stay zero.
 bool padding_is_zero(const Design& d) {
   for (int i = d.order; i < kMaxOrder; ++i) {
     if (!view<MatN>(d.obs_a).row(i).isZero(0.0) || !view<MatN>(d.obs_a).col(i).isZero(0.0) ||
@@ -121,12 +122,13 @@ Status step(const Design& d, const State& state, const Vec3& rate_error_radps,
   // Anti-windup: the observer and W1 see what was actually applied.
   //   u_s' = W1d⁻¹ (τ_sat − W1c x_w);  x̂⁺ = A x̂ + B u_s' + H r;  x_w⁺ = Ha x_w + Hb τ_sat
   const Vec3 u_s_applied = view<Mat33>(d.w1_d_inv) * (torque_sat - view<Mat33>(d.w1_c) * x_w);
-  // lazyProduct: the 12 x 12 product coefficient by coefficient, unrolled for the fixed size,
-  // instead of Eigen's general matrix-vector kernel (its default above the unrolling limit).
+  // Row by row over the order: the rows beyond it are zero, and so are those states.
   State s;
-  Eigen::Map<VecN>(s.observer.data()) = view<MatN>(d.obs_a).lazyProduct(xhat) +
-                                        view<MatN3>(d.obs_b) * u_s_applied +
-                                        view<MatN3>(d.obs_h) * r;
+  for (int i = 0; i < d.order; ++i) {
+    s.observer[static_cast<std::size_t>(i)] = view<MatN>(d.obs_a).row(i).dot(xhat) +
+                                              view<MatN3>(d.obs_b).row(i).dot(u_s_applied) +
+                                              view<MatN3>(d.obs_h).row(i).dot(r);
+  }
   s.w1 = view<Mat33>(d.hanus_a) * x_w + view<Mat33>(d.hanus_b) * torque_sat;
 
   next = s;  // after every read of `state`, which may be the same object
