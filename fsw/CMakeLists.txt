@@ -19,8 +19,8 @@ add_subdirectory(app)
 # instructions plus the instruction-cache misses of fetching its code again each cycle. -O2
 # makes less code than -O3 (no loop versioning, peeling or unswitching); the inlining limit
 # for functions declared inline is -O3's, so that Eigen's small expression functions are
-# still inlined (at plain -O2 the cycle runs 18 % more instructions). No effect on results:
-# neither flag changes floating-point semantics.
+# still inlined (the cycle runs 14 % more instructions than at -O3, plain -O2 30 %). No
+# effect on results: neither flag changes floating-point semantics.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   foreach(dir IN ITEMS common massprops can rategroup reference feedforward calibration modes
                        checkpoint estimator task hinf)
