@@ -8,7 +8,7 @@ core=(build-essential cmake ninja-build pkg-config git
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
       libslicot-dev libslicot-doc liblapack-dev libblas-dev gfortran
       gnuplot-nox valgrind ccache clang)
-core+=(libclang-rt-14-dev)  # libFuzzer and the sanitizer runtimes for clang (the fuzz preset)
+core+=(libclang-rt-14-dev)  # libFuzzer and the sanitizer runtimes for clang (the host-asan preset)
 core+=(python3-canmatrix)  # independent DBC reader for the frame-dictionary check
 core+=(libopenmpi-dev openmpi-bin)  # campaigns over MPI ranks (docs/campaign.md)
 core+=(slurmctld slurmd slurm-client munge)  # the one-node Slurm array test of campaigns

@@ -9,24 +9,27 @@ cd "$(dirname "$0")/.."
 
 toolchain/bootstrap-deps.sh
 
+# The sanitizer tree carries debug information (-g): let a clean clone reuse a warm ccache
+# whatever its folder (ccache otherwise hashes the working directory of -g compiles).
+export CCACHE_NOHASHDIR=1
+
 cmake --preset host-release >/dev/null
 cmake --build --preset host-release -j "$(nproc)"
 ctest --preset host-release -L 'unit|integration' -j "$(nproc)"
 
-# Flight code, board support and their tests built with clang as well (warnings are errors).
-echo "==== clang: flight code and its tests built with clang++ ===="
-cmake --preset host-clang >/dev/null
-cmake --build --preset host-clang -j "$(nproc)"
-ctest --preset host-clang -j "$(nproc)"
-
-# Fuzzing (docs/reliability.md): every libFuzzer harness (clang, ASan + UBSan) for 30 s plus
-# its corpus.
-echo "==== fuzz: libFuzzer harnesses, 30 s each, and their corpora (ctest --preset fuzz) ===="
+# clang with AddressSanitizer + UndefinedBehaviorSanitizer (docs/reliability.md): the whole tree
+# (flight code, ground tools and their tests: clang's warnings are errors too) and the libFuzzer
+# harnesses in one build; the unit and integration tests under the sanitizers, then every
+# harness for 30 s plus its corpus.
+echo "==== host-asan: clang, ASan + UBSan: unit and integration tests, then the fuzz harnesses ===="
 stage_start=$SECONDS
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j "$(nproc)"
+cmake --preset host-asan >/dev/null
+cmake --build --preset host-asan -j "$(nproc)"
+ctest --preset host-asan -L 'unit|integration' -j "$(nproc)"
+echo "test.sh: host-asan built and tested in $((SECONDS - stage_start)) s" >&2
+stage_start=$SECONDS
 ctest --preset fuzz -j "$(nproc)"
-echo "test.sh: fuzz built and run in $((SECONDS - stage_start)) s" >&2
+echo "test.sh: fuzz harnesses run in $((SECONDS - stage_start)) s" >&2
 
 # Cross stage (docs/flight-build.md): the flight code, board support, flight task and their
 # tests built for both lander targets and run under qemu-user.

@@ -4,7 +4,7 @@
 # bounded time from its committed corpus (corpus/<harness>/; new inputs go to the build
 # folder), and each corpus file is replayed once on its own.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  message(FATAL_ERROR "SPINHOLD_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  message(FATAL_ERROR "SPINHOLD_FUZZ needs clang (libFuzzer): use the host-asan preset")
 endif()
 set(SPINHOLD_FUZZ_SECONDS 30 CACHE STRING "seconds each fuzz harness runs under ctest -L fuzz")
 
