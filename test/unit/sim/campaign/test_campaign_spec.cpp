@@ -1,4 +1,5 @@
 // Campaign files, draws and resolved runs (docs/sdd/campaign.md).
+#include <limits>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,7 +32,7 @@ std::string error_of(const std::string& body) {
 }
 
 struct Moments {
-  double mean{0.0}, var{0.0}, min{INFINITY}, max{-INFINITY};
+  double mean{0.0}, var{0.0}, min{std::numeric_limits<double>::infinity()}, max{-std::numeric_limits<double>::infinity()};
 };
 Moments moments(const cp::Distribution& d, int n, std::uint64_t seed) {
   spinhold::simulator::Rng rng(seed);
